@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.16)
+project(ompl_grasp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(OMPL_GRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OMPL_GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(OMPL_GRASP_BUILD_EXAMPLES "Build the examples and command-line tools" ON)
+option(OMPL_GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(OMPL_GRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+
+set(OMPL_GRASP_SOURCES
+  state_spaces/RobotModel.cpp
+  state_spaces/IkSolver.cpp
+  state_spaces/ArmStateSpace.cpp
+  validity/Shape.cpp
+  validity/Scene.cpp
+  validity/CollisionScene.cpp
+  validity/ArmValidityChecker.cpp
+)
+
+add_library(ompl_grasp SHARED ${OMPL_GRASP_SOURCES})
+add_library(ompl_grasp::ompl_grasp ALIAS ompl_grasp)
+set_target_properties(ompl_grasp PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME ompl_grasp)
+target_compile_options(ompl_grasp PRIVATE -Wall -Wextra)
+target_include_directories(ompl_grasp
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(ompl_grasp SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
+target_link_libraries(ompl_grasp
+  PUBLIC ${OMPL_LIBRARIES} fcl Eigen3::Eigen
+  PRIVATE ${urdfdom_LIBRARIES} yaml-cpp Qhull::qhull_r PkgConfig::CLP)
+target_include_directories(ompl_grasp SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+
+# ---- install and package config (build tree and install tree) ----
+install(TARGETS ompl_grasp EXPORT ompl_graspTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ompl_grasp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY robots scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/ompl_grasp)
+set(OMPL_GRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ompl_grasp)
+install(EXPORT ompl_graspTargets NAMESPACE ompl_grasp:: DESTINATION ${OMPL_GRASP_CMAKE_DIR})
+export(EXPORT ompl_graspTargets NAMESPACE ompl_grasp:: FILE ${CMAKE_CURRENT_BINARY_DIR}/ompl_graspTargets.cmake)
+configure_package_config_file(cmake/ompl_grasp-config.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp-config.cmake
+  INSTALL_DESTINATION ${OMPL_GRASP_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp-config-version.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp-config.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp-config-version.cmake DESTINATION ${OMPL_GRASP_CMAKE_DIR})
+
+set(OMPL_GRASP_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(OMPL_GRASP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(OMPL_GRASP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(OMPL_GRASP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

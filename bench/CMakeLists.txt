@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+function(ompl_grasp_add_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ompl_grasp::ompl_grasp benchmark::benchmark pthread)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  target_compile_definitions(${name} PRIVATE OMPL_GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+ompl_grasp_add_bench(bench_kinematics bench_kinematics.cpp)

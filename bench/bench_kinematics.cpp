@@ -1,0 +1,130 @@
+// Google Benchmark: FK, Jacobian, IK and isValid on the bundled table scene (not a test).
+#include <benchmark/benchmark.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/state_spaces/ArmStateSpace.h"
+#include "ompl_grasp/state_spaces/IkSolver.h"
+#include "ompl_grasp/validity/ArmValidityChecker.h"
+#include "ompl_grasp/validity/Scene.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    struct Fixture
+    {
+        Scene scene = loadScene(std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/motion_bench_maker/table.yaml");
+        RobotModelPtr model;
+        CollisionScenePtr collision;
+        std::vector<ArmVector> qs;
+        Fixture()
+        {
+            RobotModelOptions opt;
+            opt.X_WB = scene.basePose->toIsometry();
+            model = RobotModel::fromUrdfFile(std::string(OMPL_GRASP_SOURCE_DIR) + "/robots/wam7_bh280.urdf", opt);
+            collision = std::make_shared<CollisionScene>(model, scene.objects);
+            ompl::RNG rng(1);
+            qs.resize(1024);
+            for (auto &q : qs)
+                for (int i = 0; i < kArmDof; ++i)
+                    q[i] = rng.uniformReal(model->armLower()[i], model->armUpper()[i]);
+        }
+        static Fixture &get()
+        {
+            static Fixture f;
+            return f;
+        }
+    };
+}  // namespace
+
+static void BM_ForwardKinematicsAllLinks(benchmark::State &st)
+{
+    auto &f = Fixture::get();
+    RobotData data(*f.model);
+    const Eigen::VectorXd hand = f.model->openHand();
+    std::size_t k = 0;
+    for (auto _ : st)
+    {
+        forwardKinematics(*f.model, data, f.qs[k++ & 1023], hand);
+        benchmark::DoNotOptimize(data.X_WL.back());
+    }
+}
+BENCHMARK(BM_ForwardKinematicsAllLinks);
+
+static void BM_ArmForwardKinematics(benchmark::State &st)
+{
+    auto &f = Fixture::get();
+    RobotData data(*f.model);
+    std::size_t k = 0;
+    for (auto _ : st)
+    {
+        armForwardKinematics(*f.model, data, f.qs[k++ & 1023]);
+        benchmark::DoNotOptimize(data.X_WL[f.model->graspFrame()]);
+    }
+}
+BENCHMARK(BM_ArmForwardKinematics);
+
+static void BM_Jacobian(benchmark::State &st)
+{
+    auto &f = Fixture::get();
+    RobotData data(*f.model);
+    Jacobian6 J;
+    std::size_t k = 0;
+    for (auto _ : st)
+    {
+        armForwardKinematics(*f.model, data, f.qs[k++ & 1023]);
+        computeFrameJacobian(*f.model, data, f.model->graspFrame(), J);
+        benchmark::DoNotOptimize(J);
+    }
+}
+BENCHMARK(BM_Jacobian);
+
+static void BM_IkSolveReachable(benchmark::State &st)
+{
+    auto &f = Fixture::get();
+    RobotData data(*f.model);
+    std::vector<Eigen::Isometry3d> targets;
+    for (int k = 0; k < 256; ++k)
+    {
+        armForwardKinematics(*f.model, data, f.qs[k]);
+        targets.push_back(data.X_WL[f.model->graspFrame()]);
+    }
+    ompl::RNG rng(2);
+    IkRequest req;
+    IkResult res;
+    std::size_t k = 0;
+    int ok = 0;
+    for (auto _ : st)
+    {
+        req.X_WF = targets[k++ & 255];
+        ok += solveIk(*f.model, data, req, rng, res);
+    }
+    st.counters["success"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+}
+BENCHMARK(BM_IkSolveReachable);
+
+static void BM_IsValidTableScene(benchmark::State &st)
+{
+    auto &f = Fixture::get();
+    auto space = std::make_shared<ArmStateSpace>(f.model);
+    auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+    auto checker = std::make_shared<ArmValidityChecker>(si, f.collision);
+    std::vector<ompl::base::State *> states;
+    for (const auto &q : f.qs)
+    {
+        states.push_back(space->allocState());
+        ArmStateSpace::copyFromArm(q, states.back());
+    }
+    std::size_t k = 0;
+    int valid = 0;
+    for (auto _ : st)
+        valid += checker->isValid(states[k++ & 1023]);
+    st.counters["valid_fraction"] = static_cast<double>(valid) / static_cast<double>(st.iterations());
+    st.counters["checks_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+    for (auto *s : states)
+        space->freeState(s);
+}
+BENCHMARK(BM_IsValidTableScene);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,170 @@
+/* ompl_grasp: FCL collision model of a robot in a scene (immutable) and per-thread query data. */
+#ifndef OMPL_GRASP_VALIDITY_COLLISION_SCENE_H
+#define OMPL_GRASP_VALIDITY_COLLISION_SCENE_H
+
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fcl/geometry/collision_geometry.h>
+#include <fcl/math/bv/AABB.h>
+#include <fcl/narrowphase/collision_request.h>
+#include <fcl/narrowphase/collision_result.h>
+#include <fcl/narrowphase/distance_request.h>
+#include <fcl/narrowphase/distance_result.h>
+
+#include "ompl_grasp/state_spaces/RobotModel.h"
+#include "ompl_grasp/validity/Scene.h"
+
+namespace ompl_grasp
+{
+    /** \brief How robot links treat a scene object. */
+    enum class ObjectMode
+    {
+        Obstacle,     ///< every robot link collides with it (default, also for the grasp target)
+        HandAllowed,  ///< arm links collide with it, hand links may touch it
+        Ignored       ///< not checked at all
+    };
+
+    /** \brief Construction options for CollisionScene. */
+    struct CollisionSceneOptions
+    {
+        /** \brief Per-object mode by object id (objects not listed are obstacles). Unknown ids throw. */
+        std::map<std::string, ObjectMode> objectModes;
+        /** \brief Random configurations sampled at load to find link pairs that never collide
+            (MoveIt-SRDF style); 0 keeps every non-adjacent pair. The sampling uses its own fixed-seed
+            ompl::RNG so the filter does not depend on the global seed. */
+        int selfCollisionSamples = 10000;
+        /** \brief Check hand links against each other (off: the hand model is self-consistent). */
+        bool handSelfCollision = false;
+    };
+
+    /** \brief One collision primitive of a robot link. */
+    struct RobotGeometry
+    {
+        int link = -1;
+        bool isHand = false;
+        ShapeSpec shape;
+        Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+        std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+        double radius = 0.0;  ///< bounding-sphere radius about X_LS's origin
+    };
+
+    /** \brief One collision primitive of a scene object, fixed in the world. */
+    struct ObjectGeometry
+    {
+        int object = -1;  ///< index into CollisionScene::objects()
+        ShapeSpec shape;
+        Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+        std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+        fcl::AABB<double> aabb;  ///< world-frame bounding box
+    };
+
+    /** \brief What a collision query found (for diagnostics). */
+    struct CollisionReport
+    {
+        bool collision = false;
+        bool selfCollision = false;
+        int linkA = -1;    ///< robot link
+        int linkB = -1;    ///< second robot link for self-collisions
+        int object = -1;   ///< scene object for world collisions
+        std::string describe(const class CollisionScene &scene) const;
+    };
+
+    /** \brief Immutable collision model: robot link primitives (from the URDF), scene object
+        primitives (world frame), the self-collision pairs left after filtering (adjacent links,
+        hand-hand pairs unless enabled, pairs never in collision over random samples) and the
+        object modes. Share it across threads as shared_ptr<const CollisionScene>. */
+    class CollisionScene
+    {
+    public:
+        CollisionScene(RobotModelPtr robot, const std::vector<SceneObject> &objects,
+                       const CollisionSceneOptions &options = {});
+
+        /** \brief A copy with one object's mode changed (reuses the self-collision filter). Throws on
+            unknown ids. */
+        std::shared_ptr<const CollisionScene> withObjectMode(const std::string &id, ObjectMode mode) const;
+
+        const RobotModelPtr &robot() const
+        {
+            return robot_;
+        }
+        const std::vector<SceneObject> &objects() const
+        {
+            return objects_;
+        }
+        /** \brief Object index by id, -1 if unknown. */
+        int objectIndex(const std::string &id) const;
+        ObjectMode objectMode(int object) const
+        {
+            return modes_[object];
+        }
+        const std::vector<RobotGeometry> &robotGeometries() const
+        {
+            return robotGeometries_;
+        }
+        const std::vector<ObjectGeometry> &objectGeometries() const
+        {
+            return objectGeometries_;
+        }
+        /** \brief Self-collision pairs still checked (indices into robotGeometries()). */
+        const std::vector<std::pair<int, int>> &selfPairs() const
+        {
+            return selfPairs_;
+        }
+        /** \brief Number of link-geometry pairs before filtering (for reports). */
+        int candidateSelfPairs() const
+        {
+            return candidateSelfPairs_;
+        }
+
+    private:
+        void computeSelfPairs(const CollisionSceneOptions &options);
+
+        RobotModelPtr robot_;
+        std::vector<SceneObject> objects_;
+        std::vector<ObjectMode> modes_;
+        std::vector<RobotGeometry> robotGeometries_;
+        std::vector<ObjectGeometry> objectGeometries_;
+        std::vector<std::pair<int, int>> selfPairs_;
+        int candidateSelfPairs_ = 0;
+    };
+
+    using CollisionScenePtr = std::shared_ptr<const CollisionScene>;
+
+    /** \brief Per-thread scratch for collision queries (Pinocchio-style Data): kinematics data, world
+        poses of robot geometries, FCL request/result objects. Queries never allocate after the
+        first use. */
+    class CollisionData
+    {
+    public:
+        explicit CollisionData(const CollisionScene &scene);
+
+        RobotData robot;
+        std::vector<Eigen::Isometry3d> X_WG;  ///< world pose of each robot geometry
+        fcl::CollisionRequest<double> request;
+        fcl::CollisionResult<double> result;
+        fcl::DistanceRequest<double> distanceRequest;
+        fcl::DistanceResult<double> distanceResult;
+    };
+
+    /** \brief Places every robot geometry (runs forward kinematics into data.robot). */
+    void updateRobotGeometry(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                             const Eigen::VectorXd &qHand);
+
+    /** \brief True when the robot at (qArm, qHand) collides with an obstacle or itself. */
+    bool inCollision(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                     const Eigen::VectorXd &qHand, CollisionReport *report = nullptr);
+
+    /** \brief Same test on geometry already placed by updateRobotGeometry. */
+    bool inCollisionPlaced(const CollisionScene &scene, CollisionData &data, CollisionReport *report = nullptr);
+
+    /** \brief Smallest distance (m) between a robot geometry and an obstacle, 0 or negative when
+        colliding (FCL's distance; penetration depth is not computed). Places the geometry first. */
+    double obstacleClearance(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                             const Eigen::VectorXd &qHand);
+}  // namespace ompl_grasp
+
+#endif

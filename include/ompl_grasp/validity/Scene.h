@@ -1,0 +1,85 @@
+/* ompl_grasp: a world of primitive obstacles loaded from MoveIt PlanningScene YAML. */
+#ifndef OMPL_GRASP_VALIDITY_SCENE_H
+#define OMPL_GRASP_VALIDITY_SCENE_H
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "ompl_grasp/validity/Shape.h"
+
+namespace ompl_grasp
+{
+    /** \brief One primitive of a scene object: its shape in its own frame S (see ShapeType) and the pose
+        X_WS of S in the world W (the scene file's frame `base_link`). Units: m. */
+    struct ScenePrimitive
+    {
+        ShapeSpec shape;
+        Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+    };
+
+    /** \brief A named collision object made of one or more primitives (they may overlap each other and
+        other objects; only contacts of the robot count as collisions). */
+    struct SceneObject
+    {
+        std::string id;
+        std::vector<ScenePrimitive> primitives;
+    };
+
+    /** \brief Pose of the robot base B in the world W on a floor-parallel mount: translation (x, y, z) in m
+        and a rotation by \a yaw (rad) about the world z axis. z > 0 means the base stands on an implicit
+        pedestal that is not part of the scene. */
+    struct BasePose
+    {
+        double x = 0.0;
+        double y = 0.0;
+        double z = 0.0;
+        double yaw = 0.0;
+
+        /** \brief X_WB = Translation(x, y, z) * RotZ(yaw). */
+        Eigen::Isometry3d toIsometry() const;
+    };
+
+    /** \brief A scene: obstacles in the world frame W plus the optional `ompl_grasp:` problem block.
+
+        All poses are in W, which is the frame `base_link` of the file. The robot base is NOT at W: its pose
+        X_WB is \a basePose (absent means the caller must choose one). Values are as loaded; the loader has
+        already checked that \a target names an object and that \a start has 7 finite values (it does not
+        know the robot, so joint limits are not checked here). */
+    struct Scene
+    {
+        std::string source = "<string>";            ///< file path, or the name given to parseScene()
+        std::vector<SceneObject> objects;            ///< in file order; ids are unique
+        std::optional<BasePose> basePose;            ///< robot base pose X_WB (m, rad)
+        std::optional<double> handYaw;               ///< hand mount yaw about the flange z axis (rad)
+        std::optional<std::string> target;           ///< id of the object to grasp
+        std::optional<std::vector<double>> start;    ///< start arm configuration (7 values, rad)
+
+        /** \brief The object named \a id, or nullptr if there is none. */
+        const SceneObject *findObject(const std::string &id) const;
+
+        /** \brief The object named \a id; throws ompl_grasp::Error
+            "scene <source>: unknown object id 'X' (known: a, b, c)" if there is none. */
+        const SceneObject &object(const std::string &id) const;
+    };
+
+    /** \brief Load a scene from a MoveIt PlanningScene YAML file (format: scenes/README.md).
+
+        Throws ompl_grasp::Error naming the file (and the field path, e.g.
+        "world.collision_objects[2].primitives[0].dimensions") for a missing/unreadable file, malformed
+        YAML and every invalid value. Quaternions within 1e-3 of unit norm are normalised. */
+    Scene loadScene(const std::string &path);
+
+    /** \brief Parse a scene from YAML text; \a sourceName prefixes error messages and becomes Scene::source.
+        Same rules and errors as loadScene(). */
+    Scene parseScene(const std::string &yamlText, const std::string &sourceName = "<string>");
+
+    /** \brief Write \a scene as YAML that parseScene() reads back into the same scene: objects in order
+        with every primitive's world pose (position, unit quaternion [x, y, z, w] with w >= 0; numbers
+        in shortest round-trip form) and the `ompl_grasp:` block if any of its fields is set. */
+    std::string sceneToYaml(const Scene &scene);
+}  // namespace ompl_grasp
+
+#endif

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package ompl_grasp needs, idempotently: does nothing when all are
+# present, runs `apt-get update` only when something is missing. Needs root (or sudo).
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make pkg-config
+  libompl-dev ompl-demos
+  libeigen3-dev libfcl-dev libccd-dev
+  liburdfdom-dev liburdfdom-tools
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  coinor-libclp-dev libqhull-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  nlohmann-json3-dev libcli11-dev
+  python3
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO="sudo"
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

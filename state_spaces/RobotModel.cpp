@@ -1,0 +1,482 @@
+#include "ompl_grasp/state_spaces/RobotModel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <urdf_parser/urdf_parser.h>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        Eigen::Isometry3d toIsometry(const urdf::Pose &pose)
+        {
+            Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+            X.translation() << pose.position.x, pose.position.y, pose.position.z;
+            double qx, qy, qz, qw;
+            pose.rotation.getQuaternion(qx, qy, qz, qw);
+            X.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+            return X;
+        }
+
+        bool geometryToShape(const urdf::GeometrySharedPtr &g, ShapeSpec &shape)
+        {
+            switch (g->type)
+            {
+                case urdf::Geometry::BOX:
+                {
+                    const auto *b = static_cast<const urdf::Box *>(g.get());
+                    shape = ShapeSpec{ShapeType::Box, {b->dim.x, b->dim.y, b->dim.z}};
+                    return true;
+                }
+                case urdf::Geometry::SPHERE:
+                {
+                    const auto *s = static_cast<const urdf::Sphere *>(g.get());
+                    shape = ShapeSpec{ShapeType::Sphere, {s->radius}};
+                    return true;
+                }
+                case urdf::Geometry::CYLINDER:
+                {
+                    const auto *c = static_cast<const urdf::Cylinder *>(g.get());
+                    shape = ShapeSpec{ShapeType::Cylinder, {c->length, c->radius}};
+                    return true;
+                }
+                default:
+                    return false;
+            }
+        }
+
+        inline void rotateAbout(const Eigen::Vector3d &axis, int axisKind, double q, Eigen::Matrix3d &R)
+        {
+            const double c = std::cos(q), s = std::sin(q);
+            switch (axisKind)
+            {
+                case 3:  // +z
+                    R << c, -s, 0, s, c, 0, 0, 0, 1;
+                    return;
+                case -3:  // -z
+                    R << c, s, 0, -s, c, 0, 0, 0, 1;
+                    return;
+                case 2:  // +y
+                    R << c, 0, s, 0, 1, 0, -s, 0, c;
+                    return;
+                case -2:  // -y
+                    R << c, 0, -s, 0, 1, 0, s, 0, c;
+                    return;
+                default:
+                    R = Eigen::AngleAxisd(q, axis).toRotationMatrix();
+            }
+        }
+
+        int axisKindOf(const Eigen::Vector3d &a)
+        {
+            if ((a - Eigen::Vector3d::UnitZ()).norm() < 1e-12)
+                return 3;
+            if ((a + Eigen::Vector3d::UnitZ()).norm() < 1e-12)
+                return -3;
+            if ((a - Eigen::Vector3d::UnitY()).norm() < 1e-12)
+                return 2;
+            if ((a + Eigen::Vector3d::UnitY()).norm() < 1e-12)
+                return -2;
+            return 0;
+        }
+    }  // namespace
+
+    Eigen::Isometry3d basePose(double x, double y, double z, double yaw)
+    {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        X.translation() << x, y, z;
+        return X;
+    }
+
+    std::shared_ptr<const RobotModel> RobotModel::fromUrdfFile(const std::string &path,
+                                                               const RobotModelOptions &options)
+    {
+        std::ifstream in(path);
+        if (!in)
+            throwError(path, ": cannot open URDF file");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return fromUrdfString(ss.str(), options, path);
+    }
+
+    std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string &xml,
+                                                                 const RobotModelOptions &options,
+                                                                 const std::string &sourceName)
+    {
+        if (xml.find_first_not_of(" \t\r\n") == std::string::npos)
+            throwError(sourceName, ": URDF is empty");
+        if (!options.X_WB.matrix().allFinite() || !std::isfinite(options.handYaw))
+            throwError(sourceName, ": robot base pose / hand yaw must be finite");
+        urdf::ModelInterfaceSharedPtr urdfModel;
+        try
+        {
+            urdfModel = urdf::parseURDF(xml);
+        }
+        catch (const std::exception &e)
+        {
+            throwError(sourceName, ": malformed URDF: ", e.what());
+        }
+        if (!urdfModel)
+            throwError(sourceName, ": malformed URDF (XML or URDF structure error; urdfdom's console output names it)");
+        auto root = urdfModel->getRoot();
+        if (!root)
+            throwError(sourceName, ": URDF has no root link");
+
+        std::shared_ptr<RobotModel> model(new RobotModel());
+        model->name_ = urdfModel->getName();
+        model->source_ = sourceName;
+        model->options_ = options;
+
+        // Depth-first traversal: parents before children.
+        std::map<std::string, int> jointByName;
+        std::function<void(const std::string &, int)> walk = [&](const std::string &linkName, int parentJoint) {
+            urdf::LinkConstSharedPtr link = urdfModel->getLink(linkName);
+            if (!link)
+                throwError(sourceName, ": link '", linkName, "' referenced but not defined");
+            RobotLink l;
+            l.name = link->name;
+            l.parentJoint = parentJoint;
+            for (const auto &c : link->collision_array)
+            {
+                if (!c || !c->geometry)
+                    continue;
+                LinkCollision lc;
+                if (!geometryToShape(c->geometry, lc.shape))
+                    throwError(sourceName, ": link '", link->name,
+                               "': collision geometry must be a box, sphere or cylinder (meshes are not supported)");
+                lc.shape.validate(sourceName + ": link '" + link->name + "' collision geometry");
+                lc.X_LS = toIsometry(c->origin);
+                l.collisions.push_back(lc);
+            }
+            const int linkIndex = static_cast<int>(model->links_.size());
+            model->links_.push_back(l);
+            if (parentJoint >= 0)
+                model->joints_[parentJoint].childLink = linkIndex;
+            for (const auto &j : link->child_joints)
+            {
+                RobotJoint rj;
+                rj.name = j->name;
+                rj.parentLink = linkIndex;
+                rj.X_PJ = toIsometry(j->parent_to_joint_origin_transform);
+                switch (j->type)
+                {
+                    case urdf::Joint::FIXED:
+                        rj.type = JointType::Fixed;
+                        break;
+                    case urdf::Joint::REVOLUTE:
+                        rj.type = JointType::Revolute;
+                        break;
+                    case urdf::Joint::CONTINUOUS:
+                        rj.type = JointType::Continuous;
+                        break;
+                    default:
+                        throwError(sourceName, ": joint '", j->name,
+                                   "': unsupported joint type (only fixed, revolute and continuous)");
+                }
+                if (rj.type != JointType::Fixed)
+                {
+                    rj.axis << j->axis.x, j->axis.y, j->axis.z;
+                    const double n = rj.axis.norm();
+                    if (!(n > 1e-9) || !std::isfinite(n))
+                        throwError(sourceName, ": joint '", j->name, "': axis must be a non-zero finite vector");
+                    rj.axis /= n;
+                    rj.axisKind = axisKindOf(rj.axis);
+                    if (rj.type == JointType::Revolute)
+                    {
+                        if (!j->limits)
+                            throwError(sourceName, ": joint '", j->name, "': revolute joint without <limit>");
+                        rj.lower = j->limits->lower;
+                        rj.upper = j->limits->upper;
+                        rj.velocity = j->limits->velocity;
+                        rj.effort = j->limits->effort;
+                        if (!std::isfinite(rj.lower) || !std::isfinite(rj.upper) || !(rj.lower <= rj.upper))
+                            throwError(sourceName, ": joint '", j->name, "': limit lower ", rj.lower,
+                                       " must be <= upper ", rj.upper);
+                    }
+                    else
+                    {
+                        rj.lower = -M_PI;
+                        rj.upper = M_PI;
+                        rj.velocity = j->limits ? j->limits->velocity : 0.0;
+                    }
+                    if (j->mimic)
+                    {
+                        rj.mimicMultiplier = j->mimic->multiplier;
+                        rj.mimicOffset = j->mimic->offset;
+                    }
+                }
+                if (j->name == options.handMountJoint)
+                {
+                    if (rj.type != JointType::Fixed)
+                        throwError(sourceName, ": hand mount joint '", j->name, "' must be fixed");
+                    rj.X_PJ = rj.X_PJ * Eigen::AngleAxisd(options.handYaw, Eigen::Vector3d::UnitZ());
+                }
+                const int ji = static_cast<int>(model->joints_.size());
+                jointByName[rj.name] = ji;
+                model->joints_.push_back(rj);
+                walk(j->child_link_name, ji);
+            }
+        };
+        walk(root->name, -1);
+
+        // Mimic leaders (resolved after all joints are known).
+        std::map<int, std::string> mimicLeader;
+        for (const auto &kv : urdfModel->joints_)
+            if (kv.second && kv.second->mimic)
+            {
+                auto it = jointByName.find(kv.first);
+                if (it != jointByName.end())
+                    mimicLeader[it->second] = kv.second->mimic->joint_name;
+            }
+
+        // Arm chain: movable joints on the path root -> grasp frame.
+        model->graspFrame_ = model->linkIndex(options.graspFrame);
+        if (model->graspFrame_ < 0)
+            throwError(sourceName, ": URDF has no link '", options.graspFrame,
+                       "' (the grasp frame; set RobotModelOptions::graspFrame)");
+        std::vector<int> path;
+        for (int l = model->graspFrame_; model->links_[l].parentJoint >= 0;)
+        {
+            const int j = model->links_[l].parentJoint;
+            if (model->joints_[j].type != JointType::Fixed)
+                path.push_back(j);
+            l = model->joints_[j].parentLink;
+        }
+        if (static_cast<int>(path.size()) != kArmDof)
+            throwError(sourceName, ": expected ", kArmDof, " movable joints on the chain from '", root->name,
+                       "' to '", options.graspFrame, "', got ", path.size());
+        model->armJoints_.assign(path.rbegin(), path.rend());
+        for (int i = 0; i < kArmDof; ++i)
+        {
+            RobotJoint &j = model->joints_[model->armJoints_[i]];
+            if (mimicLeader.count(model->armJoints_[i]))
+                throwError(sourceName, ": arm joint '", j.name, "' must not be a mimic joint");
+            j.isArm = true;
+            j.index = i;
+            model->armJointNames_.push_back(j.name);
+            model->armLower_[i] = j.lower;
+            model->armUpper_[i] = j.upper;
+            model->armVelocity_[i] = j.velocity;
+            if (!(j.velocity > 0.0))
+                throwError(sourceName, ": arm joint '", j.name, "': velocity limit must be > 0, got ", j.velocity);
+        }
+        for (int j = 0; j < static_cast<int>(model->joints_.size()); ++j)
+            if (model->joints_[j].type != JointType::Fixed && !model->joints_[j].isArm)
+                model->handJoints_.push_back(j);
+        std::sort(model->handJoints_.begin(), model->handJoints_.end(),
+                  [&](int a, int b) { return model->joints_[a].name < model->joints_[b].name; });
+        for (std::size_t k = 0; k < model->handJoints_.size(); ++k)
+            model->joints_[model->handJoints_[k]].index = static_cast<int>(k);
+        for (const auto &kv : mimicLeader)
+        {
+            auto it = jointByName.find(kv.second);
+            if (it == jointByName.end())
+                throwError(sourceName, ": joint '", model->joints_[kv.first].name, "' mimics unknown joint '",
+                           kv.second, "'");
+            const RobotJoint &leader = model->joints_[it->second];
+            if (leader.isArm || leader.type == JointType::Fixed)
+                throwError(sourceName, ": joint '", model->joints_[kv.first].name,
+                           "' must mimic a movable hand joint, not '", kv.second, "'");
+            model->joints_[kv.first].mimicIndex = leader.index;
+        }
+
+        // Hand links: descendants of the hand mount joint (or, without one, links with the prefix).
+        auto mount = jointByName.find(options.handMountJoint);
+        for (std::size_t l = 0; l < model->links_.size(); ++l)
+        {
+            RobotLink &link = model->links_[l];
+            if (mount != jointByName.end())
+            {
+                for (int k = static_cast<int>(l); model->links_[k].parentJoint >= 0;)
+                {
+                    const int j = model->links_[k].parentJoint;
+                    if (j == mount->second)
+                    {
+                        link.isHand = true;
+                        break;
+                    }
+                    k = model->joints_[j].parentLink;
+                }
+            }
+            else if (!options.handLinkPrefix.empty())
+                link.isHand = link.name.rfind(options.handLinkPrefix, 0) == 0;
+        }
+        return model;
+    }
+
+    int RobotModel::linkIndex(const std::string &name) const
+    {
+        for (std::size_t i = 0; i < links_.size(); ++i)
+            if (links_[i].name == name)
+                return static_cast<int>(i);
+        return -1;
+    }
+
+    int RobotModel::requireLink(const std::string &name) const
+    {
+        const int i = linkIndex(name);
+        if (i < 0)
+        {
+            std::ostringstream known;
+            for (std::size_t k = 0; k < links_.size(); ++k)
+                known << (k ? ", " : "") << links_[k].name;
+            throwError(source_, ": unknown link '", name, "' (known: ", known.str(), ")");
+        }
+        return i;
+    }
+
+    int RobotModel::handJointIndex(const std::string &jointName) const
+    {
+        for (int j : handJoints_)
+            if (joints_[j].name == jointName)
+                return joints_[j].index;
+        return -1;
+    }
+
+    void RobotModel::applyMimic(Eigen::VectorXd &qHand) const
+    {
+        for (int j : handJoints_)
+        {
+            const RobotJoint &rj = joints_[j];
+            if (rj.mimicIndex >= 0)
+                qHand[rj.index] = rj.mimicMultiplier * qHand[rj.mimicIndex] + rj.mimicOffset;
+        }
+    }
+
+    Eigen::VectorXd RobotModel::openHand() const
+    {
+        Eigen::VectorXd q(handDof());
+        for (int j : handJoints_)
+        {
+            const RobotJoint &rj = joints_[j];
+            q[rj.index] = std::min(std::max(0.0, rj.lower), rj.upper);
+        }
+        applyMimic(q);
+        return q;
+    }
+
+    bool RobotModel::withinArmLimits(const ArmVector &q) const
+    {
+        for (int i = 0; i < kArmDof; ++i)
+            if (!std::isfinite(q[i]) || q[i] < armLower_[i] || q[i] > armUpper_[i])
+                return false;
+        return true;
+    }
+
+    std::string RobotModel::summary() const
+    {
+        std::ostringstream os;
+        os << "robot '" << name_ << "' from " << source_ << ": " << links_.size() << " links, " << joints_.size()
+           << " joints (" << kArmDof << " arm, " << handJoints_.size() << " hand)\n";
+        const Eigen::Vector3d p = options_.X_WB.translation();
+        os << "  base at (" << p.x() << ", " << p.y() << ", " << p.z() << "), hand yaw " << options_.handYaw
+           << " rad, grasp frame '" << links_[graspFrame_].name << "'\n";
+        os << "  arm joints (lower .. upper rad, max velocity rad/s):\n";
+        for (int i = 0; i < kArmDof; ++i)
+            os << "    " << armJointNames_[i] << ": " << armLower_[i] << " .. " << armUpper_[i] << ", "
+               << armVelocity_[i] << "\n";
+        os << "  hand joints:";
+        for (int j : handJoints_)
+        {
+            os << " " << joints_[j].name;
+            if (joints_[j].mimicIndex >= 0)
+                os << "(mimic)";
+        }
+        os << "\n";
+        return os.str();
+    }
+
+    RobotData::RobotData(const RobotModel &model)
+      : X_WL(model.links().size(), Eigen::Isometry3d::Identity())
+      , qArm(ArmVector::Zero())
+      , qHand(Eigen::VectorXd::Zero(model.handDof()))
+    {
+    }
+
+    namespace
+    {
+        template <bool ArmOnly>
+        void runFk(const RobotModel &model, RobotData &data, const ArmVector &qArm, const Eigen::VectorXd *qHand)
+        {
+            const auto &joints = model.joints();
+            const auto &links = model.links();
+            data.X_WL[0] = model.basePose();
+            Eigen::Matrix3d R;
+            for (const RobotJoint &j : joints)
+            {
+                if (ArmOnly && links[j.childLink].isHand && j.type != JointType::Fixed)
+                    continue;
+                const Eigen::Isometry3d &X_WP = data.X_WL[j.parentLink];
+                Eigen::Isometry3d &X_WC = data.X_WL[j.childLink];
+                X_WC = X_WP * j.X_PJ;
+                if (j.type == JointType::Fixed)
+                    continue;
+                const double q = j.isArm ? qArm[j.index] : (*qHand)[j.index];
+                rotateAbout(j.axis, j.axisKind, q, R);
+                X_WC.linear() = X_WC.linear() * R;
+            }
+        }
+    }  // namespace
+
+    Eigen::Isometry3d jointTransform(const RobotJoint &joint, double q)
+    {
+        Eigen::Isometry3d X = joint.X_PJ;
+        if (joint.type == JointType::Fixed)
+            return X;
+        Eigen::Matrix3d R;
+        rotateAbout(joint.axis, joint.axisKind, q, R);
+        X.linear() = X.linear() * R;
+        return X;
+    }
+
+    void forwardKinematics(const RobotModel &model, RobotData &data, const ArmVector &qArm,
+                           const Eigen::VectorXd &qHand)
+    {
+        runFk<false>(model, data, qArm, &qHand);
+        data.qArm = qArm;
+        data.qHand = qHand;
+    }
+
+    void armForwardKinematics(const RobotModel &model, RobotData &data, const ArmVector &qArm)
+    {
+        runFk<true>(model, data, qArm, nullptr);
+        data.qArm = qArm;
+    }
+
+    void computeFrameJacobian(const RobotModel &model, const RobotData &data, FrameIndex frame, Jacobian6 &J)
+    {
+        const Eigen::Vector3d p = data.X_WL[frame].translation();
+        for (int i = 0; i < kArmDof; ++i)
+        {
+            const RobotJoint &j = model.joints()[model.armJoints()[i]];
+            const Eigen::Isometry3d &X_WJ = data.X_WL[j.childLink];
+            const Eigen::Vector3d z = X_WJ.linear() * j.axis;
+            J.block<3, 1>(0, i) = z.cross(p - X_WJ.translation());
+            J.block<3, 1>(3, i) = z;
+        }
+    }
+
+    Eigen::Matrix<double, 6, 1> poseError(const Eigen::Isometry3d &current, const Eigen::Isometry3d &desired)
+    {
+        Eigen::Matrix<double, 6, 1> e;
+        e.head<3>() = desired.translation() - current.translation();
+        const Eigen::AngleAxisd aa(Eigen::Matrix3d(desired.linear() * current.linear().transpose()));
+        e.tail<3>() = aa.angle() * aa.axis();
+        return e;
+    }
+
+    double poseDistance(const Eigen::Isometry3d &a, const Eigen::Isometry3d &b, double rotationWeight)
+    {
+        const double dp = (a.translation() - b.translation()).norm();
+        const Eigen::AngleAxisd aa(Eigen::Matrix3d(a.linear().transpose() * b.linear()));
+        return dp + rotationWeight * std::abs(aa.angle());
+    }
+}  // namespace ompl_grasp

@@ -1,0 +1,220 @@
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/state_spaces/ArmStateSpace.h"
+#include "ompl_grasp/state_spaces/IkSolver.h"
+#include "ompl_grasp/validity/ArmValidityChecker.h"
+#include "ompl_grasp/validity/CollisionScene.h"
+#include "ompl_grasp/validity/Scene.h"
+#include "../test_common.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    struct TableFixture
+    {
+        Scene scene = loadScene(ompl_grasp_test::sourcePath("scenes/motion_bench_maker/table.yaml"));
+        RobotModelPtr model;
+        CollisionScenePtr collision;
+        TableFixture()
+        {
+            RobotModelOptions opt;
+            opt.X_WB = scene.basePose->toIsometry();
+            model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), opt);
+            collision = std::make_shared<CollisionScene>(model, scene.objects);
+        }
+        ArmVector start() const
+        {
+            ArmVector q;
+            for (int i = 0; i < kArmDof; ++i)
+                q[i] = (*scene.start)[i];
+            return q;
+        }
+        /** IK for the grasp frame at p (approach direction d), first collision-agnostic solution. */
+        bool ik(const Eigen::Vector3d &p, const Eigen::Vector3d &d, ArmVector &q) const
+        {
+            RobotData data(*model);
+            IkRequest req;
+            req.X_WF.translation() = p;
+            const Eigen::Vector3d z = d.normalized();
+            const Eigen::Vector3d x = z.unitOrthogonal();
+            req.X_WF.linear().col(0) = x;
+            req.X_WF.linear().col(1) = z.cross(x);
+            req.X_WF.linear().col(2) = z;
+            req.maxAttempts = 50;
+            ompl::RNG rng(3);
+            IkResult res;
+            if (!solveIk(*model, data, req, rng, res))
+                return false;
+            q = res.q;
+            return true;
+        }
+    };
+}  // namespace
+
+TEST(CollisionScene, StartStateIsFree)
+{
+    TableFixture f;
+    CollisionData data(*f.collision);
+    CollisionReport report;
+    EXPECT_FALSE(inCollision(*f.collision, data, f.start(), f.model->openHand(), &report)) << report.describe(*f.collision);
+    ArmVector up = ArmVector::Zero();
+    EXPECT_FALSE(inCollision(*f.collision, data, up, f.model->openHand(), &report)) << report.describe(*f.collision);
+}
+
+TEST(CollisionScene, HandInsideTableTopCollides)
+{
+    TableFixture f;
+    ArmVector q;
+    ASSERT_TRUE(f.ik({0.75, -0.5, 0.70}, {0, 0, -1}, q));
+    CollisionData data(*f.collision);
+    CollisionReport report;
+    EXPECT_TRUE(inCollision(*f.collision, data, q, f.model->openHand(), &report));
+    EXPECT_FALSE(report.selfCollision);
+    EXPECT_EQ(f.collision->objects()[report.object].id, "table_top") << report.describe(*f.collision);
+}
+
+TEST(CollisionScene, TargetModes)
+{
+    // A wide can centred at the grasp frame of a fixed arm state (axis along G's y): only hand links touch it.
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    ArmVector q;
+    q << 0.2, 0.6, 0.1, 1.6, 0.3, 0.6, 0.4;
+    RobotData rd(*model);
+    forwardKinematics(*model, rd, q, model->openHand());
+    SceneObject can;
+    can.id = "Can1";
+    Eigen::Isometry3d X_WS = rd.X_WL[model->graspFrame()];
+    X_WS.linear() = X_WS.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    ScenePrimitive canShape;
+    canShape.shape = ShapeSpec{ShapeType::Cylinder, {0.12, 0.045}};  // wider than the open hand
+    canShape.X_WS = X_WS;
+    can.primitives.push_back(canShape);
+    SceneObject atElbow;
+    atElbow.id = "Elbow";
+    ScenePrimitive ball;
+    ball.shape = ShapeSpec{ShapeType::Sphere, {0.02}};
+    ball.X_WS = rd.X_WL[model->requireLink("wam_link4")];
+    atElbow.primitives.push_back(ball);
+    auto obstacle = std::make_shared<CollisionScene>(model, std::vector<SceneObject>{can, atElbow});
+    CollisionData data(*obstacle);
+    CollisionReport report;
+    EXPECT_TRUE(inCollision(*obstacle, data, q, model->openHand(), &report));
+    auto handAllowed = obstacle->withObjectMode("Can1", ObjectMode::HandAllowed)->withObjectMode("Elbow", ObjectMode::HandAllowed);
+    CollisionData data2(*handAllowed);
+    EXPECT_TRUE(inCollision(*handAllowed, data2, q, model->openHand(), &report));
+    EXPECT_EQ(handAllowed->objects()[report.object].id, "Elbow") << report.describe(*handAllowed);
+    auto onlyCan = handAllowed->withObjectMode("Elbow", ObjectMode::Ignored);
+    CollisionData data3(*onlyCan);
+    EXPECT_FALSE(inCollision(*onlyCan, data3, q, model->openHand(), &report)) << report.describe(*onlyCan);
+    auto canObstacle = onlyCan->withObjectMode("Can1", ObjectMode::Obstacle);
+    CollisionData data4(*canObstacle);
+    EXPECT_TRUE(inCollision(*canObstacle, data4, q, model->openHand(), &report));
+    EXPECT_EQ(report.object, 0);
+    EXPECT_TRUE(model->links()[report.linkA].isHand) << report.describe(*canObstacle);
+    EXPECT_ERROR_MATCHES(obstacle->withObjectMode("Nope", ObjectMode::Ignored), "unknown object 'Nope'");
+    CollisionSceneOptions bad;
+    bad.objectModes["Nope"] = ObjectMode::Ignored;
+    EXPECT_ERROR_MATCHES(CollisionScene(model, {can}, bad), "unknown object 'Nope'");
+}
+
+TEST(CollisionScene, SelfCollision)
+{
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    CollisionScene empty(model, {});
+    EXPECT_LT(empty.selfPairs().size(), static_cast<std::size_t>(empty.candidateSelfPairs()));
+    EXPECT_GT(empty.selfPairs().size(), 10u);
+    CollisionData data(empty);
+    CollisionReport report;
+    // Folded "home" posture at the J2 limit: the fingers touch the shoulder housing.
+    ArmVector home;
+    home << 0, -2.0, 0, 3.13, 0, 0, 0;
+    EXPECT_TRUE(inCollision(empty, data, home, model->openHand(), &report));
+    EXPECT_TRUE(report.selfCollision) << report.describe(empty);
+    // Wrist bent fully back with the elbow folded: the hand hits the upper arm.
+    ArmVector folded;
+    folded << 0, 0, 0, 3.1, 0, -1.6, 0;
+    const bool foldedHit = inCollision(empty, data, folded, model->openHand(), &report);
+    EXPECT_TRUE(foldedHit);
+    EXPECT_TRUE(report.selfCollision) << report.describe(empty);
+    // A relaxed posture is free.
+    ArmVector relaxed;
+    relaxed << 0, -0.5, 0, 1.5, 0, 0.5, 0;
+    EXPECT_FALSE(inCollision(empty, data, relaxed, model->openHand(), &report)) << report.describe(empty);
+    // Adjacent links never count (upper arm and elbow overlap at the joint).
+    for (const auto &p : empty.selfPairs())
+    {
+        const int la = empty.robotGeometries()[p.first].link, lb = empty.robotGeometries()[p.second].link;
+        EXPECT_NE(model->links()[la].parentJoint >= 0 ? model->joints()[model->links()[la].parentJoint].parentLink : -1, lb);
+        EXPECT_NE(model->links()[lb].parentJoint >= 0 ? model->joints()[model->links()[lb].parentJoint].parentLink : -1, la);
+    }
+}
+
+TEST(ArmValidityChecker, MatchesCollisionQueriesAndIsThreadSafe)
+{
+    TableFixture f;
+    auto space = std::make_shared<ArmStateSpace>(f.model);
+    auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+    auto checker = std::make_shared<ArmValidityChecker>(si, f.collision);
+    si->setStateValidityChecker(checker);
+    si->setup();
+    ompl::RNG rng(99);
+    const int n = 3000;
+    std::vector<ArmVector> qs(n);
+    std::vector<char> expected(n);
+    CollisionData data(*f.collision);
+    int valid = 0;
+    for (int k = 0; k < n; ++k)
+    {
+        for (int i = 0; i < kArmDof; ++i)
+            qs[k][i] = rng.uniformReal(f.model->armLower()[i], f.model->armUpper()[i]);
+        expected[k] = !inCollision(*f.collision, data, qs[k], f.model->openHand());
+        valid += expected[k];
+    }
+    EXPECT_GT(valid, n / 10);
+    EXPECT_LT(valid, n);
+    std::vector<std::thread> threads;
+    std::vector<int> mismatches(4, 0);
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            ompl::base::State *s = space->allocState();
+            for (int k = 0; k < n; ++k)
+            {
+                ArmStateSpace::copyFromArm(qs[(k + t * 700) % n], s);
+                if (checker->isValid(s) != static_cast<bool>(expected[(k + t * 700) % n]))
+                    ++mismatches[t];
+            }
+            space->freeState(s);
+        });
+    for (auto &t : threads)
+        t.join();
+    for (int t = 0; t < 4; ++t)
+        EXPECT_EQ(mismatches[t], 0);
+    // out of limits and NaN are invalid
+    ArmVector bad = f.start();
+    bad[1] = 2.5;
+    EXPECT_FALSE(checker->isValid(bad));
+    bad[1] = std::nan("");
+    EXPECT_FALSE(checker->isValid(bad));
+}
+
+TEST(ArmValidityChecker, ClearanceIsPositiveWhenFree)
+{
+    TableFixture f;
+    auto space = std::make_shared<ArmStateSpace>(f.model);
+    auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+    auto checker = std::make_shared<ArmValidityChecker>(si, f.collision);
+    ompl::base::State *s = space->allocState();
+    ArmStateSpace::copyFromArm(f.start(), s);
+    double d = 0.0;
+    EXPECT_TRUE(checker->isValid(s, d));
+    EXPECT_GT(d, 0.0);
+    EXPECT_LT(d, 2.0);
+    space->freeState(s);
+    EXPECT_ERROR_MATCHES(checker->setHandConfiguration(Eigen::VectorXd::Zero(3)), "expected 8 hand values, got 3");
+}

@@ -1,0 +1,56 @@
+#include "ompl_grasp/validity/ArmValidityChecker.h"
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/state_spaces/ArmStateSpace.h"
+
+namespace ompl_grasp
+{
+    ArmValidityChecker::ArmValidityChecker(const ompl::base::SpaceInformationPtr &si, CollisionScenePtr scene,
+                                           const Eigen::VectorXd &qHand)
+      : ompl::base::StateValidityChecker(si)
+      , scene_(std::move(scene))
+      , data_([s = scene_.get()] { return std::make_unique<CollisionData>(*s); })
+    {
+        if (!scene_)
+            throwError("ArmValidityChecker: null collision scene");
+        specs_.clearanceComputationType = ompl::base::StateValidityCheckerSpecs::EXACT;
+        setHandConfiguration(qHand.size() == 0 ? scene_->robot()->openHand() : qHand);
+    }
+
+    void ArmValidityChecker::setHandConfiguration(const Eigen::VectorXd &qHand)
+    {
+        if (qHand.size() != scene_->robot()->handDof())
+            throwError("ArmValidityChecker::setHandConfiguration: expected ", scene_->robot()->handDof(),
+                       " hand values, got ", qHand.size());
+        if (!qHand.allFinite())
+            throwError("ArmValidityChecker::setHandConfiguration: hand values must be finite");
+        qHand_ = qHand;
+    }
+
+    bool ArmValidityChecker::isValid(const ArmVector &q, CollisionReport *report) const
+    {
+        if (!scene_->robot()->withinArmLimits(q))
+            return false;
+        return !inCollision(*scene_, data_.local(), q, qHand_, report);
+    }
+
+    bool ArmValidityChecker::isValid(const ompl::base::State *state) const
+    {
+        ArmVector q;
+        ArmStateSpace::copyToArm(state, q);
+        return isValid(q, nullptr);
+    }
+
+    bool ArmValidityChecker::isValid(const ompl::base::State *state, double &dist) const
+    {
+        dist = clearance(state);
+        return isValid(state);
+    }
+
+    double ArmValidityChecker::clearance(const ompl::base::State *state) const
+    {
+        ArmVector q;
+        ArmStateSpace::copyToArm(state, q);
+        return obstacleClearance(*scene_, data_.local(), q, qHand_);
+    }
+}  // namespace ompl_grasp

@@ -1,0 +1,296 @@
+#include "ompl_grasp/validity/CollisionScene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        inline bool sphereOverlapsBox(const Eigen::Vector3d &c, double r, const fcl::AABB<double> &box)
+        {
+            double d2 = 0.0;
+            for (int i = 0; i < 3; ++i)
+            {
+                const double v = c[i] < box.min_[i] ? box.min_[i] - c[i] : (c[i] > box.max_[i] ? c[i] - box.max_[i] : 0.0);
+                d2 += v * v;
+            }
+            return d2 <= r * r;
+        }
+
+        inline bool collidePair(const fcl::CollisionGeometry<double> *a, const Eigen::Isometry3d &Xa,
+                                const fcl::CollisionGeometry<double> *b, const Eigen::Isometry3d &Xb,
+                                CollisionData &data)
+        {
+            data.result.clear();
+            fcl::collide(a, Xa, b, Xb, data.request, data.result);
+            return data.result.isCollision();
+        }
+
+        /** Links that are rigidly connected or connected through one joint (possibly through links
+            without geometry) are "adjacent". Returns the nearest ancestor with geometry. */
+        int geometricParent(const RobotModel &model, int link, const std::vector<bool> &hasGeometry)
+        {
+            int l = link;
+            while (model.links()[l].parentJoint >= 0)
+            {
+                l = model.joints()[model.links()[l].parentJoint].parentLink;
+                if (hasGeometry[l])
+                    return l;
+            }
+            return -1;
+        }
+    }  // namespace
+
+    std::string CollisionReport::describe(const CollisionScene &scene) const
+    {
+        if (!collision)
+            return "no collision";
+        const auto &links = scene.robot()->links();
+        std::ostringstream os;
+        if (selfCollision)
+            os << "self-collision between links '" << links[linkA].name << "' and '" << links[linkB].name << "'";
+        else
+            os << "link '" << links[linkA].name << "' collides with object '" << scene.objects()[object].id << "'";
+        return os.str();
+    }
+
+    CollisionScene::CollisionScene(RobotModelPtr robot, const std::vector<SceneObject> &objects,
+                                   const CollisionSceneOptions &options)
+      : robot_(std::move(robot)), objects_(objects), modes_(objects.size(), ObjectMode::Obstacle)
+    {
+        if (!robot_)
+            throwError("CollisionScene: null robot model");
+        for (const auto &kv : options.objectModes)
+        {
+            const int o = objectIndex(kv.first);
+            if (o < 0)
+                throwError("CollisionScene: objectModes names unknown object '", kv.first, "'");
+            modes_[o] = kv.second;
+        }
+        const auto &links = robot_->links();
+        for (std::size_t l = 0; l < links.size(); ++l)
+            for (const auto &c : links[l].collisions)
+            {
+                RobotGeometry g;
+                g.link = static_cast<int>(l);
+                g.isHand = links[l].isHand;
+                g.shape = c.shape;
+                g.X_LS = c.X_LS;
+                g.geometry = createCollisionGeometry(c.shape);
+                g.radius = boundingRadius(c.shape);
+                robotGeometries_.push_back(g);
+            }
+        for (std::size_t o = 0; o < objects_.size(); ++o)
+            for (const auto &p : objects_[o].primitives)
+            {
+                ObjectGeometry g;
+                g.object = static_cast<int>(o);
+                g.shape = p.shape;
+                g.X_WS = p.X_WS;
+                g.geometry = createCollisionGeometry(p.shape);
+                g.geometry->computeLocalAABB();
+                const fcl::AABB<double> &local = g.geometry->aabb_local;
+                g.aabb = fcl::AABB<double>(g.X_WS * local.min_, g.X_WS * local.min_);
+                for (int k = 0; k < 8; ++k)
+                {
+                    const Eigen::Vector3d corner((k & 1) ? local.max_.x() : local.min_.x(),
+                                                 (k & 2) ? local.max_.y() : local.min_.y(),
+                                                 (k & 4) ? local.max_.z() : local.min_.z());
+                    g.aabb += g.X_WS * corner;
+                }
+                objectGeometries_.push_back(g);
+            }
+        computeSelfPairs(options);
+    }
+
+    std::shared_ptr<const CollisionScene> CollisionScene::withObjectMode(const std::string &id, ObjectMode mode) const
+    {
+        const int o = objectIndex(id);
+        if (o < 0)
+            throwError("CollisionScene::withObjectMode: unknown object '", id, "'");
+        auto copy = std::make_shared<CollisionScene>(*this);
+        copy->modes_[o] = mode;
+        return copy;
+    }
+
+    int CollisionScene::objectIndex(const std::string &id) const
+    {
+        for (std::size_t i = 0; i < objects_.size(); ++i)
+            if (objects_[i].id == id)
+                return static_cast<int>(i);
+        return -1;
+    }
+
+    void CollisionScene::computeSelfPairs(const CollisionSceneOptions &options)
+    {
+        const RobotModel &model = *robot_;
+        std::vector<bool> hasGeometry(model.links().size(), false);
+        for (const auto &g : robotGeometries_)
+            hasGeometry[g.link] = true;
+        std::vector<std::pair<int, int>> candidates;
+        const int n = static_cast<int>(robotGeometries_.size());
+        for (int a = 0; a < n; ++a)
+            for (int b = a + 1; b < n; ++b)
+            {
+                const RobotGeometry &ga = robotGeometries_[a], &gb = robotGeometries_[b];
+                if (ga.link == gb.link)
+                    continue;
+                if (ga.isHand && gb.isHand && !options.handSelfCollision)
+                    continue;
+                if (geometricParent(model, ga.link, hasGeometry) == gb.link ||
+                    geometricParent(model, gb.link, hasGeometry) == ga.link)
+                    continue;
+                candidates.emplace_back(a, b);
+            }
+        candidateSelfPairs_ = static_cast<int>(candidates.size());
+        if (options.selfCollisionSamples <= 0)
+        {
+            selfPairs_ = candidates;
+            return;
+        }
+        // Sample configurations (arm and hand uniformly in their limits). A pair is dropped when its
+        // bounding spheres never came within kMargin of touching (it can't collide: conservative, since
+        // the spheres over-approximate the links), or when it collided in every sample (structural
+        // overlap, like MoveIt's "always in collision").
+        constexpr double kMargin = 0.02;
+        std::vector<double> closest(candidates.size(), std::numeric_limits<double>::infinity());
+        std::vector<int> hits(candidates.size(), 0);
+        CollisionData data(*this);
+        ompl::RNG rng(20101u);
+        Eigen::VectorXd qHand = model.openHand();
+        ArmVector q;
+        for (int s = 0; s < options.selfCollisionSamples; ++s)
+        {
+            for (int i = 0; i < kArmDof; ++i)
+                q[i] = rng.uniformReal(model.armLower()[i], model.armUpper()[i]);
+            for (int j : model.handJoints())
+            {
+                const RobotJoint &rj = model.joints()[j];
+                qHand[rj.index] = rng.uniformReal(rj.lower, rj.upper);
+            }
+            model.applyMimic(qHand);
+            updateRobotGeometry(*this, data, q, qHand);
+            for (std::size_t k = 0; k < candidates.size(); ++k)
+            {
+                const int a = candidates[k].first, b = candidates[k].second;
+                const double gap = (data.X_WG[a].translation() - data.X_WG[b].translation()).norm() -
+                                   robotGeometries_[a].radius - robotGeometries_[b].radius;
+                closest[k] = std::min(closest[k], gap);
+                if (gap > 0.0)
+                    continue;
+                if (collidePair(robotGeometries_[a].geometry.get(), data.X_WG[a], robotGeometries_[b].geometry.get(),
+                                data.X_WG[b], data))
+                    ++hits[k];
+            }
+        }
+        selfPairs_.clear();
+        for (std::size_t k = 0; k < candidates.size(); ++k)
+            if (closest[k] <= kMargin && hits[k] < options.selfCollisionSamples)
+                selfPairs_.push_back(candidates[k]);
+    }
+
+    CollisionData::CollisionData(const CollisionScene &scene)
+      : robot(*scene.robot()), X_WG(scene.robotGeometries().size(), Eigen::Isometry3d::Identity())
+    {
+        request.num_max_contacts = 1;
+        request.enable_contact = false;
+        result.clear();
+    }
+
+    void updateRobotGeometry(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                             const Eigen::VectorXd &qHand)
+    {
+        forwardKinematics(*scene.robot(), data.robot, qArm, qHand);
+        const auto &geoms = scene.robotGeometries();
+        for (std::size_t g = 0; g < geoms.size(); ++g)
+            data.X_WG[g] = data.robot.X_WL[geoms[g].link] * geoms[g].X_LS;
+    }
+
+    bool inCollisionPlaced(const CollisionScene &scene, CollisionData &data, CollisionReport *report)
+    {
+        const auto &geoms = scene.robotGeometries();
+        const auto &objs = scene.objectGeometries();
+        for (std::size_t g = 0; g < geoms.size(); ++g)
+        {
+            const RobotGeometry &rg = geoms[g];
+            const Eigen::Vector3d c = data.X_WG[g].translation();
+            for (const ObjectGeometry &og : objs)
+            {
+                const ObjectMode mode = scene.objectMode(og.object);
+                if (mode == ObjectMode::Ignored || (mode == ObjectMode::HandAllowed && rg.isHand))
+                    continue;
+                if (!sphereOverlapsBox(c, rg.radius, og.aabb))
+                    continue;
+                if (collidePair(rg.geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS, data))
+                {
+                    if (report)
+                    {
+                        *report = CollisionReport();
+                        report->collision = true;
+                        report->linkA = rg.link;
+                        report->object = og.object;
+                    }
+                    return true;
+                }
+            }
+        }
+        for (const auto &p : scene.selfPairs())
+        {
+            const RobotGeometry &a = geoms[p.first], &b = geoms[p.second];
+            const double r = a.radius + b.radius;
+            if ((data.X_WG[p.first].translation() - data.X_WG[p.second].translation()).squaredNorm() > r * r)
+                continue;
+            if (collidePair(a.geometry.get(), data.X_WG[p.first], b.geometry.get(), data.X_WG[p.second], data))
+            {
+                if (report)
+                {
+                    *report = CollisionReport();
+                    report->collision = true;
+                    report->selfCollision = true;
+                    report->linkA = a.link;
+                    report->linkB = b.link;
+                }
+                return true;
+            }
+        }
+        if (report)
+            *report = CollisionReport();
+        return false;
+    }
+
+    bool inCollision(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                     const Eigen::VectorXd &qHand, CollisionReport *report)
+    {
+        updateRobotGeometry(scene, data, qArm, qHand);
+        return inCollisionPlaced(scene, data, report);
+    }
+
+    double obstacleClearance(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                             const Eigen::VectorXd &qHand)
+    {
+        updateRobotGeometry(scene, data, qArm, qHand);
+        const auto &geoms = scene.robotGeometries();
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t g = 0; g < geoms.size(); ++g)
+            for (const ObjectGeometry &og : scene.objectGeometries())
+            {
+                const ObjectMode mode = scene.objectMode(og.object);
+                if (mode == ObjectMode::Ignored || (mode == ObjectMode::HandAllowed && geoms[g].isHand))
+                    continue;
+                data.distanceResult.clear();
+                const double d = fcl::distance(geoms[g].geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS,
+                                               data.distanceRequest, data.distanceResult);
+                best = std::min(best, d);
+            }
+        return best;
+    }
+}  // namespace ompl_grasp

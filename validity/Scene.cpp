@@ -1,0 +1,529 @@
+#include "ompl_grasp/validity/Scene.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include <yaml-cpp/yaml.h>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        /// Largest accepted deviation of a quaternion's norm from 1 (the quaternion is then normalised).
+        constexpr double kQuaternionNormTolerance = 1e-3;
+        constexpr std::size_t kArmDof = 7;
+        constexpr const char *kWorldFrame = "base_link";
+
+        constexpr ShapeType kAllShapeTypes[] = {ShapeType::Box,       ShapeType::Sphere,   ShapeType::Cylinder,
+                                                ShapeType::Cone,      ShapeType::Ellipsoid, ShapeType::Capsule,
+                                                ShapeType::TruncatedCone};
+
+        std::string indexed(const std::string &path, std::size_t i)
+        {
+            return path + "[" + std::to_string(i) + "]";
+        }
+
+        std::string knownShapeNames()
+        {
+            std::string names;
+            for (ShapeType t : kAllShapeTypes)
+                names += std::string(names.empty() ? "" : ", ") + shapeTypeName(t);
+            return names;
+        }
+
+        std::string joined(const std::vector<std::string> &items)
+        {
+            std::string out;
+            for (const auto &s : items)
+                out += (out.empty() ? "" : ", ") + s;
+            return out;
+        }
+
+        std::string knownIds(const std::vector<SceneObject> &objects)
+        {
+            std::vector<std::string> ids;
+            ids.reserve(objects.size());
+            for (const auto &o : objects)
+                ids.push_back(o.id);
+            return ids.empty() ? std::string("none") : joined(ids);
+        }
+
+        /// True if \a node exists and is not null (works on missing map entries, unlike node.Type()).
+        bool present(const YAML::Node &node)
+        {
+            return node.IsDefined() && !node.IsNull();
+        }
+
+        /// Short description of a node for "expected X, got Y" messages.
+        std::string describe(const YAML::Node &node)
+        {
+            if (!node.IsDefined())  // also a missing map entry ("zombie" node, whose Type() throws)
+                return "nothing (missing)";
+            switch (node.Type())
+            {
+                case YAML::NodeType::Undefined:
+                    return "nothing (missing)";
+                case YAML::NodeType::Null:
+                    return "null";
+                case YAML::NodeType::Scalar:
+                    return "'" + node.Scalar() + "'";
+                case YAML::NodeType::Sequence:
+                    return "a sequence";
+                case YAML::NodeType::Map:
+                    return "a map";
+            }
+            return "an unknown node";
+        }
+
+        /// Reads the scene document, prefixing every error with the source name and the field path.
+        class SceneReader
+        {
+        public:
+            explicit SceneReader(std::string source) : source_(std::move(source))
+            {
+            }
+
+            Scene read(const YAML::Node &root) const
+            {
+                Scene scene;
+                scene.source = source_;
+                if (!present(root))
+                    fail("world", "missing (empty document)");
+                if (!root.IsMap())
+                    fail("top level", "expected a map with a 'world' key, got ", describe(root));
+                checkKeys(root, "top level",
+                          {"world", "ompl_grasp", "name", "robot_state", "robot_model_name", "fixed_frame_transforms",
+                           "allowed_collision_matrix", "link_padding", "link_scale", "object_colors", "is_diff"});
+
+                const YAML::Node world = root["world"];
+                requireMap(world, "world");
+                checkKeys(world, "world", {"collision_objects", "octomap"});
+                if (present(world["octomap"]))
+                    fail("world.octomap", "octomaps are not supported (primitives only)");
+
+                const YAML::Node objects = world["collision_objects"];
+                const std::string objectsPath = "world.collision_objects";
+                requireSequence(objects, objectsPath);
+
+                std::map<std::string, std::size_t> firstIndex;
+                for (std::size_t i = 0; i < objects.size(); ++i)
+                {
+                    const std::string path = indexed(objectsPath, i);
+                    SceneObject object = readObject(objects[i], path);
+                    const auto inserted = firstIndex.emplace(object.id, i);
+                    if (!inserted.second)
+                        fail(path + ".id", "duplicate id '", object.id, "' (first used by ",
+                             indexed(objectsPath, inserted.first->second), ")");
+                    scene.objects.push_back(std::move(object));
+                }
+
+                if (present(root["ompl_grasp"]))
+                    readProblemBlock(root["ompl_grasp"], scene);
+                return scene;
+            }
+
+        private:
+            template <typename... Parts>
+            [[noreturn]] void fail(const std::string &path, Parts &&...parts) const
+            {
+                throwError(source_, ": ", path, ": ", std::forward<Parts>(parts)...);
+            }
+
+            /// Rejects keys not in \a allowed (catches typos) and repeated keys (yaml-cpp keeps the first).
+            void checkKeys(const YAML::Node &map, const std::string &path,
+                           std::initializer_list<const char *> allowed) const
+            {
+                std::vector<std::string> seen;
+                for (auto it = map.begin(); it != map.end(); ++it)
+                {
+                    const std::string key = it->first.IsScalar() ? it->first.Scalar() : describe(it->first);
+                    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+                        fail(path, "duplicate key '", key, "'");
+                    seen.push_back(key);
+                    const bool known = std::any_of(allowed.begin(), allowed.end(),
+                                                   [&key](const char *a) { return key == a; });
+                    if (!known)
+                    {
+                        std::vector<std::string> names(allowed.begin(), allowed.end());
+                        fail(path, "unknown key '", key, "' (allowed: ", joined(names), ")");
+                    }
+                }
+            }
+
+            void requireMap(const YAML::Node &node, const std::string &path) const
+            {
+                if (!present(node))
+                    fail(path, "missing");
+                if (!node.IsMap())
+                    fail(path, "expected a map, got ", describe(node));
+            }
+
+            void requireSequence(const YAML::Node &node, const std::string &path,
+                                 const char *what = "a sequence") const
+            {
+                if (!present(node))
+                    fail(path, "missing");
+                if (!node.IsSequence())
+                    fail(path, "expected ", what, ", got ", describe(node));
+            }
+
+            std::string readString(const YAML::Node &node, const std::string &path) const
+            {
+                if (!present(node))
+                    fail(path, "missing");
+                if (!node.IsScalar())
+                    fail(path, "expected a string, got ", describe(node));
+                if (node.Scalar().empty())
+                    fail(path, "must not be empty");
+                return node.Scalar();
+            }
+
+            double readNumber(const YAML::Node &node, const std::string &path) const
+            {
+                if (node.IsDefined() && node.IsScalar())
+                {
+                    try
+                    {
+                        return node.as<double>();
+                    }
+                    catch (const YAML::Exception &)
+                    {
+                    }
+                }
+                fail(path, "expected a number, got ", describe(node));
+            }
+
+            double readFinite(const YAML::Node &node, const std::string &path) const
+            {
+                const double v = readNumber(node, path);
+                if (!std::isfinite(v))
+                    fail(path, "must be finite, got ", v);
+                return v;
+            }
+
+            std::vector<double> readNumbers(const YAML::Node &node, const std::string &path) const
+            {
+                requireSequence(node, path, "a sequence of numbers");
+                std::vector<double> values;
+                values.reserve(node.size());
+                for (std::size_t i = 0; i < node.size(); ++i)
+                    values.push_back(readNumber(node[i], indexed(path, i)));
+                return values;
+            }
+
+            /// A sequence of exactly \a count finite numbers.
+            std::vector<double> readFiniteNumbers(const YAML::Node &node, const std::string &path, std::size_t count,
+                                                  const char *meaning) const
+            {
+                std::vector<double> values = readNumbers(node, path);
+                if (values.size() != count)
+                    fail(path, "expected ", count, " values ", meaning, ", got ", values.size());
+                for (std::size_t i = 0; i < count; ++i)
+                    if (!std::isfinite(values[i]))
+                        fail(indexed(path, i), "must be finite, got ", values[i]);
+                return values;
+            }
+
+            /// [v0, v1, ...] or a map with the given component keys (ROS message style).
+            std::vector<double> readComponents(const YAML::Node &node, const std::string &path,
+                                               std::initializer_list<const char *> keys, const char *meaning) const
+            {
+                if (!node.IsDefined() || !node.IsMap())
+                    return readFiniteNumbers(node, path, keys.size(), meaning);
+                checkKeys(node, path, keys);
+                std::vector<double> values;
+                for (const char *k : keys)
+                    values.push_back(readFinite(node[k], path + "." + k));
+                return values;
+            }
+
+            Eigen::Isometry3d readPose(const YAML::Node &node, const std::string &path) const
+            {
+                requireMap(node, path);
+                checkKeys(node, path, {"position", "orientation"});
+                const std::vector<double> p =
+                    readComponents(node["position"], path + ".position", {"x", "y", "z"}, "[x, y, z]");
+                const std::string qPath = path + ".orientation";
+                const std::vector<double> q =
+                    readComponents(node["orientation"], qPath, {"x", "y", "z", "w"}, "[x, y, z, w]");
+                Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+                const double norm = quat.norm();
+                if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance))
+                {
+                    std::ostringstream os;  // readable precision for the norm
+                    os << norm;
+                    fail(qPath, "non-unit quaternion, norm ", os.str(), " (must be within ",
+                         kQuaternionNormTolerance, " of 1)");
+                }
+                quat.normalize();
+                Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+                X.linear() = quat.toRotationMatrix();
+                X.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+                return X;
+            }
+
+            void checkFrame(const YAML::Node &header, const std::string &path) const
+            {
+                if (!present(header))
+                    return;  // no header: the world frame
+                requireMap(header, path);
+                checkKeys(header, path, {"frame_id", "stamp", "seq"});
+                const YAML::Node frame = header["frame_id"];
+                if (!present(frame))
+                    return;  // no frame_id: the world frame
+                const std::string frameId = frame.IsScalar() ? frame.Scalar() : describe(frame);
+                if (frameId != kWorldFrame)
+                    fail(path + ".frame_id", "unknown frame '", frameId, "' (only '", kWorldFrame,
+                         "', the world frame, is supported)");
+            }
+
+            void rejectNonEmpty(const YAML::Node &object, const char *key, const std::string &path) const
+            {
+                const YAML::Node n = object[key];
+                if (present(n) && !(n.IsSequence() && n.size() == 0))
+                    fail(path + "." + key, "not supported (only primitives are)");
+            }
+
+            ScenePrimitive readPrimitive(const YAML::Node &node, const std::string &path) const
+            {
+                requireMap(node, path);
+                checkKeys(node, path, {"type", "dimensions"});
+                ScenePrimitive primitive;
+                const std::string typeName = readString(node["type"], path + ".type");
+                if (!shapeTypeFromName(typeName, primitive.shape.type))
+                    fail(path + ".type", "unknown primitive type '", typeName, "' (known: ", knownShapeNames(), ")");
+                const std::string dimsPath = path + ".dimensions";
+                primitive.shape.dimensions = readNumbers(node["dimensions"], dimsPath);
+                primitive.shape.validate(source_ + ": " + dimsPath);
+                return primitive;
+            }
+
+            SceneObject readObject(const YAML::Node &node, const std::string &path) const
+            {
+                requireMap(node, path);
+                checkKeys(node, path,
+                          {"header", "id", "pose", "type", "primitives", "primitive_poses", "meshes", "mesh_poses",
+                           "planes", "plane_poses", "subframe_names", "subframe_poses", "operation"});
+                SceneObject object;
+                object.id = readString(node["id"], path + ".id");
+                checkFrame(node["header"], path + ".header");
+                for (const char *key : {"meshes", "mesh_poses", "planes", "plane_poses"})
+                    rejectNonEmpty(node, key, path);
+                const YAML::Node operation = node["operation"];
+                if (present(operation))
+                {
+                    const std::string op = operation.IsScalar() ? operation.Scalar() : describe(operation);
+                    if (op != "0" && op != "add" && op != "ADD")
+                        fail(path + ".operation", "only 'add' (0) is supported, got '", op, "'");
+                }
+
+                // MoveIt >= 1.1: primitive poses are relative to the object pose, if there is one.
+                Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+                if (present(node["pose"]))
+                    X_WO = readPose(node["pose"], path + ".pose");
+
+                const YAML::Node primitives = node["primitives"];
+                const YAML::Node poses = node["primitive_poses"];
+                const std::string primsPath = path + ".primitives";
+                const std::string posesPath = path + ".primitive_poses";
+                requireSequence(primitives, primsPath);
+                if (primitives.size() == 0)
+                    fail(primsPath, "must contain at least one primitive");
+                requireSequence(poses, posesPath);
+                if (poses.size() != primitives.size())
+                    fail(posesPath, "expected ", primitives.size(), " poses (one per primitive), got ", poses.size());
+
+                for (std::size_t j = 0; j < primitives.size(); ++j)
+                {
+                    ScenePrimitive primitive = readPrimitive(primitives[j], indexed(primsPath, j));
+                    primitive.X_WS = X_WO * readPose(poses[j], indexed(posesPath, j));
+                    object.primitives.push_back(std::move(primitive));
+                }
+                return object;
+            }
+
+            void readProblemBlock(const YAML::Node &block, Scene &scene) const
+            {
+                const std::string path = "ompl_grasp";
+                requireMap(block, path);
+                checkKeys(block, path, {"base_pose", "hand_yaw", "target", "start"});
+                if (block["base_pose"].IsDefined())
+                {
+                    const std::vector<double> v =
+                        readFiniteNumbers(block["base_pose"], path + ".base_pose", 4, "[x, y, z, yaw]");
+                    scene.basePose = BasePose{v[0], v[1], v[2], v[3]};
+                }
+                if (block["hand_yaw"].IsDefined())
+                    scene.handYaw = readFinite(block["hand_yaw"], path + ".hand_yaw");
+                if (block["target"].IsDefined())
+                {
+                    const std::string target = readString(block["target"], path + ".target");
+                    if (scene.findObject(target) == nullptr)
+                        fail(path + ".target", "unknown object id '", target, "' (known: ", knownIds(scene.objects),
+                             ")");
+                    scene.target = target;
+                }
+                if (block["start"].IsDefined())
+                    scene.start = readFiniteNumbers(block["start"], path + ".start", kArmDof, "(one per arm joint)");
+            }
+
+            std::string source_;
+        };
+
+        /// Shortest decimal text that reads back as the same double.
+        std::string formatNumber(double value)
+        {
+            char buffer[64];
+            const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+            return std::string(buffer, result.ptr);
+        }
+
+        template <typename Container>
+        void emitNumbers(YAML::Emitter &out, const Container &values)
+        {
+            out << YAML::Flow << YAML::BeginSeq;
+            for (double v : values)
+                out << formatNumber(v);
+            out << YAML::EndSeq;
+        }
+    }  // namespace
+
+    Eigen::Isometry3d BasePose::toIsometry() const
+    {
+        Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+        X_WB.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        X_WB.translation() = Eigen::Vector3d(x, y, z);
+        return X_WB;
+    }
+
+    const SceneObject *Scene::findObject(const std::string &id) const
+    {
+        for (const auto &o : objects)
+            if (o.id == id)
+                return &o;
+        return nullptr;
+    }
+
+    const SceneObject &Scene::object(const std::string &id) const
+    {
+        const SceneObject *o = findObject(id);
+        if (o == nullptr)
+            throwError("scene ", source, ": unknown object id '", id, "' (known: ", knownIds(objects), ")");
+        return *o;
+    }
+
+    Scene parseScene(const std::string &yamlText, const std::string &sourceName)
+    {
+        YAML::Node root;
+        try
+        {
+            root = YAML::Load(yamlText);
+        }
+        catch (const YAML::ParserException &e)
+        {
+            throwError(sourceName, ": YAML parse error at line ", e.mark.line + 1, ", column ", e.mark.column + 1,
+                       ": ", e.msg);
+        }
+        try
+        {
+            return SceneReader(sourceName).read(root);
+        }
+        catch (const YAML::Exception &e)  // not expected: the reader checks node types before use
+        {
+            throwError(sourceName, ": YAML error: ", e.what());
+        }
+    }
+
+    Scene loadScene(const std::string &path)
+    {
+        std::error_code ec;
+        if (std::filesystem::is_directory(path, ec))
+            throwError(path, ": cannot read scene file: is a directory");
+        std::ifstream file(path, std::ios::binary);
+        if (!file)
+            throwError(path, ": cannot open scene file: ", std::strerror(errno));
+        std::ostringstream text;
+        text << file.rdbuf();
+        if (file.bad())
+            throwError(path, ": cannot read scene file");
+        return parseScene(text.str(), path);
+    }
+
+    std::string sceneToYaml(const Scene &scene)
+    {
+        YAML::Emitter out;
+        out << YAML::BeginMap;
+        out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
+        out << YAML::Key << "collision_objects" << YAML::Value << YAML::BeginSeq;
+        for (const auto &object : scene.objects)
+        {
+            out << YAML::BeginMap;
+            out << YAML::Key << "header" << YAML::Value << YAML::BeginMap << YAML::Key << "frame_id" << YAML::Value
+                << kWorldFrame << YAML::EndMap;
+            out << YAML::Key << "id" << YAML::Value << object.id;
+            out << YAML::Key << "primitives" << YAML::Value << YAML::BeginSeq;
+            for (const auto &p : object.primitives)
+            {
+                out << YAML::BeginMap << YAML::Key << "type" << YAML::Value << shapeTypeName(p.shape.type);
+                out << YAML::Key << "dimensions" << YAML::Value;
+                emitNumbers(out, p.shape.dimensions);
+                out << YAML::EndMap;
+            }
+            out << YAML::EndSeq;
+            out << YAML::Key << "primitive_poses" << YAML::Value << YAML::BeginSeq;
+            for (const auto &p : object.primitives)
+            {
+                const Eigen::Vector3d t = p.X_WS.translation();
+                Eigen::Quaterniond q(p.X_WS.rotation());
+                q.normalize();
+                if (q.w() < 0.0)
+                    q.coeffs() = -q.coeffs();
+                out << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
+                emitNumbers(out, std::array<double, 3>{t.x(), t.y(), t.z()});
+                out << YAML::Key << "orientation" << YAML::Value;
+                emitNumbers(out, std::array<double, 4>{q.x(), q.y(), q.z(), q.w()});
+                out << YAML::EndMap;
+            }
+            out << YAML::EndSeq;
+            out << YAML::EndMap;
+        }
+        out << YAML::EndSeq << YAML::EndMap;
+
+        if (scene.basePose || scene.handYaw || scene.target || scene.start)
+        {
+            out << YAML::Key << "ompl_grasp" << YAML::Value << YAML::BeginMap;
+            if (scene.basePose)
+            {
+                const BasePose &b = *scene.basePose;
+                out << YAML::Key << "base_pose" << YAML::Value;
+                emitNumbers(out, std::array<double, 4>{b.x, b.y, b.z, b.yaw});
+            }
+            if (scene.handYaw)
+                out << YAML::Key << "hand_yaw" << YAML::Value << formatNumber(*scene.handYaw);
+            if (scene.target)
+                out << YAML::Key << "target" << YAML::Value << *scene.target;
+            if (scene.start)
+            {
+                out << YAML::Key << "start" << YAML::Value;
+                emitNumbers(out, *scene.start);
+            }
+            out << YAML::EndMap;
+        }
+        out << YAML::EndMap;
+        if (!out.good())
+            throwError("sceneToYaml: YAML emitter error: ", out.GetLastError());
+        return std::string(out.c_str()) + "\n";
+    }
+}  // namespace ompl_grasp
