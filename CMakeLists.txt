@@ -38,6 +38,20 @@ set(OMPL_GRASP_SOURCES
   validity/Scene.cpp
   validity/CollisionScene.cpp
   validity/ArmValidityChecker.cpp
+  validity/grasp_quality.cpp
+  validity/grasp_quality_lp.cpp
+  validity/grasp_quality_epsilon.cpp
+  validity/BarrettHand.cpp
+  validity/GraspScorer.cpp
+  validity/GraspValidityChecker.cpp
+  goals/Primitive.cpp
+  goals/ApproachRules.cpp
+  goals/GraspGoalRegion.cpp
+  ompl_plugins/GraspProblem.cpp
+  ompl_plugins/GraspApproach.cpp
+  ompl_plugins/BiGraspRRT.cpp
+  ompl_plugins/GraspRRT.cpp
+  ompl_plugins/TimeParameterization.cpp
 )
 
 add_library(ompl_grasp SHARED ${OMPL_GRASP_SOURCES})

@@ -12,8 +12,12 @@
   - Velocity limits: the conservative published set (0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5) rad/s;
     ompl_grasp time-parameterises paths with these values.
   - Hand: F1/F2 spread (bh_j11 / bh_j21, mirrored, bh_j21 mimics bh_j11), proximal joints
-    bh_jk2 (0..2.44 rad), distal joints bh_jk3 coupled to the proximal (distal = proximal / 3) on
-    top of the fixed 42 deg (0.733 rad) bend built into the distal joint origin. The hand closing
+    bh_jk2 (0..2.44 rad), distal joints bh_jk3 (0..0.84 rad) coupled to the proximal
+    (distal = proximal / 3, 0.81 rad at full close). The facts also mention a fixed ~42 deg distal
+    bend; modelled as an open-hand offset it leaves the open fingertips only ~34 mm apart, so no
+    object of the bundled scenes (cans 60 mm) could enter the hand and every straight approach would
+    end in a fingertip-only, non-force-closure grasp. We therefore keep the open fingers straight and
+    read the facts' distal range (0..48 deg) as the joint value; see docs/ROBOT.md. The hand closing
     simulation (TorqueSwitch breakaway) drives the distal joints independently; <mimic> states the
     free-space coupling.
   - grasp_frame: the grasp centre point (GCP) 0.18 m past the wrist centre on the flange z axis;
@@ -189,10 +193,10 @@
     <collision><origin xyz="0 0 0.035"/><geometry><box size="0.019 0.021 0.07"/></geometry></collision>
   </link>
 
-  <!-- Distal links: A3 = 0.05 m, fixed 42 deg inward bend in the joint origin, coupled 1/3. -->
+  <!-- Distal links: A3 = 0.05 m, coupled 1/3 to the proximal (see the header on the 42 deg bend). -->
   <joint name="bh_j13" type="revolute">
     <parent link="bh_f1_prox"/><child link="bh_f1_dist"/>
-    <origin xyz="0 0 0.07" rpy="0 -0.7330382858376184 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0 0 0.07" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="0" upper="0.84" velocity="0.5" effort="5"/>
     <mimic joint="bh_j12" multiplier="0.3333333333333333" offset="0"/>
   </joint>
@@ -202,7 +206,7 @@
   </link>
   <joint name="bh_j23" type="revolute">
     <parent link="bh_f2_prox"/><child link="bh_f2_dist"/>
-    <origin xyz="0 0 0.07" rpy="0 -0.7330382858376184 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0 0 0.07" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="0" upper="0.84" velocity="0.5" effort="5"/>
     <mimic joint="bh_j22" multiplier="0.3333333333333333" offset="0"/>
   </joint>
@@ -212,7 +216,7 @@
   </link>
   <joint name="bh_j33" type="revolute">
     <parent link="bh_f3_prox"/><child link="bh_f3_dist"/>
-    <origin xyz="0 0 0.07" rpy="0 -0.7330382858376184 0"/><axis xyz="0 -1 0"/>
+    <origin xyz="0 0 0.07" rpy="0 0 0"/><axis xyz="0 -1 0"/>
     <limit lower="0" upper="0.84" velocity="0.5" effort="5"/>
     <mimic joint="bh_j32" multiplier="0.3333333333333333" offset="0"/>
   </joint>

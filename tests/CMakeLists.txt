@@ -15,7 +15,16 @@ ompl_grasp_add_test(test_state_spaces
   state_spaces/test_ik.cpp)
 ompl_grasp_add_test(test_validity
   validity/test_collision.cpp
-  validity/test_scene.cpp)
+  validity/test_scene.cpp
+  validity/test_hand.cpp
+  validity/test_grasp_quality.cpp)
+ompl_grasp_add_test(test_goals
+  goals/test_primitives.cpp
+  goals/test_approach_rules.cpp
+  goals/test_goal_region.cpp)
+ompl_grasp_add_test(test_ompl_plugins
+  ompl_plugins/test_time_parameterization.cpp
+  ompl_plugins/test_planners.cpp)
 
 # find_package(ompl_grasp) from the install tree and the build tree.
 add_test(NAME cmake_export

@@ -25,13 +25,29 @@ namespace ompl_grasp
         if (!qHand.allFinite())
             throwError("ArmValidityChecker::setHandConfiguration: hand values must be finite");
         qHand_ = qHand;
+        variants_.clear();
+    }
+
+    void ArmValidityChecker::setHandVariants(const std::vector<Eigen::VectorXd> &variants)
+    {
+        for (const auto &v : variants)
+            if (v.size() != scene_->robot()->handDof() || !v.allFinite())
+                throwError("ArmValidityChecker::setHandVariants: expected ", scene_->robot()->handDof(),
+                           " finite hand values, got ", v.size());
+        variants_ = variants;
     }
 
     bool ArmValidityChecker::isValid(const ArmVector &q, CollisionReport *report) const
     {
         if (!scene_->robot()->withinArmLimits(q))
             return false;
-        return !inCollision(*scene_, data_.local(), q, qHand_, report);
+        CollisionData &data = data_.local();
+        if (inCollision(*scene_, data, q, qHand_, report))
+            return false;
+        for (const auto &v : variants_)
+            if (handVariantInCollision(*scene_, data, v, report))
+                return false;
+        return true;
     }
 
     bool ArmValidityChecker::isValid(const ompl::base::State *state) const

@@ -267,6 +267,65 @@ namespace ompl_grasp
         return false;
     }
 
+    bool handVariantInCollision(const CollisionScene &scene, CollisionData &data, const Eigen::VectorXd &qHand,
+                                CollisionReport *report)
+    {
+        const RobotModel &model = *scene.robot();
+        auto &X = data.robot.X_WL;
+        for (const RobotJoint &j : model.joints())
+            if (model.links()[j.childLink].isHand)
+                X[j.childLink] = X[j.parentLink] * jointTransform(j, j.type == JointType::Fixed ? 0.0 : qHand[j.index]);
+        data.robot.qHand = qHand;
+        const auto &geoms = scene.robotGeometries();
+        for (std::size_t g = 0; g < geoms.size(); ++g)
+        {
+            if (!geoms[g].isHand)
+                continue;
+            data.X_WG[g] = X[geoms[g].link] * geoms[g].X_LS;
+            const Eigen::Vector3d c = data.X_WG[g].translation();
+            for (const ObjectGeometry &og : scene.objectGeometries())
+            {
+                if (scene.objectMode(og.object) != ObjectMode::Obstacle || !sphereOverlapsBox(c, geoms[g].radius, og.aabb))
+                    continue;
+                if (collidePair(geoms[g].geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS, data))
+                {
+                    if (report)
+                    {
+                        *report = CollisionReport();
+                        report->collision = true;
+                        report->linkA = geoms[g].link;
+                        report->object = og.object;
+                    }
+                    return true;
+                }
+            }
+        }
+        for (const auto &p : scene.selfPairs())
+        {
+            const RobotGeometry &a = geoms[p.first], &b = geoms[p.second];
+            if (!a.isHand && !b.isHand)
+                continue;
+            const double r = a.radius + b.radius;
+            if ((data.X_WG[p.first].translation() - data.X_WG[p.second].translation()).squaredNorm() > r * r)
+                continue;
+            if (collidePair(a.geometry.get(), data.X_WG[p.first], b.geometry.get(), data.X_WG[p.second], data))
+            {
+                if (report)
+                {
+                    *report = CollisionReport();
+                    report->collision = true;
+                    report->selfCollision = true;
+                    report->linkA = a.link;
+                    report->linkB = b.link;
+                }
+                return true;
+            }
+        }
+        if (report)
+            *report = CollisionReport();
+        return false;
+    }
+
     bool inCollision(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
                      const Eigen::VectorXd &qHand, CollisionReport *report)
     {

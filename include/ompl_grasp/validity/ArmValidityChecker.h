@@ -40,12 +40,22 @@ namespace ompl_grasp
         {
             return qHand_;
         }
-        /** \brief Not thread-safe: call before planning. Throws Error on a wrong size. */
+        /** \brief Not thread-safe: call before planning. Throws Error on a wrong size. Clears the variants. */
         void setHandConfiguration(const Eigen::VectorXd &qHand);
+
+        /** \brief Further hand vectors a state must also be valid with (e.g. the other preshapes a grasp may
+            use: the hand keeps its preshape along the whole path). Checked after the main configuration, hand
+            links only. Not thread-safe: call before planning. */
+        void setHandVariants(const std::vector<Eigen::VectorXd> &variants);
+        const std::vector<Eigen::VectorXd> &handVariants() const
+        {
+            return variants_;
+        }
 
     private:
         CollisionScenePtr scene_;
         Eigen::VectorXd qHand_;
+        std::vector<Eigen::VectorXd> variants_;
         detail::PerThread<CollisionData> data_;
     };
 }  // namespace ompl_grasp

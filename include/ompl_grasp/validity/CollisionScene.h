@@ -161,6 +161,12 @@ namespace ompl_grasp
     /** \brief Same test on geometry already placed by updateRobotGeometry. */
     bool inCollisionPlaced(const CollisionScene &scene, CollisionData &data, CollisionReport *report = nullptr);
 
+    /** \brief Re-check only the hand with another hand vector, the arm staying where the last
+        updateRobotGeometry() put it (cheaper than inCollision: arm links are not re-checked). Leaves the hand
+        geometry placed for \a qHand. */
+    bool handVariantInCollision(const CollisionScene &scene, CollisionData &data, const Eigen::VectorXd &qHand,
+                                CollisionReport *report = nullptr);
+
     /** \brief Smallest distance (m) between a robot geometry and an obstacle, 0 or negative when
         colliding (FCL's distance; penetration depth is not computed). Places the geometry first. */
     double obstacleClearance(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,

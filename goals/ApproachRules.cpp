@@ -1,0 +1,592 @@
+#include "ompl_grasp/goals/ApproachRules.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        constexpr double kPi = 3.14159265358979323846;
+        constexpr double kTwoPi = 2.0 * kPi;
+
+        /* Rotation with columns (x, y, z): z given (unit), x = xHint made orthogonal to z, y = z cross x. */
+        Eigen::Matrix3d frameFromZX(const Eigen::Vector3d &z, const Eigen::Vector3d &xHint)
+        {
+            const Eigen::Vector3d x = (xHint - xHint.dot(z) * z).normalized();
+            Eigen::Matrix3d R;
+            R.col(0) = x;
+            R.col(1) = z.cross(x);
+            R.col(2) = z;
+            return R;
+        }
+
+        /* The coordinate axis least aligned with d (lowest index on ties): never parallel to d. */
+        Eigen::Vector3d leastAlignedAxis(const Eigen::Vector3d &d)
+        {
+            int best = 0;
+            for (int i = 1; i < 3; ++i)
+                if (std::abs(d[i]) < std::abs(d[best]))
+                    best = i;
+            return Eigen::Vector3d::Unit(best);
+        }
+
+        /* Unit directions of the 3x3x3 lattice: faces (one non-zero coordinate), edges (two), corners (three). */
+        std::vector<Eigen::Vector3d> directionSet(int count)
+        {
+            std::vector<Eigen::Vector3d> dirs;
+            for (int nonZero = 1; nonZero <= 3; ++nonZero)
+            {
+                if ((nonZero == 2 && count < 26) || (nonZero == 3 && count < 14))
+                    continue;
+                for (int i = -1; i <= 1; ++i)
+                    for (int j = -1; j <= 1; ++j)
+                        for (int k = -1; k <= 1; ++k)
+                            if ((i != 0) + (j != 0) + (k != 0) == nonZero)
+                                dirs.push_back(Eigen::Vector3d(i, j, k).normalized());
+            }
+            return dirs;
+        }
+
+        /* The axis (other than \a axis) with the smaller semi-axis (lower index on ties). */
+        int shorterOtherAxis(const Eigen::Vector3d &semiAxes, int axis)
+        {
+            const int j = std::min((axis + 1) % 3, (axis + 2) % 3), k = std::max((axis + 1) % 3, (axis + 2) % 3);
+            return semiAxes[k] < semiAxes[j] ? k : j;
+        }
+
+        void checkFinite(const char *field, double value, double lower, bool lowerInclusive)
+        {
+            if (!std::isfinite(value) || value < lower || (!lowerInclusive && value == lower))
+                throwError("ApproachOptions.", field, " must be finite and ", lowerInclusive ? ">= " : "> ", lower,
+                           ", got ", value);
+        }
+    }  // namespace
+
+    namespace detail
+    {
+        /** \brief Target point p_OT on the surface and orientation R_OG of the grasp frame before jitter. */
+        struct NominalFrame
+        {
+            Eigen::Vector3d p_OT;
+            Eigen::Matrix3d R_OG;
+        };
+
+        /** \brief One approach rule: a deterministic base set and a sampler of its continuous parameters. */
+        class ApproachRule
+        {
+        public:
+            ApproachRule(std::string name, double weight, double spread, bool anyRoll)
+              : name_(std::move(name)), weight_(weight), spread_(spread), anyRoll_(anyRoll)
+            {
+            }
+            virtual ~ApproachRule() = default;
+
+            /** \brief Draw a nominal frame (only called on feasible rules). */
+            virtual void sample(ompl::RNG &rng, NominalFrame &frame) const = 0;
+
+            const std::vector<NominalFrame> &baseFrames() const
+            {
+                return base_;
+            }
+            bool feasible() const
+            {
+                return !base_.empty();
+            }
+            const std::string &name() const
+            {
+                return name_;
+            }
+            double defaultWeight() const
+            {
+                return weight_;
+            }
+            double spread() const
+            {
+                return spread_;
+            }
+            bool anyRoll() const
+            {
+                return anyRoll_;
+            }
+
+        protected:
+            static bool flip(ompl::RNG &rng)
+            {
+                return rng.uniform01() < 0.5;
+            }
+
+            std::vector<NominalFrame> base_;
+
+        private:
+            std::string name_;
+            double weight_, spread_;
+            bool anyRoll_;
+        };
+
+        /** \brief Through the centre of a sphere of radius r; with separation s > 0, the two hemispheres of a
+            capsule end centred at (0, 0, +-s), each for the directions pointing out of it. */
+        class SphereDirectionsRule final : public ApproachRule
+        {
+        public:
+            SphereDirectionsRule(std::string name, double weight, double radius, double separation, bool fits,
+                                 const std::vector<Eigen::Vector3d> &dirs)
+              : ApproachRule(std::move(name), weight, spread::circle, true), radius_(radius), separation_(separation)
+            {
+                if (!fits)
+                    return;
+                for (const auto &d : dirs)
+                    if (separation_ == 0.0 || std::abs(d.z()) > 1e-12)
+                        base_.push_back(frameFor(d));
+            }
+
+            void sample(ompl::RNG &rng, NominalFrame &frame) const override
+            {
+                frame = frameFor(sampleUnitVector(rng));
+            }
+
+        private:
+            NominalFrame frameFor(const Eigen::Vector3d &d) const
+            {
+                const Eigen::Vector3d c(0.0, 0.0, separation_ > 0.0 ? std::copysign(separation_, d.z()) : 0.0);
+                return {c + radius_ * d, frameFromZX(-d, leastAlignedAxis(d))};
+            }
+
+            double radius_, separation_;
+        };
+
+        /** \brief Side of a solid of revolution with straight generatrix from (rb, zb) to (rt, zt) in the (r, z)
+            half-plane: against the side normal toward the axis, G y along +-generatrix, spread 0. The target is
+            at fraction t in [tLo, tHi] along the generatrix. */
+        class RevolvedSideRule final : public ApproachRule
+        {
+        public:
+            RevolvedSideRule(std::string name, double weight, double zb, double zt, double rb, double rt, double tLo,
+                             double tHi, int azimuths, int levels)
+              : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false)
+              , zb_(zb)
+              , zt_(zt)
+              , rb_(rb)
+              , rt_(rt)
+              , tLo_(tLo)
+              , tHi_(tHi)
+            {
+                const double length = std::hypot(zt - zb, rt - rb);
+                normal_ = Eigen::Vector2d(zt - zb, rb - rt) / length;
+                generatrix_ = Eigen::Vector2d(rt - rb, zt - zb) / length;
+                if (!(tLo_ <= tHi_))
+                    return;
+                for (int j = 0; j < levels; ++j)
+                {
+                    const double t = tLo_ + (tHi_ - tLo_) * (j + 0.5) / levels;
+                    for (int k = 0; k < azimuths; ++k)
+                        for (bool flipped : {false, true})
+                            base_.push_back(frameFor(kTwoPi * k / azimuths, t, flipped));
+                }
+            }
+
+            void sample(ompl::RNG &rng, NominalFrame &frame) const override
+            {
+                const double phi = rng.uniformReal(0.0, kTwoPi);
+                const double t = rng.uniformReal(tLo_, tHi_);
+                frame = frameFor(phi, t, flip(rng));
+            }
+
+        private:
+            NominalFrame frameFor(double phi, double t, bool flipped) const
+            {
+                const Eigen::Vector3d u(std::cos(phi), std::sin(phi), 0.0);
+                const Eigen::Vector3d p =
+                    (rb_ + (rt_ - rb_) * t) * u + (zb_ + (zt_ - zb_) * t) * Eigen::Vector3d::UnitZ();
+                const Eigen::Vector3d n = normal_.x() * u + normal_.y() * Eigen::Vector3d::UnitZ();
+                const Eigen::Vector3d g = generatrix_.x() * u + generatrix_.y() * Eigen::Vector3d::UnitZ();
+                const Eigen::Vector3d z = -n;
+                const Eigen::Vector3d y = flipped ? Eigen::Vector3d(-g) : g;
+                NominalFrame frame;
+                frame.p_OT = p;
+                frame.R_OG.col(0) = y.cross(z);
+                frame.R_OG.col(1) = y;
+                frame.R_OG.col(2) = z;
+                return frame;
+            }
+
+            double zb_, zt_, rb_, rt_, tLo_, tHi_;
+            Eigen::Vector2d normal_, generatrix_;
+        };
+
+        /** \brief Onto a flat cap at height zc with outward normal sigma z (or onto an apex: offsetRadius 0),
+            circle preshape, any roll; base rolls 0, 90, 180, 270 deg. */
+        class CapRule final : public ApproachRule
+        {
+        public:
+            CapRule(std::string name, double weight, double zc, double sigma, double offsetRadius, bool fits)
+              : ApproachRule(std::move(name), weight, spread::circle, true)
+              , zc_(zc)
+              , sigma_(sigma)
+              , offsetRadius_(offsetRadius)
+            {
+                if (!fits)
+                    return;
+                for (int k = 0; k < 4; ++k)
+                {
+                    const double roll = 0.5 * kPi * k;
+                    base_.push_back({Eigen::Vector3d(0.0, 0.0, zc_),
+                                     frameFromZX(Eigen::Vector3d(0.0, 0.0, -sigma_),
+                                                 Eigen::Vector3d(std::cos(roll), std::sin(roll), 0.0))});
+                }
+            }
+
+            void sample(ompl::RNG &rng, NominalFrame &frame) const override
+            {
+                const double rho = offsetRadius_ * std::sqrt(rng.uniform01());
+                const double angle = rng.uniformReal(0.0, kTwoPi);
+                frame.p_OT = Eigen::Vector3d(rho * std::cos(angle), rho * std::sin(angle), zc_);
+                frame.R_OG = base_.front().R_OG;
+            }
+
+        private:
+            double zc_, sigma_, offsetRadius_;
+        };
+
+        /** \brief Along the face normals of a box, G x along the shorter (or the longer) side of the face. */
+        class BoxFaceRule final : public ApproachRule
+        {
+        public:
+            BoxFaceRule(std::string name, double weight, const Eigen::Vector3d &halfExtents, bool alongLongSide,
+                        const ApproachOptions &options)
+              : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false), halfExtents_(halfExtents)
+            {
+                for (int axis = 0; axis < 3; ++axis)
+                    for (double sign : {1.0, -1.0})
+                    {
+                        const int j = (axis + 1) % 3, k = (axis + 2) % 3;
+                        const bool jShorter = halfExtents[j] <= halfExtents[k];
+                        Face f;
+                        f.axis = axis;
+                        f.sign = sign;
+                        f.xAxis = (jShorter != alongLongSide) ? j : k;
+                        f.yAxis = f.xAxis == j ? k : j;
+                        if (2.0 * halfExtents[f.xAxis] > options.maxAperture)
+                            continue;
+                        f.xOffset = std::min(options.maxSurfaceOffset,
+                                             std::max(0.0, halfExtents[f.xAxis] - options.edgeMargin));
+                        f.yOffset = std::max(0.0, halfExtents[f.yAxis] - options.edgeMargin);
+                        faces_.push_back(f);
+                        for (bool flipped : {false, true})
+                            base_.push_back(frameFor(f, flipped));
+                    }
+            }
+
+            void sample(ompl::RNG &rng, NominalFrame &frame) const override
+            {
+                const Face &f = faces_[rng.uniformInt(0, static_cast<int>(faces_.size()) - 1)];
+                frame = frameFor(f, flip(rng));
+                frame.p_OT[f.xAxis] = rng.uniformReal(-f.xOffset, f.xOffset);
+                frame.p_OT[f.yAxis] = rng.uniformReal(-f.yOffset, f.yOffset);
+            }
+
+        private:
+            struct Face
+            {
+                int axis, xAxis, yAxis;
+                double sign, xOffset, yOffset;
+            };
+
+            NominalFrame frameFor(const Face &f, bool flipped) const
+            {
+                Eigen::Vector3d p = Eigen::Vector3d::Zero();
+                p[f.axis] = f.sign * halfExtents_[f.axis];
+                const Eigen::Vector3d x = (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(f.xAxis);
+                return {p, frameFromZX(-f.sign * Eigen::Vector3d::Unit(f.axis), x)};
+            }
+
+            Eigen::Vector3d halfExtents_;
+            std::vector<Face> faces_;
+        };
+
+        /** \brief Along the principal axes of an ellipsoid, G x along the shorter other axis. */
+        class EllipsoidAxesRule final : public ApproachRule
+        {
+        public:
+            EllipsoidAxesRule(std::string name, double weight, std::shared_ptr<const EllipsoidPrimitive> ellipsoid,
+                              const ApproachOptions &options)
+              : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false)
+              , ellipsoid_(std::move(ellipsoid))
+              , maxOffset_(options.maxSurfaceOffset)
+            {
+                const Eigen::Vector3d &e = ellipsoid_->semiAxes();
+                for (int axis = 0; axis < 3; ++axis)
+                    for (double sign : {1.0, -1.0})
+                    {
+                        const int xAxis = shorterOtherAxis(e, axis);
+                        if (2.0 * e[xAxis] > options.maxAperture)
+                            continue;
+                        for (bool flipped : {false, true})
+                        {
+                            Eigen::Vector3d p = Eigen::Vector3d::Zero();
+                            p[axis] = sign * e[axis];
+                            base_.push_back({p, frameFromZX(-sign * Eigen::Vector3d::Unit(axis),
+                                                            (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(xAxis))});
+                        }
+                    }
+            }
+
+            void sample(ompl::RNG &rng, NominalFrame &frame) const override
+            {
+                const NominalFrame &nominal = base_[rng.uniformInt(0, static_cast<int>(base_.size()) - 1)];
+                const double dx = rng.uniformReal(-maxOffset_, maxOffset_);
+                const double dy = rng.uniformReal(-maxOffset_, maxOffset_);
+                // slide in the tangent plane, then project back onto the surface (the tangent plane lies outside)
+                Eigen::Vector3d n;
+                frame.p_OT = ellipsoid_->closestSurfacePoint(
+                    nominal.p_OT + dx * nominal.R_OG.col(0) + dy * nominal.R_OG.col(1), &n);
+                frame.R_OG = frameFromZX(-n, nominal.R_OG.col(0));
+            }
+
+        private:
+            std::shared_ptr<const EllipsoidPrimitive> ellipsoid_;
+            double maxOffset_;
+        };
+
+        /** \brief Against the outward normal at ellipsoid surface points. */
+        class EllipsoidNormalsRule final : public ApproachRule
+        {
+        public:
+            EllipsoidNormalsRule(std::string name, double weight, std::shared_ptr<const EllipsoidPrimitive> ellipsoid,
+                                 const ApproachOptions &options, const std::vector<Eigen::Vector3d> &dirs)
+              : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false)
+              , ellipsoid_(std::move(ellipsoid))
+              , maxAperture_(options.maxAperture)
+            {
+                const Eigen::Vector3d e2 = ellipsoid_->semiAxes().cwiseProduct(ellipsoid_->semiAxes());
+                for (const auto &d : dirs)
+                {
+                    if (d.cwiseAbs().maxCoeff() > 1.0 - 1e-12)
+                        continue;  // principal axes: the other rule
+                    // the surface point whose outward normal is d
+                    const Eigen::Vector3d p = e2.cwiseProduct(d) / std::sqrt(e2.dot(d.cwiseProduct(d)));
+                    NominalFrame frame;
+                    if (frameFor(p, d, false, frame))
+                    {
+                        base_.push_back(frame);
+                        frameFor(p, d, true, frame);
+                        base_.push_back(frame);
+                    }
+                }
+            }
+
+            void sample(ompl::RNG &rng, NominalFrame &frame) const override
+            {
+                for (int attempt = 0; attempt < 64; ++attempt)
+                {
+                    Eigen::Vector3d n;
+                    const Eigen::Vector3d p = ellipsoid_->sampleSurface(rng, &n);
+                    if (frameFor(p, n, flip(rng), frame))
+                        return;
+                }
+                frame = base_[rng.uniformInt(0, static_cast<int>(base_.size()) - 1)];
+            }
+
+        private:
+            /* G x: tangent projection of the shorter of the two axes least aligned with the normal. */
+            bool frameFor(const Eigen::Vector3d &p, const Eigen::Vector3d &n, bool flipped, NominalFrame &frame) const
+            {
+                int axis = 0;
+                for (int i = 1; i < 3; ++i)
+                    if (std::abs(n[i]) > std::abs(n[axis]))
+                        axis = i;
+                const int xAxis = shorterOtherAxis(ellipsoid_->semiAxes(), axis);
+                if (2.0 * ellipsoid_->semiAxes()[xAxis] > maxAperture_)
+                    return false;
+                frame.p_OT = p;
+                frame.R_OG = frameFromZX(-n, (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(xAxis));
+                return true;
+            }
+
+            std::shared_ptr<const EllipsoidPrimitive> ellipsoid_;
+            double maxAperture_;
+        };
+    }  // namespace detail
+
+    void ApproachOptions::validate() const
+    {
+        checkFinite("standoff", standoff, 0.0, true);
+        checkFinite("maxAperture", maxAperture, 0.0, false);
+        if (directionCount != 6 && directionCount != 14 && directionCount != 26)
+            throwError("ApproachOptions.directionCount must be 6, 14 or 26, got ", directionCount);
+        if (sideAzimuths < 1 || sideAzimuths > 1000)
+            throwError("ApproachOptions.sideAzimuths must be in [1, 1000], got ", sideAzimuths);
+        if (sideLevels < 1 || sideLevels > 1000)
+            throwError("ApproachOptions.sideLevels must be in [1, 1000], got ", sideLevels);
+        checkFinite("edgeMargin", edgeMargin, 0.0, true);
+        checkFinite("maxSurfaceOffset", maxSurfaceOffset, 0.0, true);
+        checkFinite("maxTilt", maxTilt, 0.0, true);
+        if (maxTilt >= 0.5 * kPi)
+            throwError("ApproachOptions.maxTilt must be < pi/2, got ", maxTilt);
+        checkFinite("maxRoll", maxRoll, 0.0, true);
+        if (maxRoll > kPi)
+            throwError("ApproachOptions.maxRoll must be <= pi, got ", maxRoll);
+        for (std::size_t i = 0; i < ruleWeights.size(); ++i)
+            if (!std::isfinite(ruleWeights[i]) || ruleWeights[i] < 0.0)
+                throwError("ApproachOptions.ruleWeights[", i, "] must be finite and >= 0, got ", ruleWeights[i]);
+    }
+
+    ApproachRules::ApproachRules(PrimitivePtr primitive, ApproachOptions options)
+      : primitive_(std::move(primitive)), options_(std::move(options))
+    {
+        if (!primitive_)
+            throwError("ApproachRules: primitive is null");
+        options_.validate();
+        const ApproachOptions &o = options_;
+        const double aperture = o.maxAperture;
+        const std::vector<double> &d = primitive_->spec().dimensions;
+        const std::vector<Eigen::Vector3d> dirs = directionSet(o.directionCount);
+        using namespace detail;
+
+        switch (primitive_->type())
+        {
+            case ShapeType::Sphere:
+                rules_.push_back(std::make_shared<SphereDirectionsRule>("sphere_directions", 1.0, d[0], 0.0,
+                                                                        2.0 * d[0] <= aperture, dirs));
+                break;
+            case ShapeType::Ellipsoid:
+            {
+                auto ellipsoid = std::dynamic_pointer_cast<const EllipsoidPrimitive>(primitive_);
+                if (!ellipsoid)
+                    throwError("ApproachRules: ellipsoid primitive is not an EllipsoidPrimitive");
+                rules_.push_back(std::make_shared<EllipsoidAxesRule>("ellipsoid_principal_axes", 1.0, ellipsoid, o));
+                rules_.push_back(
+                    std::make_shared<EllipsoidNormalsRule>("ellipsoid_surface_normals", 1.0, ellipsoid, o, dirs));
+                break;
+            }
+            case ShapeType::Box:
+            {
+                const Eigen::Vector3d h(0.5 * d[0], 0.5 * d[1], 0.5 * d[2]);
+                rules_.push_back(std::make_shared<BoxFaceRule>("box_face_short_side", 1.0, h, false, o));
+                rules_.push_back(std::make_shared<BoxFaceRule>("box_face_long_side", 0.25, h, true, o));
+                break;
+            }
+            case ShapeType::Capsule:
+            {
+                const double l = d[0], r = d[1];
+                const bool fits = 2.0 * r <= aperture;
+                rules_.push_back(std::make_shared<RevolvedSideRule>("capsule_side", 2.0, -0.5 * l, 0.5 * l, r, r, 0.0,
+                                                                    fits ? 1.0 : -1.0, o.sideAzimuths, o.sideLevels));
+                rules_.push_back(std::make_shared<SphereDirectionsRule>("capsule_ends", 1.0, r, 0.5 * l, fits, dirs));
+                break;
+            }
+            case ShapeType::Cylinder:
+            case ShapeType::Cone:
+            case ShapeType::TruncatedCone:
+            {
+                const ShapeType type = primitive_->type();
+                const double h = d[0], rb = d[1];
+                const double rt = type == ShapeType::Cylinder ? d[1] : (type == ShapeType::Cone ? 0.0 : d[2]);
+                const std::string prefix = shapeTypeName(type);
+                // admissible fraction of the generatrix: edge margins and the local width
+                const double slant = std::hypot(h, rb - rt);
+                const double margin = std::min(0.5, o.edgeMargin / slant);
+                double tLo = margin, tHi = 1.0 - margin;
+                const double half = 0.5 * aperture;
+                if (rt == rb)
+                {
+                    if (rb > half)
+                        tHi = -1.0;
+                }
+                else if (rt < rb)
+                    tLo = std::max(tLo, (rb - half) / (rb - rt));
+                else
+                    tHi = std::min(tHi, (half - rb) / (rt - rb));
+                rules_.push_back(std::make_shared<RevolvedSideRule>(prefix + "_side", 2.0, -0.5 * h, 0.5 * h, rb, rt,
+                                                                    tLo, tHi, o.sideAzimuths, o.sideLevels));
+                auto capOffset = [&](double radius)
+                { return std::min(o.maxSurfaceOffset, std::max(0.0, radius - o.edgeMargin)); };
+                rules_.push_back(std::make_shared<CapRule>(prefix + (type == ShapeType::Cone ? "_base" : "_bottom_cap"),
+                                                           0.5, -0.5 * h, -1.0, capOffset(rb), 2.0 * rb <= aperture));
+                if (rt > 0.0)
+                    rules_.push_back(std::make_shared<CapRule>(prefix + "_top_cap", 0.5, 0.5 * h, 1.0, capOffset(rt),
+                                                               2.0 * rt <= aperture));
+                else
+                    rules_.push_back(std::make_shared<CapRule>(prefix + "_apex", 0.5, 0.5 * h, 1.0, 0.0, true));
+                break;
+            }
+        }
+        if (rules_.empty())
+            throwError("ApproachRules: unsupported shape type ", static_cast<int>(primitive_->type()));
+
+        if (!o.ruleWeights.empty() && o.ruleWeights.size() != rules_.size())
+            throwError("ApproachOptions.ruleWeights: ", shapeTypeName(primitive_->type()), " has ", rules_.size(),
+                       " rules, got ", o.ruleWeights.size(), " weights");
+
+        bool anyFeasible = false;
+        for (std::size_t i = 0; i < rules_.size(); ++i)
+        {
+            const ApproachRule &rule = *rules_[i];
+            ApproachRuleInfo info;
+            info.name = rule.name();
+            info.weight = o.ruleWeights.empty() ? rule.defaultWeight() : o.ruleWeights[i];
+            info.spread = rule.spread();
+            info.anyRoll = rule.anyRoll();
+            info.feasible = rule.feasible();
+            info.candidateCount = rule.baseFrames().size();
+            anyFeasible = anyFeasible || info.feasible;
+            if (info.feasible)
+                totalWeight_ += info.weight;
+            cumulativeWeights_.push_back(totalWeight_);
+            for (const NominalFrame &f : rule.baseFrames())
+            {
+                ApproachCandidate c;
+                c.X_OG.linear() = f.R_OG;
+                c.X_OG.translation() = f.p_OT - o.standoff * f.R_OG.col(2);
+                c.spread = rule.spread();
+                c.standoff = o.standoff;
+                c.rule = static_cast<int>(i);
+                candidates_.push_back(c);
+            }
+            infos_.push_back(std::move(info));
+        }
+        if (anyFeasible && totalWeight_ <= 0.0)
+            throwError("ApproachOptions.ruleWeights: every feasible rule of the ", shapeTypeName(primitive_->type()),
+                       " has weight 0");
+    }
+
+    ApproachCandidate ApproachRules::sample(ompl::RNG &rng) const
+    {
+        ApproachCandidate c;
+        c.standoff = options_.standoff;
+        if (empty())
+            return c;
+
+        const double pick = rng.uniform01() * totalWeight_;
+        std::size_t index = 0;
+        while (index + 1 < rules_.size() && !(pick < cumulativeWeights_[index]))
+            ++index;
+        while (!infos_[index].feasible || infos_[index].weight <= 0.0)  // guard against rounding at the top end
+            index = (index + rules_.size() - 1) % rules_.size();
+        const detail::ApproachRule &rule = *rules_[index];
+
+        detail::NominalFrame frame;
+        rule.sample(rng, frame);
+
+        // tilt: uniform over the spherical cap of half-angle maxTilt around the nominal approach axis
+        const double cosTilt = 1.0 - rng.uniform01() * (1.0 - std::cos(options_.maxTilt));
+        const double tilt = std::acos(std::min(1.0, std::max(-1.0, cosTilt)));
+        const double tiltAxisAngle = rng.uniformReal(0.0, kTwoPi);
+        const Eigen::Vector3d tiltAxis =
+            std::cos(tiltAxisAngle) * frame.R_OG.col(0) + std::sin(tiltAxisAngle) * frame.R_OG.col(1);
+        Eigen::Matrix3d R = Eigen::AngleAxisd(tilt, tiltAxis).toRotationMatrix() * frame.R_OG;
+
+        const double roll =
+            rule.anyRoll() ? rng.uniformReal(-kPi, kPi) : rng.uniformReal(-options_.maxRoll, options_.maxRoll);
+        R = R * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+
+        c.X_OG.linear() = R;
+        c.X_OG.translation() = frame.p_OT - options_.standoff * R.col(2);
+        c.spread = rule.spread();
+        c.rule = static_cast<int>(index);
+        return c;
+    }
+}  // namespace ompl_grasp

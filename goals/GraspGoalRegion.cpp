@@ -1,0 +1,552 @@
+#include "ompl_grasp/goals/GraspGoalRegion.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <fcl/narrowphase/collision.h>
+#include <ompl/base/SpaceInformation.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/state_spaces/ArmStateSpace.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        double since(std::chrono::steady_clock::time_point t0)
+        {
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+
+        const SceneObject &requireTarget(const CollisionScenePtr &scene, const std::string &target)
+        {
+            if (!scene)
+                throwError("GraspGoalRegion: null collision scene");
+            const int i = scene->objectIndex(target);
+            if (i < 0)
+            {
+                std::ostringstream known;
+                for (std::size_t k = 0; k < scene->objects().size(); ++k)
+                    known << (k ? ", " : "") << scene->objects()[k].id;
+                throwError("GraspGoalRegion: unknown target object '", target, "' (scene objects: ", known.str(), ")");
+            }
+            const SceneObject &o = scene->objects()[i];
+            if (o.primitives.size() != 1)
+                throwError("GraspGoalRegion: target '", target, "' must be a single primitive, it has ",
+                           o.primitives.size(), " primitives");
+            return o;
+        }
+
+        inline bool sphereOverlapsBox(const Eigen::Vector3d &c, double r, const fcl::AABB<double> &box)
+        {
+            double d2 = 0.0;
+            for (int i = 0; i < 3; ++i)
+            {
+                const double v = c[i] < box.min_[i] ? box.min_[i] - c[i] : (c[i] > box.max_[i] ? c[i] - box.max_[i] : 0.0);
+                d2 += v * v;
+            }
+            return d2 <= r * r;
+        }
+    }  // namespace
+
+    GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, std::uint_fast32_t seed)
+      : robot(*scene.robot()), collision(scene), rng(seed), X_GL(scene.robot()->links().size())
+    {
+    }
+
+    GraspGoalRegion::GraspGoalRegion(const ompl::base::SpaceInformationPtr &si, CollisionScenePtr scene,
+                                     const std::string &target, GraspGoalOptions options)
+      : ompl::base::GoalSampleableRegion(si)
+      , scene_(std::move(scene))
+      , target_(target)
+      , targetIndex_(scene_ ? scene_->objectIndex(target) : -1)
+      , primitive_(Primitive::create(requireTarget(scene_, target).primitives[0].shape))
+      , X_WO_(scene_->objects()[targetIndex_].primitives[0].X_WS)
+      , options_(std::move(options))
+      , rules_(primitive_, options_.approach)
+      , data_([this] {
+          std::uint_fast32_t seed;
+          {
+              std::lock_guard<std::mutex> lock(mutex_);
+              seed = static_cast<std::uint_fast32_t>(seedRng_.uniformInt(1, std::numeric_limits<int>::max()));
+          }
+          return std::make_unique<ThreadData>(*scene_, seed);
+      })
+    {
+        setThreshold(options_.threshold);
+        if (options_.attemptsPerSample < 1)
+            throwError("GraspGoalRegion: attemptsPerSample must be >= 1, got ", options_.attemptsPerSample);
+        if (options_.maxFailedAttempts < 1)
+            throwError("GraspGoalRegion: maxFailedAttempts must be >= 1, got ", options_.maxFailedAttempts);
+        if (!(options_.slideStep > 0.0) || !(options_.contactGap >= 0.0))
+            throwError("GraspGoalRegion: slideStep must be > 0 and contactGap >= 0");
+        makeChecker();
+        for (std::size_t g = 0; g < scene_->robotGeometries().size(); ++g)
+            if (scene_->robotGeometries()[g].isHand)
+                handGeoms_.push_back(static_cast<int>(g));
+    }
+
+    void GraspGoalRegion::setAcceptance(const std::string &scorer, double minQuality, int minContacts)
+    {
+        if (minContacts < 1)
+            throwError("GraspGoalRegion::setAcceptance: min_contacts must be >= 1, got ", minContacts);
+        if (!std::isfinite(minQuality))
+            throwError("GraspGoalRegion::setAcceptance: min_quality must be finite");
+        createGraspScorer(scorer);  // validates the name
+        if (scorer == options_.scorer && minQuality == options_.grasp.minScore && minContacts == options_.grasp.minContacts)
+            return;
+        options_.scorer = scorer;
+        options_.grasp.minScore = minQuality;
+        options_.grasp.minContacts = minContacts;
+        makeChecker();
+        clear();
+    }
+
+    void GraspGoalRegion::makeChecker()
+    {
+        const Eigen::Vector3d com_W = X_WO_ * primitive_->centerOfMass();
+        GraspValidityOptions go = options_.grasp;
+        const Eigen::Isometry3d X_WO = X_WO_;
+        const PrimitivePtr prim = primitive_;
+        go.hand.inwardNormal = [X_WO, prim](const Eigen::Vector3d &p_W) {
+            Eigen::Vector3d n_O;
+            prim->closestSurfacePoint(X_WO.inverse() * p_W, &n_O);
+            return Eigen::Vector3d(-(X_WO.linear() * n_O));
+        };
+        checker_ = std::make_shared<GraspValidityChecker>(scene_, target_, createGraspScorer(options_.scorer), com_W,
+                                                          primitive_->characteristicLength(), go);
+    }
+
+    void GraspGoalRegion::prepareHand(ThreadData &td, double spread) const
+    {
+        if (td.cachedSpread == spread)
+            return;
+        const RobotModel &model = *scene_->robot();
+        forwardKinematics(model, td.robot, ArmVector::Zero(), checker_->hand().preshape(spread));
+        const Eigen::Isometry3d X_GW = td.robot.X_WL[model.graspFrame()].inverse();
+        for (std::size_t l = 0; l < model.links().size(); ++l)
+            td.X_GL[l] = X_GW * td.robot.X_WL[l];
+        td.cachedSpread = spread;
+    }
+
+    bool GraspGoalRegion::handBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, bool &hitsTarget) const
+    {
+        const auto &rg = scene_->robotGeometries();
+        const auto &og = scene_->objectGeometries();
+        CollisionData &cd = td.collision;
+        hitsTarget = false;
+        bool obstacle = false;
+        for (int g : handGeoms_)
+        {
+            const Eigen::Isometry3d X = X_WG * td.X_GL[rg[g].link] * rg[g].X_LS;
+            for (const ObjectGeometry &o : og)
+            {
+                const ObjectMode mode = scene_->objectMode(o.object);
+                const bool isTarget = o.object == targetIndex_;
+                if (!isTarget && mode != ObjectMode::Obstacle)
+                    continue;
+                if (isTarget && hitsTarget)
+                    continue;
+                if (!sphereOverlapsBox(X.translation(), rg[g].radius, o.aabb))
+                    continue;
+                cd.result.clear();
+                fcl::collide(rg[g].geometry.get(), X, o.geometry.get(), o.X_WS, cd.request, cd.result);
+                if (cd.result.isCollision())
+                {
+                    if (isTarget)
+                        hitsTarget = true;
+                    else
+                        obstacle = true;
+                }
+            }
+            if (obstacle)
+                return true;
+        }
+        return false;
+    }
+
+    bool GraspGoalRegion::slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG) const
+    {
+        ThreadData &td = data_.local();
+        prepareHand(td, spread);
+        const Eigen::Vector3d z = X_WG0.linear().col(2);
+        const double maxTravel = options_.approach.standoff + 2.0 * primitive_->boundingRadius() + 0.05;
+        bool touching = false;
+        auto at = [&](double s) {
+            Eigen::Isometry3d X = X_WG0;
+            X.translation() += s * z;
+            return X;
+        };
+        if (handBlocked(td, at(0.0), touching) || touching)
+            return false;  // blocked or already touching at the stand-off
+        double free = 0.0, hit = -1.0;
+        for (double s = options_.slideStep; s <= maxTravel; s += options_.slideStep)
+        {
+            if (handBlocked(td, at(s), touching))
+                return false;  // an obstacle before the target
+            if (touching)
+            {
+                hit = s;
+                break;
+            }
+            free = s;
+        }
+        if (hit < 0.0)
+            return false;
+        while (hit - free > 2e-4)
+        {
+            const double mid = 0.5 * (free + hit);
+            const bool blocked = handBlocked(td, at(mid), touching);
+            if (blocked || touching)
+                hit = mid;
+            else
+                free = mid;
+        }
+        X_WG = at(std::max(0.0, free - options_.contactGap));
+        return true;
+    }
+
+    Eigen::Isometry3d GraspGoalRegion::preGraspPose(const Eigen::Isometry3d &X_WG) const
+    {
+        Eigen::Isometry3d X = X_WG;
+        X.translation() -= options_.approach.standoff * X_WG.linear().col(2);
+        return X;
+    }
+
+    bool GraspGoalRegion::attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local) const
+    {
+        ++local.attempts;
+        const ApproachCandidate cand = rules_.sample(td.rng);
+        if (cand.rule < 0)
+        {
+            ++local.noCandidate;
+            return false;
+        }
+        const Eigen::Isometry3d X_WG0 = X_WO_ * cand.X_OG;
+        Eigen::Isometry3d X_WG;
+        if (!slideToContact(X_WG0, cand.spread, X_WG))
+        {
+            ++local.handBlocked;
+            return false;
+        }
+        const RobotModel &model = *scene_->robot();
+        IkRequest req;
+        req.X_WF = X_WG;
+        req.maxAttempts = options_.ikAttempts;
+        IkResult ik;
+        auto t0 = std::chrono::steady_clock::now();
+        const bool ikOk = solveIk(model, td.robot, req, td.rng, ik);
+        local.timeIk += since(t0);
+        if (!ikOk)
+        {
+            ++local.ikFailed;
+            if (local.closestIkError < 0.0 || ik.positionError < local.closestIkError)
+                local.closestIkError = ik.positionError;
+            return false;
+        }
+        const Eigen::VectorXd preshape = checker_->hand().preshape(cand.spread);
+        ompl::base::State *s = si_->allocState();
+        ArmStateSpace::copyFromArm(ik.q, s);
+        const bool armOk = !inCollision(*scene_, td.collision, ik.q, preshape) && si_->isValid(s);
+        if (!armOk)
+        {
+            si_->freeState(s);
+            ++local.armInCollision;
+            return false;
+        }
+        GraspEvaluation ev;
+        t0 = std::chrono::steady_clock::now();
+        const bool accepted = checker_->evaluate(ik.q, cand.spread, ev);
+        local.timeScoring += since(t0);
+        if (!accepted)
+        {
+            si_->freeState(s);
+            ++local.graspRejected;
+            local.lastRejection = ev.reason;
+            return false;
+        }
+        // Pre-grasp: IK seeded by the grasp state, then the straight approach back to the grasp.
+        IkRequest preReq;
+        preReq.X_WF = preGraspPose(X_WG);
+        preReq.seed = &ik.q;
+        preReq.maxAttempts = 2;
+        IkResult pre;
+        t0 = std::chrono::steady_clock::now();
+        const bool preOk = solveIk(model, td.robot, preReq, td.rng, pre);
+        local.timeIk += since(t0);
+        bool approachOk = preOk;
+        if (preOk)
+        {
+            // The arm travels with the planning hand (the validity checker's); at the pre-grasp the spread
+            // turns to the preshape, then the hand approaches along G z with the preshape.
+            ompl::base::State *p = si_->allocState();
+            ArmStateSpace::copyFromArm(pre.q, p);
+            approachOk = si_->isValid(p);
+            si_->freeState(p);
+            const int spreadSteps = std::max(1, static_cast<int>(std::ceil(std::abs(cand.spread) / 0.1)));
+            for (int k = 1; k <= spreadSteps && approachOk; ++k)
+                approachOk = !inCollision(*scene_, td.collision, pre.q,
+                                          checker_->hand().preshape(cand.spread * static_cast<double>(k) / spreadSteps));
+            const int n = std::max(2, static_cast<int>(std::ceil((pre.q - ik.q).cwiseAbs().maxCoeff() / 0.01)));
+            for (int k = 0; k <= n && approachOk; ++k)
+            {
+                const ArmVector qk = pre.q + (ik.q - pre.q) * (static_cast<double>(k) / n);
+                approachOk = !inCollision(*scene_, td.collision, qk, preshape);
+            }
+        }
+        si_->freeState(s);
+        if (!approachOk)
+        {
+            ++local.preGraspFailed;
+            return false;
+        }
+        grasp.q = ik.q;
+        grasp.preGrasp = pre.q;
+        armForwardKinematics(model, td.robot, ik.q);
+        grasp.X_WG = td.robot.X_WL[model.graspFrame()];  // the pose actually reached (IK tolerance)
+        grasp.spread = cand.spread;
+        grasp.preshape = preshape;
+        grasp.handClosed = ev.qHand;
+        grasp.contacts = ev.contacts;
+        grasp.quality = ev.score;
+        grasp.forceClosure = ev.forceClosure;
+        grasp.formClosureMargin = ev.formClosureMargin;
+        grasp.internalForceMargin = ev.internalForceMargin;
+        grasp.rule = cand.rule;
+        grasp.approachDistance = options_.approach.standoff;
+        ++local.found;
+        return true;
+    }
+
+    bool GraspGoalRegion::findGrasp(Grasp &grasp, const std::function<bool()> &interrupted,
+                                    GraspGoalStatistics *out) const
+    {
+        if (exhausted_)
+            return false;
+        const auto t0 = std::chrono::steady_clock::now();
+        ThreadData &td = data_.local();
+        GraspGoalStatistics local;
+        bool ok = false;
+        for (int a = 0; a < options_.attemptsPerSample && !ok; ++a)
+        {
+            if (interrupted && interrupted())
+                break;
+            ok = attempt(td, grasp, local);
+        }
+        local.timeTotal = since(t0);
+        if (out)
+        {
+            out->attempts += local.attempts;
+            out->found += local.found;
+            out->timeIk += local.timeIk;
+            out->timeScoring += local.timeScoring;
+            out->timeTotal += local.timeTotal;
+        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        stats_.attempts += local.attempts;
+        stats_.noCandidate += local.noCandidate;
+        stats_.handBlocked += local.handBlocked;
+        stats_.ikFailed += local.ikFailed;
+        stats_.armInCollision += local.armInCollision;
+        stats_.graspRejected += local.graspRejected;
+        stats_.preGraspFailed += local.preGraspFailed;
+        stats_.found += local.found;
+        stats_.timeIk += local.timeIk;
+        stats_.timeScoring += local.timeScoring;
+        stats_.timeTotal += local.timeTotal;
+        if (local.closestIkError >= 0.0 && (stats_.closestIkError < 0.0 || local.closestIkError < stats_.closestIkError))
+            stats_.closestIkError = local.closestIkError;
+        if (!local.lastRejection.empty())
+            stats_.lastRejection = local.lastRejection;
+        if (ok)
+            grasps_.push_back(grasp);
+        else if (grasps_.empty() && stats_.attempts >= options_.maxFailedAttempts)
+            exhausted_ = true;
+        return ok;
+    }
+
+    void GraspGoalRegion::sampleGoal(ompl::base::State *st) const
+    {
+        ThreadData &td = data_.local();
+        bool reuse = false;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            reuse = !grasps_.empty() && options_.reuseProbability > 0.0 && td.rng.uniform01() < options_.reuseProbability;
+        }
+        Grasp g;
+        if (!reuse)
+        {
+            // Search until a grasp is found, or (none found yet) the attempt budget is exhausted, or (some
+            // exist) one round failed: then reuse a stored grasp. OMPL's 1.5 PlannerInputStates warns for
+            // every invalid sample, so the region does not hand out placeholders while it can still search.
+            while (true)
+            {
+                if (findGrasp(g))
+                {
+                    ArmStateSpace::copyFromArm(g.q, st);
+                    return;
+                }
+                if (exhausted_ || graspCount() > 0)
+                    break;
+            }
+        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!grasps_.empty())
+        {
+            const std::size_t i = static_cast<std::size_t>(td.rng.uniformInt(0, static_cast<int>(grasps_.size()) - 1));
+            ArmStateSpace::copyFromArm(grasps_[i].q, st);
+            return;
+        }
+        // Nothing found: an out-of-bounds state (OMPL's PlannerInputStates skips it).
+        double *v = st->as<ompl::base::RealVectorStateSpace::StateType>()->values;
+        for (int i = 0; i < kArmDof; ++i)
+            v[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+
+    unsigned int GraspGoalRegion::maxSampleCount() const
+    {
+        if (!exhausted_)
+            return std::numeric_limits<unsigned int>::max();
+        std::lock_guard<std::mutex> lock(mutex_);
+        return static_cast<unsigned int>(grasps_.size());
+    }
+
+    bool GraspGoalRegion::couldSample() const
+    {
+        return !exhausted_;
+    }
+
+    double GraspGoalRegion::distanceGoal(const ompl::base::State *st) const
+    {
+        ThreadData &td = data_.local();
+        ArmVector q;
+        ArmStateSpace::copyToArm(st, q);
+        if (!q.allFinite())
+            return std::numeric_limits<double>::infinity();
+        armForwardKinematics(*scene_->robot(), td.robot, q);
+        const Eigen::Isometry3d X = td.robot.X_WL[scene_->robot()->graspFrame()];
+        double best = std::numeric_limits<double>::infinity();
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const Grasp &g : grasps_)
+            best = std::min(best, poseDistance(X, g.X_WG));
+        if (grasps_.empty())
+        {
+            // no grasp yet: distance of the grasp frame to the target surface
+            best = std::abs(primitive_->signedDistance(X_WO_.inverse() * X.translation()));
+            best += 1.0;  // never below the threshold without a grasp
+        }
+        return best;
+    }
+
+    bool GraspGoalRegion::isSatisfied(const ompl::base::State *st, double *distance) const
+    {
+        const double d = distanceGoal(st);
+        if (distance)
+            *distance = d;
+        if (!(d <= threshold_))
+            return false;
+        ArmVector q;
+        ArmStateSpace::copyToArm(st, q);
+        Grasp g;
+        if (!graspForState(q, g))
+            return false;
+        GraspEvaluation ev;
+        return checker_->evaluate(q, g.spread, ev);
+    }
+
+    std::size_t GraspGoalRegion::graspCount() const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return grasps_.size();
+    }
+
+    Grasp GraspGoalRegion::grasp(std::size_t i) const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (i >= grasps_.size())
+            throwError("GraspGoalRegion::grasp: index ", i, " out of range (", grasps_.size(), " grasps)");
+        return grasps_[i];
+    }
+
+    bool GraspGoalRegion::graspForState(const ArmVector &q, Grasp &out) const
+    {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            for (const Grasp &g : grasps_)
+                if ((g.q - q).cwiseAbs().maxCoeff() <= 1e-9)
+                {
+                    out = g;
+                    return true;
+                }
+        }
+        ThreadData &td = data_.local();
+        armForwardKinematics(*scene_->robot(), td.robot, q);
+        const Eigen::Isometry3d X = td.robot.X_WL[scene_->robot()->graspFrame()];
+        double best = threshold_;
+        bool found = false;
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const Grasp &g : grasps_)
+        {
+            const double d = poseDistance(X, g.X_WG);
+            if (d <= best)
+            {
+                best = d;
+                out = g;
+                found = true;
+            }
+        }
+        return found;
+    }
+
+    void GraspGoalRegion::addGrasp(const Grasp &grasp) const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        grasps_.push_back(grasp);
+        ++stats_.found;
+    }
+
+    void GraspGoalRegion::clear()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        grasps_.clear();
+        stats_ = GraspGoalStatistics();
+        exhausted_ = false;
+    }
+
+    GraspGoalStatistics GraspGoalRegion::statistics() const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return stats_;
+    }
+
+    std::string GraspGoalRegion::failureReason() const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!grasps_.empty())
+            return "";
+        std::ostringstream os;
+        os.precision(3);
+        const GraspGoalStatistics &s = stats_;
+        if (s.attempts == 0)
+            return "no grasp searched yet";
+        if (s.noCandidate == s.attempts)
+            os << "target " << target_ << " (" << primitive_->describe() << ") does not fit the hand for any approach rule";
+        else if (s.ikFailed > 0 && s.ikFailed + s.handBlocked + s.noCandidate == s.attempts && s.ikFailed >= s.handBlocked)
+            os << "target " << target_ << " out of reach: closest IK error " << s.closestIkError << " m";
+        else if (s.handBlocked == s.attempts)
+            os << "target " << target_ << ": every approach is blocked by obstacles";
+        else
+        {
+            os << "no grasp of " << target_ << " after " << s.attempts << " attempts (hand blocked " << s.handBlocked
+               << ", IK failed " << s.ikFailed << ", arm in collision " << s.armInCollision << ", grasp rejected "
+               << s.graspRejected << ", pre-grasp failed " << s.preGraspFailed << ")";
+            if (s.closestIkError >= 0.0)
+                os << "; closest IK error " << s.closestIkError << " m";
+            if (!s.lastRejection.empty())
+                os << "; last rejection: " << s.lastRejection;
+        }
+        return os.str();
+    }
+}  // namespace ompl_grasp

@@ -1,0 +1,227 @@
+/* ompl_grasp: Miller-style approach directions and preshapes per primitive shape. */
+#ifndef OMPL_GRASP_GOALS_APPROACH_RULES_H
+#define OMPL_GRASP_GOALS_APPROACH_RULES_H
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/goals/Primitive.h"
+
+namespace ompl_grasp
+{
+    /** \brief BarrettHand preshapes as spread angles (rad, the spread joint of F1/F2, range 0..pi). */
+    namespace spread
+    {
+        /** \brief "Two opposing one": F1 and F2 side by side (-x of G) opposing F3 (+x of G). */
+        constexpr double twoOpposingOne = 0.0;
+        /** \brief "Circle": three fingers about 120 deg apart (F1/F2 spread 60 deg each). */
+        constexpr double circle = 1.0471975511965976;
+        /** \brief "T": F1 and F2 opposing each other across the palm, F3 perpendicular. */
+        constexpr double tee = 1.5707963267948966;
+    }  // namespace spread
+
+    /** \brief Settings of ApproachRules (the request). Defaults follow Miller et al. 2003 where the paper gives
+        a value (80 mm stand-off) and are otherwise chosen for the BH8-280 and table-top objects.
+
+        Sampling jitter, applied by ApproachRules::sample() in this order to the nominal frame of a rule:
+        1. surface offset: the target point slides over the rule's patch. Along G y (the direction in which
+           the fingers do not close) it ranges over the whole patch shrunk by \a edgeMargin (sides of solids of
+           revolution: the whole admissible height and every azimuth; box faces: the whole face extent along
+           G y); across (along G x) and on caps it moves at most \a maxSurfaceOffset from the nominal point
+           (the ellipsoid's principal-axis rule: at most maxSurfaceOffset along G x and G y, projected back
+           onto the surface); the sphere, capsule-end and ellipsoid-normal rules draw the direction or the
+           surface point (area-uniform) at random instead, and the apex rule keeps the apex;
+        2. tilt: the approach axis G z is tilted away from the surface normal by an angle in [0, maxTilt]
+           (uniform over the spherical cap), about a uniformly drawn axis perpendicular to z;
+        3. roll about the tilted G z: uniform in [-pi, pi) for circle-preshape rules (sphere, caps, apex,
+           capsule ends), otherwise uniform in [-maxRoll, maxRoll] (two-opposing-one rules also pick the
+           180 deg flipped hand, which swaps the sides of F3 and F1/F2, with probability 1/2).
+        The origin of G is then placed \a standoff metres before the target point along the tilted G z. */
+    struct ApproachOptions
+    {
+        /** \brief Distance (m, >= 0) from the grasp centre point to the surface along the approach axis at
+            the candidate pose (Miller: approach starts ~80 mm outside the surface). */
+        double standoff = 0.08;
+
+        /** \brief Largest object width (m, > 0) the open hand can close around. A rule whose grasp width
+            (the object's extent across the closing direction) exceeds it produces no candidates. */
+        double maxAperture = 0.18;
+
+        /** \brief Size of the deterministic direction set used by the sphere, the capsule ends and the
+            ellipsoid surface-normal rule: 6 (faces of a cube), 14 (faces and corners) or 26 (faces, edges and
+            corners of the 3x3x3 lattice). */
+        int directionCount = 26;
+
+        /** \brief Azimuths (>= 1) of the base side approaches of solids of revolution (cylinder, cone,
+            frustum, capsule), evenly spaced starting at +x. */
+        int sideAzimuths = 8;
+
+        /** \brief Heights (>= 1) of the base side approaches along the generatrix, evenly spread over the
+            admissible part of the side (cell centres). */
+        int sideLevels = 3;
+
+        /** \brief Minimum distance (m, >= 0) of a target point from an edge (rim) of the face it lies on,
+            where the geometry allows it (a face smaller than twice the margin uses its centre line). */
+        double edgeMargin = 0.01;
+
+        /** \brief Largest offset (m, >= 0) of a sampled target point from the nominal point across the
+            closing direction and on caps. */
+        double maxSurfaceOffset = 0.01;
+
+        /** \brief Largest tilt (rad, in [0, pi/2)) of the sampled approach axis from the surface normal. */
+        double maxTilt = 0.17453292519943295;  // 10 deg
+
+        /** \brief Largest roll jitter (rad, in [0, pi]) about the approach axis for rules with a preferred
+            roll. */
+        double maxRoll = 0.2617993877991494;  // 15 deg
+
+        /** \brief Optional sampling weights (>= 0, finite, not all zero over the feasible rules), one per rule
+            of the primitive's rule table (see ApproachRules); empty = the defaults listed there. Weights only
+            affect sample(); candidates() always lists every feasible rule. */
+        std::vector<double> ruleWeights;
+
+        /** \brief Throws ompl_grasp::Error naming the field if a value is out of range. */
+        void validate() const;
+    };
+
+    /** \brief One approach: where the hand's grasp frame G starts, and with which preshape. */
+    struct ApproachCandidate
+    {
+        /** \brief Pose of the grasp frame G in the object frame O at the stand-off position: +z of G points
+            along the approach direction toward the object, and the ray from the origin along +z first meets the
+            surface after exactly \a standoff metres; the fingers close in the G x-z plane (F3 on +x). */
+        Eigen::Isometry3d X_OG{Eigen::Isometry3d::Identity()};
+        /** \brief Preshape spread (rad, 0..pi; see ompl_grasp::spread). */
+        double spread{0.0};
+        /** \brief Stand-off distance along G z (m). */
+        double standoff{0.0};
+        /** \brief Index of the producing rule in ApproachRules::rules(), -1 if none. */
+        int rule{-1};
+    };
+
+    /** \brief Description of one rule of a primitive (for statistics and configuration). */
+    struct ApproachRuleInfo
+    {
+        /** \brief Rule name, e.g. "cylinder_side". */
+        std::string name;
+        /** \brief Sampling weight in effect (default or from ApproachOptions::ruleWeights). */
+        double weight{0.0};
+        /** \brief Preshape spread used by the rule (rad). */
+        double spread{0.0};
+        /** \brief Whether the roll about the approach axis is free (circle preshape rules). */
+        bool anyRoll{false};
+        /** \brief Whether the object fits the hand for this rule (a rule that is not feasible has no
+            candidates and is never sampled). */
+        bool feasible{false};
+        /** \brief Number of base candidates of the rule in candidates(). */
+        std::size_t candidateCount{0};
+    };
+
+    namespace detail
+    {
+        class ApproachRule;
+    }
+
+    /** \brief Approach directions and preshapes for one primitive, after Miller, Knoop, Christensen & Allen,
+        "Automatic grasp planning using shape primitives", ICRA 2003.
+
+        All frames are in the primitive's frame O (see ApproachCandidate for G). The fingers close in the G x-z
+        plane, so a two-opposing-one grasp (spread 0) squeezes the object along G x; "width" below is the
+        object's extent that the hand must close around, and rules whose width exceeds
+        ApproachOptions::maxAperture are not feasible. Default weights are given in brackets.
+
+        Rule tables (the index is the rule index of ApproachCandidate::rule):
+        - sphere: 0 "sphere_directions" [1]: through the centre along each direction of the direction set
+          (sample(): uniform direction), circle preshape, any roll; width = diameter.
+        - ellipsoid: 0 "ellipsoid_principal_axes" [1]: along +-x, +-y, +-z onto the axis end points, G x along
+          the shorter of the two other axes (both signs), spread 0; width = twice that semi-axis.
+          1 "ellipsoid_surface_normals" [1]: against the outward normal at the points whose normals are the
+          non-axis directions of the direction set (sample(): area-uniform surface points), G x along the
+          tangent projection of the shorter of the two axes least aligned with the normal, spread 0.
+        - box: 0 "box_face_short_side" [1]: along each of the 6 face normals onto the face centre, G x along
+          the shorter side of the face (both signs), spread 0; width = shorter side.
+          1 "box_face_long_side" [0.25]: the same hand rolled by 90 deg (G x along the longer side) when the
+          longer side fits (width = longer side); on a square face the two rules use the two face axes.
+        - cylinder: 0 "cylinder_side" [2]: perpendicular to the axis toward it at sideAzimuths x sideLevels
+          points of the side, G y parallel to the axis (both signs), spread 0; width = diameter.
+          1 "cylinder_bottom_cap", 2 "cylinder_top_cap" [0.5 each]: along +z / -z onto the cap centres,
+          circle preshape, base rolls 0, 90, 180, 270 deg, any roll; width = diameter.
+        - cone: 0 "cone_side" [2]: against the normal of the slanted surface (tilted toward the base), toward
+          the axis, G y along the generatrix toward the apex (both signs), spread 0; width = local diameter
+          (levels restricted to where it fits). 1 "cone_base" [0.5]: along +z onto the base centre, circle
+          preshape; width = base diameter. 2 "cone_apex" [0.5]: along -z onto the apex, circle preshape, any
+          roll; always feasible (the fingers close around the narrow tip).
+        - truncated cone: 0 "truncated_cone_side" [2] as the cone side; 1 "truncated_cone_bottom_cap",
+          2 "truncated_cone_top_cap" [0.5 each] as the cylinder caps (width = that cap's diameter); with a top
+          radius of 0 rule 2 is "truncated_cone_apex" as for the cone.
+        - capsule: 0 "capsule_side" [2] as the cylinder side over the cylindrical part (no edge margin: the
+          side blends into the ends); 1 "capsule_ends" [1]: through the centre of either hemisphere along the
+          direction-set directions pointing out of that end (z > 0 top, z < 0 bottom), circle preshape, any
+          roll (sample(): uniform direction); width = diameter.
+
+        Every candidate approaches along the surface normal of its target point (so the signed distance of the
+        origin of X_OG equals the stand-off); sample() adds the jitter documented in ApproachOptions, after
+        which the ray from the origin still meets the surface at the stand-off distance (the tilt is below
+        90 deg from the normal of a convex shape). The object is immutable and sample() is const and
+        allocation-free: safe from several threads, each with its own ompl::RNG. */
+    class ApproachRules
+    {
+    public:
+        /** \brief Build the rules and base candidates for \a primitive. Throws ompl_grasp::Error if
+            \a primitive is null, or an option is invalid (ApproachOptions::validate, or ruleWeights of the
+            wrong size). */
+        explicit ApproachRules(PrimitivePtr primitive, ApproachOptions options = {});
+
+        /** \brief The primitive the rules are for. */
+        const PrimitivePtr &primitive() const
+        {
+            return primitive_;
+        }
+
+        /** \brief The options in effect. */
+        const ApproachOptions &options() const
+        {
+            return options_;
+        }
+
+        /** \brief The rule table of the primitive, in priority order (see the class comment). */
+        const std::vector<ApproachRuleInfo> &rules() const
+        {
+            return infos_;
+        }
+
+        /** \brief The deterministic base set: the candidates of every feasible rule, grouped by rule in rule
+            order. Empty if the object does not fit the hand for any rule. */
+        const std::vector<ApproachCandidate> &candidates() const
+        {
+            return candidates_;
+        }
+
+        /** \brief Whether no rule is feasible (then sample() returns rule == -1). */
+        bool empty() const
+        {
+            return totalWeight_ <= 0.0;
+        }
+
+        /** \brief A random approach: pick a feasible rule with probability proportional to its weight, draw its
+            continuous parameters and apply the jitter of ApproachOptions. Uses only \a rng (same state, same
+            result). If no rule is feasible the result has rule == -1, X_OG = identity and spread 0. */
+        ApproachCandidate sample(ompl::RNG &rng) const;
+
+    private:
+        PrimitivePtr primitive_;
+        ApproachOptions options_;
+        std::vector<std::shared_ptr<const detail::ApproachRule>> rules_;
+        std::vector<ApproachRuleInfo> infos_;
+        std::vector<ApproachCandidate> candidates_;
+        std::vector<double> cumulativeWeights_;
+        double totalWeight_{0.0};
+    };
+}  // namespace ompl_grasp
+
+#endif

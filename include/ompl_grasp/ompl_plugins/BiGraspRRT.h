@@ -1,0 +1,189 @@
+/* ompl_grasp: BiGrasp-RRT, a start tree plus a forest of goal trees rooted at grasps. */
+#ifndef OMPL_GRASP_OMPL_PLUGINS_BI_GRASP_RRT_H
+#define OMPL_GRASP_OMPL_PLUGINS_BI_GRASP_RRT_H
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/goals/GraspGoalRegion.h"
+#include "ompl_grasp/ompl_plugins/detail/GraspApproach.h"
+
+namespace ompl_grasp
+{
+    OMPL_CLASS_FORWARD(BiGraspRRT);
+
+    /** \brief Timing and counters of one solve (seconds), as the seed's breakdown asks. */
+    struct GraspPlannerTiming
+    {
+        double total = 0.0;
+        double rrt = 0.0;       ///< tree growth and connection (total minus the rest)
+        double approach = 0.0;  ///< approach movements (hand slide, pre-grasp checks, Jacobian approach)
+        double scoring = 0.0;   ///< hand closing + force closure + scorer
+        double ik = 0.0;        ///< inverse kinematics for goal sampling
+        long graspAttempts = 0;
+        long goalRoots = 0;
+        double graspQuality = 0.0;  ///< quality of the grasp the solution ends in
+    };
+
+    /** \brief BiGrasp-RRT (the seed's bidirectional Grasp-RRT): a start tree and a forest of goal trees, grown
+        and connected RRT-Connect style.
+
+        Goal roots come from the goal: with a GraspGoalRegion, GraspGoalRegion::findGrasp() gives a grasp whose
+        pre-grasp (stand-off) state becomes a new root, and the solution path ends pre-grasp -> grasp state (the
+        straight approach the region verified with the preshape). A new root is searched with probability
+        `new_goal_probability` per iteration, or whenever the forest is empty. With any other
+        GoalSampleableRegion the roots are its samples (a goal-forest RRT-Connect). Optionally
+        (`grasp_probability` > 0, GraspGoalRegion only) a GraspRRT approach step from a random start-tree node is
+        tried as an extra source of grasps.
+
+        Parameters (declareParam): range, new_goal_probability, grasp_probability, approach_step_translation,
+        approach_step_rotation, max_approach_steps, min_quality, min_contacts, scorer. Run properties (in
+        getPlannerData, hence the Benchmark log) and progress properties: time_rrt, time_approach,
+        time_scoring, time_ik REAL, grasp_attempts, goal_roots INTEGER, grasp_quality REAL.
+
+        @par External documentation
+        N. Vahrenkamp, M. Do, T. Asfour, R. Dillmann, Integrated grasp and motion planning, ICRA 2010,
+        DOI: 10.1109/ROBOT.2010.5509377. J. J. Kuffner, S. M. LaValle, RRT-Connect, ICRA 2000,
+        DOI: 10.1109/ROBOT.2000.844730. */
+    class BiGraspRRT : public ompl::base::Planner
+    {
+    public:
+        explicit BiGraspRRT(const ompl::base::SpaceInformationPtr &si);
+        ~BiGraspRRT() override;
+
+        ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
+        void clear() override;
+        void setup() override;
+        void getPlannerData(ompl::base::PlannerData &data) const override;
+
+        void setRange(double r)
+        {
+            maxDistance_ = r;
+        }
+        double getRange() const
+        {
+            return maxDistance_;
+        }
+        void setNewGoalProbability(double p);
+        double getNewGoalProbability() const
+        {
+            return newGoalProbability_;
+        }
+        void setGraspProbability(double p);
+        double getGraspProbability() const
+        {
+            return graspProbability_;
+        }
+        void setApproachStepTranslation(double v)
+        {
+            approach_.stepTranslation = v;
+        }
+        double getApproachStepTranslation() const
+        {
+            return approach_.stepTranslation;
+        }
+        /** \brief Degrees (the parameter is in degrees for readability; stored in rad). */
+        void setApproachStepRotation(double deg)
+        {
+            approach_.stepRotation = deg * M_PI / 180.0;
+        }
+        double getApproachStepRotation() const
+        {
+            return approach_.stepRotation * 180.0 / M_PI;
+        }
+        void setMaxApproachSteps(int n)
+        {
+            approach_.maxSteps = n;
+        }
+        int getMaxApproachSteps() const
+        {
+            return approach_.maxSteps;
+        }
+        void setMinQuality(double q)
+        {
+            minQuality_ = q;
+        }
+        double getMinQuality() const
+        {
+            return minQuality_;
+        }
+        void setMinContacts(int n)
+        {
+            minContacts_ = n;
+        }
+        int getMinContacts() const
+        {
+            return minContacts_;
+        }
+        /** \brief "epsilon" | "lp" | "harada"; throws ompl_grasp::Error otherwise. */
+        void setScorer(const std::string &name);
+        const std::string &getScorer() const
+        {
+            return scorer_;
+        }
+
+        /** \brief Breakdown of the last solve(). */
+        GraspPlannerTiming timing() const;
+
+    protected:
+        BiGraspRRT(const ompl::base::SpaceInformationPtr &si, const std::string &name);
+
+        struct Motion
+        {
+            ompl::base::State *state = nullptr;
+            Motion *parent = nullptr;
+            const ompl::base::State *root = nullptr;
+            bool startTree = true;
+            int grasp = -1;  ///< goal roots with a GraspGoalRegion: index into grasps_
+        };
+        using TreeData = std::shared_ptr<ompl::NearestNeighbors<Motion *>>;
+        enum GrowState
+        {
+            TRAPPED,
+            ADVANCED,
+            REACHED
+        };
+
+        GrowState growTree(TreeData &tree, Motion *target, Motion *&added);
+        bool addGoalRoot(const ompl::base::PlannerTerminationCondition &ptc, GraspGoalRegion *region);
+        bool tryApproach(const ompl::base::PlannerTerminationCondition &ptc, GraspGoalRegion &region, Motion *&last,
+                         Grasp &grasp);
+        void buildSolution(Motion *startSide, Motion *goalSide, GraspGoalRegion *region);
+        void freeMemory();
+        double distance(const Motion *a, const Motion *b) const
+        {
+            return si_->distance(a->state, b->state);
+        }
+        void publishTiming();
+        void addStartStates();
+        void finishTiming(std::chrono::steady_clock::time_point tStart, double totalBefore);
+
+        ompl::base::StateSamplerPtr sampler_;
+        TreeData tStart_, tGoal_;
+        std::vector<Motion *> motions_;
+        std::vector<Grasp> grasps_;
+        double maxDistance_ = 0.0;
+        double newGoalProbability_ = 0.1;
+        double graspProbability_ = 0.0;
+        double minQuality_ = 0.0;
+        int minContacts_ = 3;
+        std::string scorer_ = "epsilon";
+        detail::ApproachSettings approach_;
+        ompl::RNG rng_;
+        std::unique_ptr<RobotData> robotData_;
+
+        GraspPlannerTiming timing_;
+        std::atomic<double> pTimeRrt_{0.0}, pTimeApproach_{0.0}, pTimeScoring_{0.0}, pTimeIk_{0.0}, pQuality_{0.0};
+        std::atomic<long> pAttempts_{0}, pRoots_{0};
+        std::pair<ompl::base::State *, ompl::base::State *> connectionPoint_{nullptr, nullptr};
+    };
+}  // namespace ompl_grasp
+
+#endif

@@ -1,0 +1,141 @@
+/* ompl_grasp: one-stop setup of a grasp planning query (like OMPL's SimpleSetup / app layer). */
+#ifndef OMPL_GRASP_OMPL_PLUGINS_GRASP_PROBLEM_H
+#define OMPL_GRASP_OMPL_PLUGINS_GRASP_PROBLEM_H
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/SimpleSetup.h>
+
+#include "ompl_grasp/goals/GraspGoalRegion.h"
+#include "ompl_grasp/state_spaces/ArmStateSpace.h"
+#include "ompl_grasp/validity/ArmValidityChecker.h"
+#include "ompl_grasp/validity/Scene.h"
+
+namespace ompl_grasp
+{
+    /** \brief The grasp a solution ends in. */
+    struct GraspResult
+    {
+        bool valid = false;              ///< a solution exists and its last state is a stored, re-validated grasp
+        std::string reason;              ///< why not (when !valid)
+        ArmVector graspState = ArmVector::Zero();
+        ArmVector preGraspState = ArmVector::Zero();
+        Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+        double spread = 0.0;
+        Eigen::VectorXd preshape;        ///< open hand vector
+        Eigen::VectorXd handJoints;      ///< closed hand vector
+        std::vector<Contact> contacts;   ///< world frame
+        double quality = 0.0;            ///< scorer value
+        std::string scorer;
+        bool forceClosure = false;
+        double formClosureMargin = 0.0;
+        double internalForceMargin = 0.0;
+    };
+
+    /** \brief Wires robot (URDF), scene (YAML), target and start into a ready ompl::geometric::SimpleSetup:
+        ArmStateSpace, ArmValidityChecker (hand open at spread 0 while the arm travels), GraspGoalRegion as the
+        goal (which verifies, per grasp, the turn to the preshape at the pre-grasp and the straight approach).
+
+        \code
+        ompl_grasp::GraspProblem::Config cfg;
+        cfg.robot = "robots/wam7_bh280.urdf"; cfg.scene = "scenes/motion_bench_maker/table.yaml"; cfg.target = "Can1";
+        ompl_grasp::GraspProblem problem(cfg);
+        auto &ss = problem.simpleSetup();
+        ss.setPlanner(std::make_shared<ompl::geometric::RRTConnect>(ss.getSpaceInformation()));
+        if (ss.solve(5.0)) { ompl_grasp::GraspResult r = problem.graspResult(); }
+        \endcode */
+    class GraspProblem
+    {
+    public:
+        struct Config
+        {
+            std::string robot;                      ///< URDF path
+            std::string scene;                      ///< scene YAML path
+            std::string target;                     ///< object id; empty: the scene's ompl_grasp.target
+            std::optional<BasePose> basePose;       ///< default: the scene's base_pose, else the origin
+            std::optional<double> handYaw;          ///< default: the scene's hand_yaw, else 0
+            std::optional<std::vector<double>> start;  ///< default: the scene's start
+            GraspGoalOptions goal;                  ///< goal region options (scorer, approach, acceptance)
+            /** \brief SpaceInformation::setStateValidityCheckingResolution (fraction of the space extent,
+                ~13 rad for the WAM: 0.001 ~ 0.013 rad between checks). */
+            double validityResolution = 0.001;
+        };
+
+        /** \brief Throws ompl_grasp::Error for bad files, unknown targets, a missing/invalid start. */
+        explicit GraspProblem(const Config &config);
+
+        ompl::geometric::SimpleSetup &simpleSetup()
+        {
+            return *ss_;
+        }
+        const ompl::geometric::SimpleSetupPtr &simpleSetupPtr() const
+        {
+            return ss_;
+        }
+        const ompl::base::SpaceInformationPtr &spaceInformation() const
+        {
+            return ss_->getSpaceInformation();
+        }
+        const Config &config() const
+        {
+            return config_;
+        }
+        const Scene &scene() const
+        {
+            return scene_;
+        }
+        const RobotModelPtr &robotModel() const
+        {
+            return model_;
+        }
+        const CollisionScenePtr &collisionScene() const
+        {
+            return collision_;
+        }
+        const GraspGoalRegionPtr &goalRegion() const
+        {
+            return goal_;
+        }
+        const ArmValidityCheckerPtr &validityChecker() const
+        {
+            return checker_;
+        }
+        const ArmVector &startState() const
+        {
+            return start_;
+        }
+        /** \brief Replace the start state (validated; throws Error if out of limits or in collision). */
+        void setStartState(const ArmVector &q);
+
+        /** \brief The grasp the current solution path ends in (re-validated). */
+        GraspResult graspResult() const;
+        /** \brief Grasp record for any stored grasp state. */
+        GraspResult graspResultFor(const ArmVector &graspState) const;
+
+        /** \brief The solution path made executable: it is cut at the latest state from which the grasp's
+            pre-grasp state is directly reachable, then runs to the pre-grasp (hand at spread 0), where the hand
+            turns to its preshape, and ends with the straight stand-off approach to the grasp state (both
+            verified by the goal region). \a approachVerified (optional) tells whether that worked; if not, the
+            raw solution path is returned. Empty path if there is no solution. */
+        ompl::geometric::PathGeometric executionPath(bool *approachVerified = nullptr) const;
+
+        /** \brief Forget stored grasps and the last solution (keeps the setup); for repeated runs. */
+        void clear();
+
+    private:
+        Config config_;
+        Scene scene_;
+        RobotModelPtr model_;
+        CollisionScenePtr collision_;
+        std::shared_ptr<ArmStateSpace> space_;
+        ompl::geometric::SimpleSetupPtr ss_;
+        ArmValidityCheckerPtr checker_;
+        GraspGoalRegionPtr goal_;
+        ArmVector start_ = ArmVector::Zero();
+    };
+}  // namespace ompl_grasp
+
+#endif

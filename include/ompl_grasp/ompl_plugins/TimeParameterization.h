@@ -1,0 +1,233 @@
+/* ompl_grasp: time parameterisation of joint-space paths (approach, hand close, lift) under joint velocity and
+   acceleration limits, sampled at a fixed period. */
+#ifndef OMPL_GRASP_OMPL_PLUGINS_TIME_PARAMETERIZATION_H
+#define OMPL_GRASP_OMPL_PLUGINS_TIME_PARAMETERIZATION_H
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ompl_grasp/state_spaces/RobotModel.h"
+
+namespace ompl_grasp
+{
+    /** \brief The conservative published WAM joint velocity limits (rad/s): (0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5),
+        the set robots/wam7_bh280.urdf states (RobotModel::armVelocity() returns the same values). */
+    ArmVector wamConservativeVelocity();
+
+    /** \brief Default WAM joint acceleration limits (rad/s^2): (3, 3, 6, 6, 10, 10, 10).
+
+        Barrett publishes no acceleration limits; these are chosen, WAM-plausible values: well below what the
+        motors can deliver (peak joint torques of tens of N m against link inertias of about 1-2 kg m^2 about
+        J1/J2 would allow more than 10 rad/s^2), with the heavy shoulder joints slowest and the light wrist
+        fastest. With the conservative velocities a joint reaches full speed in 0.25 s (J1, J2, wrist) or
+        0.33 s (J3, J4). */
+    ArmVector wamDefaultAcceleration();
+
+    /** \brief BarrettHand finger closing speed (rad/s) on the proximal joint: a full close of 2.44 rad takes
+        about 1.0 s. The default hand speed of graspAndLift(). */
+    constexpr double kBarrettHandCloseSpeed = 2.44;
+
+    /** \brief Per-joint limits a trajectory respects, and how closely it must follow the given path. */
+    struct TrajectoryLimits
+    {
+        /** \brief Joint velocity limits (rad/s), each finite and > 0 (usually RobotModel::armVelocity()). */
+        ArmVector maxVelocity = wamConservativeVelocity();
+        /** \brief Joint acceleration limits (rad/s^2), each finite and > 0. */
+        ArmVector maxAcceleration = wamDefaultAcceleration();
+        /** \brief Largest joint-space distance (Euclidean, rad) by which the executed path may deviate from the
+            given polyline, >= 0. Waypoints that lie within this distance of the straight segment joining
+            their neighbours further along (in order, no backtracking) are passed through at speed instead of
+            being treated as corners; waypoints closer than this to the previous one are dropped. The default
+            1e-6 rad (below the WAM's encoder resolution) merges exactly collinear waypoints, such as those of
+            a densified planner path, even after a round trip through text with 6+ decimals; 0 merges only
+            waypoints collinear up to rounding (1e-12 rad). Raise it (e.g. 1e-3) to pass through noisy, nearly
+            collinear waypoints. */
+        double pathTolerance = 1e-6;
+
+        /** \brief Throws ompl_grasp::Error naming the field ("TrajectoryLimits.maxVelocity[2]") if a limit
+            is not finite and > 0, or pathTolerance is not finite and >= 0. */
+        void validate() const;
+    };
+
+    /** \brief One sample of a trajectory. */
+    struct TrajectoryPoint
+    {
+        /** \brief Time (s) from the start of the trajectory. */
+        double t = 0.0;
+        /** \brief Arm joint positions (rad). */
+        ArmVector q = ArmVector::Zero();
+        /** \brief Arm joint velocities (rad/s), exact (from the profile, not finite differences). */
+        ArmVector qd = ArmVector::Zero();
+        /** \brief Hand joint positions (rad), in RobotModel hand-vector order; may be empty (no hand). */
+        Eigen::VectorXd hand;
+    };
+
+    /** \brief A named time interval of a trajectory, e.g. "approach", "close", "lift". */
+    struct TrajectoryPhase
+    {
+        std::string name;
+        /** \brief Start and end time (s); end >= start, equal for a phase without motion. */
+        double start = 0.0, end = 0.0;
+        /** \brief True for an arm path (addArmPath), false for a hand motion (addHandMotion). */
+        bool armMotion = false;
+        /** \brief For arm paths: the velocity-limited lower bound (s) of this phase's path (see
+            Trajectory::lowerBound); 0 for hand motions. */
+        double lowerBound = 0.0;
+    };
+
+    /** \brief One piece of the exact, continuous trajectory over [t0, t1]: the arm moves along a straight
+        joint-space line at constant path acceleration and the hand moves linearly.
+
+        With tau = t - t0 in [0, t1 - t0]: q(tau) = q0 + direction (sd0 tau + sdd tau^2 / 2), ending exactly
+        at q1; qd(tau) = direction (sd0 + sdd tau); hand(tau) = hand0 + (hand1 - hand0) tau / (t1 - t0).
+        For a hand motion or a hold, direction is zero. */
+    struct TrajectoryPiece
+    {
+        double t0 = 0.0, t1 = 0.0;                 ///< s
+        ArmVector q0 = ArmVector::Zero();          ///< arm at t0 (rad)
+        ArmVector q1 = ArmVector::Zero();          ///< arm at t1 (rad)
+        ArmVector direction = ArmVector::Zero();   ///< unit joint-space direction of motion (or zero)
+        double sd0 = 0.0;                          ///< path speed at t0 (rad/s, along direction)
+        double sdd = 0.0;                          ///< path acceleration (rad/s^2, along direction)
+        Eigen::VectorXd hand0, hand1;              ///< hand at t0 and t1 (rad)
+    };
+
+    /** \brief A time-parameterised arm (and hand) motion: exact pieces plus samples at a fixed period.
+
+        Produced by timeParameterize() or TrajectoryBuilder::build(). The samples start at t = 0 and are
+        spaced exactly dt apart (t_k = k dt); the last one, at ceil(duration / dt) dt >= duration, holds the
+        final state (the motion ends at rest), so there are ceil(duration / dt) + 1 of them. */
+    struct Trajectory
+    {
+        /** \brief Samples at t_k = k dt (see the class comment). */
+        std::vector<TrajectoryPoint> points;
+        /** \brief Sampling period (s). */
+        double dt = 0.0;
+        /** \brief Total duration of the motion (s), the end of the last piece (not rounded to dt). */
+        double duration = 0.0;
+        /** \brief Time (s) spent in arm paths (the sum of the arm phases' durations). */
+        double armMotionDuration = 0.0;
+        /** \brief Velocity-limited lower bound (s) of the arm paths: the sum over all path segments of
+            max_j |dq_j| / v_j. No trajectory through the same waypoints that respects the velocity limits
+            can be faster unless it cuts corners; armMotionDuration >= lowerBound. */
+        double lowerBound = 0.0;
+        /** \brief Phases in time order, contiguous (each starts where the previous one ends). */
+        std::vector<TrajectoryPhase> phases;
+        /** \brief The exact continuous trajectory, pieces in time order, contiguous; sample() evaluates them. */
+        std::vector<TrajectoryPiece> pieces;
+
+        /** \brief Arm position (rad) at time \a t (s), evaluated exactly on the pieces (or, for a trajectory
+            with points but no pieces, linearly interpolated between points). Times before 0 give the
+            start, times after duration the final state. Throws ompl_grasp::Error on an empty trajectory or
+            a NaN time. Allocates nothing. */
+        ArmVector sample(double t) const;
+        /** \brief Arm velocity (rad/s) at time \a t (s); same rules as sample(); zero outside [0, duration]. */
+        ArmVector sampleVelocity(double t) const;
+        /** \brief Hand joint positions (rad) at time \a t (s); same rules as sample(). */
+        Eigen::VectorXd sampleHand(double t) const;
+        /** \brief The first phase called \a name, or nullptr. */
+        const TrajectoryPhase *findPhase(const std::string &name) const;
+
+        /** \brief CSV text: a header row "t,<armNames>,<handNames>", then one row per point with t (s), the
+            kArmDof arm positions and the hand positions (rad), each line ending in '\n', numbers in the "C"
+            locale with 12 significant digits. Throws ompl_grasp::Error if armNames does not have kArmDof
+            entries, handNames does not match the hand size of the points, or a name is empty or contains
+            a comma, quote or line break. */
+        std::string toCsv(const std::vector<std::string> &armNames, const std::vector<std::string> &handNames) const;
+    };
+
+    /** \brief Builds a trajectory phase by phase: arm paths, hand motions, arm paths, ...
+
+        Arm paths are time-optimally parameterised under the per-joint velocity and acceleration limits
+        while following the given joint-space polyline exactly (straight segments between waypoints, no
+        corner cutting; the approach and lift must stay straight):
+        - Consecutive waypoints that are collinear within TrajectoryLimits::pathTolerance are merged into one
+          straight segment, so densified planner paths are traversed without stopping at their points.
+        - On a straight segment with unit direction u the joint limits project to constant path limits,
+          sdot <= min_j v_j / |u_j| and |sddot| <= min_j a_j / |u_j|. At a real corner (a direction change
+          larger than the tolerance) the joint velocity direction changes discontinuously, so with finite
+          accelerations the path speed must be 0 there. The forward/backward pass of TOPP (time-optimal path
+          parameterisation) over this path therefore yields, per segment, the rest-to-rest bang-coast-bang
+          profile: accelerate at the limit, cruise at the velocity limit if the segment is long enough, brake
+          at the limit. This is the exact time optimum for the path and limits (no jerk limit).
+        - What makes a segment slower than its lower bound L / vs (length L, path velocity limit vs, path
+          acceleration limit as): accelerating and braking add vs / as (ratio 1 + vs^2 / (as L)); segments
+          shorter than vs^2 / as never reach full speed (time 2 sqrt(L / as)). So the ratio
+          armMotionDuration / lowerBound grows with the number of real corners and short segments; a long
+          single J1 move of 1.5 rad with the WAM defaults takes 1.125x the bound.
+
+        Hand motions hold the arm and move every hand joint linearly from \a from to \a to in the time the
+        largest joint travel takes at \a handSpeed (the BarrettHand's one motor drives all fingers at
+        constant speed).
+
+        Phases are contiguous and the state is continuous: an arm path must start at the current arm
+        configuration and both must carry the current hand (within max(pathTolerance, 1e-9) rad), otherwise
+        ompl_grasp::Error is thrown. Joint position limits and collisions are the caller's business (the
+        path is followed exactly, so a valid path stays valid). Not thread-safe (one builder per thread). */
+    class TrajectoryBuilder
+    {
+    public:
+        /** \brief Throws ompl_grasp::Error if \a limits are invalid (TrajectoryLimits::validate) or the
+            sampling period \a dt (s) is not finite and > 0. */
+        explicit TrajectoryBuilder(TrajectoryLimits limits, double dt = 0.01);
+
+        /** \brief Append an arm motion through \a waypoints (rad) with the hand held at \a hand (rad).
+
+            A single waypoint adds a zero-duration phase and sets the arm configuration (the way to start
+            with a hand motion). Throws ompl_grasp::Error if \a waypoints is empty, a value is not finite,
+            the hand size differs from the current hand, or the path does not start at the current state. */
+        void addArmPath(const std::vector<ArmVector> &waypoints, const Eigen::VectorXd &hand, const std::string &phase);
+
+        /** \brief Append a hand motion from \a from to \a to (rad) at \a handSpeed (rad/s, the speed of the
+            joint with the largest travel), the arm held at its current configuration. Duration
+            max_i |to_i - from_i| / handSpeed (0 if equal). Throws ompl_grasp::Error if no arm configuration
+            was set yet, the sizes differ (from each other or from the current hand), a value is not finite,
+            handSpeed is not finite and > 0, or \a from is not the current hand. */
+        void addHandMotion(const Eigen::VectorXd &from, const Eigen::VectorXd &to, double handSpeed,
+                           const std::string &phase);
+
+        /** \brief The trajectory so far, sampled at dt. Throws ompl_grasp::Error if nothing was added. */
+        Trajectory build() const;
+
+        /** \brief The limits in use. */
+        const TrajectoryLimits &getLimits() const
+        {
+            return limits_;
+        }
+        /** \brief The sampling period (s). */
+        double getDt() const
+        {
+            return dt_;
+        }
+
+    private:
+        TrajectoryLimits limits_;
+        double dt_;
+        std::vector<TrajectoryPiece> pieces_;
+        std::vector<TrajectoryPhase> phases_;
+        double time_ = 0.0;
+        double armMotionDuration_ = 0.0;
+        double lowerBound_ = 0.0;
+        bool hasState_ = false;
+        ArmVector arm_ = ArmVector::Zero();
+        Eigen::VectorXd hand_;
+    };
+
+    /** \brief Time-parameterise the joint-space polyline \a waypoints (rad) under \a limits, sampled every
+        \a dt (s), without a hand (empty hand vectors): one phase called "path". See TrajectoryBuilder for the
+        profile. Throws ompl_grasp::Error on an empty path, non-finite values, invalid limits or dt. */
+    Trajectory timeParameterize(const std::vector<ArmVector> &waypoints, const TrajectoryLimits &limits,
+                                double dt = 0.01);
+
+    /** \brief The grasp execution: phases "approach" (arm along \a approach with the hand at \a preshape),
+        "close" (hand from \a preshape to \a closed at \a handSpeed rad/s) and "lift" (arm along \a lift, which
+        must start at the end of \a approach, with the hand at \a closed). Throws as TrajectoryBuilder does. */
+    Trajectory graspAndLift(const std::vector<ArmVector> &approach, const Eigen::VectorXd &preshape,
+                            const Eigen::VectorXd &closed, const std::vector<ArmVector> &lift,
+                            const TrajectoryLimits &limits, double handSpeed = kBarrettHandCloseSpeed,
+                            double dt = 0.01);
+}  // namespace ompl_grasp
+
+#endif

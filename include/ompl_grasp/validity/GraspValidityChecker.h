@@ -1,0 +1,110 @@
+/* ompl_grasp: force-closure scoring as a goal validity checker. */
+#ifndef OMPL_GRASP_VALIDITY_GRASP_VALIDITY_CHECKER_H
+#define OMPL_GRASP_VALIDITY_GRASP_VALIDITY_CHECKER_H
+
+#include <string>
+#include <vector>
+
+#include <ompl/util/ClassForward.h>
+
+#include "ompl_grasp/detail/PerThread.h"
+#include "ompl_grasp/validity/BarrettHand.h"
+#include "ompl_grasp/validity/GraspScorer.h"
+
+namespace ompl_grasp
+{
+    /** \brief Acceptance rules of GraspValidityChecker. */
+    struct GraspValidityOptions
+    {
+        int minContacts = 3;                ///< at least this many hand links touch the target
+        double minScore = 0.0;              ///< the scorer's value must be > minScore (strictly)
+        /** \brief rank(G) = 6 and LP2 d* > 0 (frictional form closure with soft fingers) must hold. */
+        bool requireForceClosure = true;
+        /** \brief Run LP3 with the BarrettHand contact Jacobian (3 finger motors) and report its d*. */
+        bool useHandJacobian = true;
+        /** \brief Also require the seed's LP3 condition (d* = 0: no internal force the motors cannot
+            control). Off by default: with 3 finger motors and n_c soft contacts dim N(G) = 4 n_c - 6 > 3
+            whenever n_c >= 3, so N(G) and N(J^T) always intersect and LP3 typically finds a compressive
+            internal force; requiring it rejects nearly every multi-contact (enveloping) grasp of this
+            underactuated hand. */
+        bool requireInternalForceControl = false;
+        bool rejectObstacleContact = true;  ///< reject grasps where a finger stopped at an obstacle
+        ForceClosureOptions forceClosure;   ///< center / torqueScale / handJacobian are filled in per grasp
+        HandCloseOptions hand;
+    };
+
+    /** \brief Everything known about one evaluated grasp. */
+    struct GraspEvaluation
+    {
+        bool accepted = false;
+        double score = 0.0;
+        bool forceClosure = false;      ///< the closure test that acceptance used (see GraspValidityOptions)
+        int rankG = 0;
+        double formClosureMargin = 0.0;
+        double internalForceMargin = 0.0;
+        std::vector<Contact> contacts;  ///< world frame
+        Eigen::VectorXd qHand;          ///< hand vector after closing
+        double spread = 0.0;            ///< preshape used
+        bool obstacleHit = false;
+        std::string reason;             ///< why it was rejected ("" when accepted)
+        double closeSeconds = 0.0;      ///< time in hand closing
+        double scoreSeconds = 0.0;      ///< time in force-closure test + scorer
+    };
+
+    OMPL_CLASS_FORWARD(GraspValidityChecker);
+
+    /** \brief Decides whether an arm state with a hand preshape is a grasp of the target: closes the
+        BarrettHand, requires >= minContacts contacts, force closure (rank(G) = 6, LP2 d* > 0, LP3 with the
+        hand Jacobian) and score > minScore. This is what the goal region and the planners call
+        ("force-closure scoring plugged in as a goal validity checker"). Thread-safe: evaluate() uses
+        per-thread scratch. */
+    class GraspValidityChecker
+    {
+    public:
+        /** \param center_W object centre of mass in the world (torque reference), \param torqueScale the
+            object's characteristic length (m). */
+        GraspValidityChecker(CollisionScenePtr scene, const std::string &target, GraspScorerPtr scorer,
+                             const Eigen::Vector3d &center_W, double torqueScale, GraspValidityOptions options = {});
+
+        /** \brief Evaluate the grasp at arm state \a qArm with preshape \a spread (rad). Never throws for
+            geometry; returns out.accepted. */
+        bool evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out) const;
+
+        const BarrettHand &hand() const
+        {
+            return hand_;
+        }
+        const GraspScorerPtr &scorer() const
+        {
+            return scorer_;
+        }
+        const GraspValidityOptions &options() const
+        {
+            return options_;
+        }
+        const std::string &target() const
+        {
+            return target_;
+        }
+        const Eigen::Vector3d &center() const
+        {
+            return center_;
+        }
+        double torqueScale() const
+        {
+            return torqueScale_;
+        }
+
+    private:
+        CollisionScenePtr scene_;
+        std::string target_;
+        BarrettHand hand_;
+        GraspScorerPtr scorer_;
+        Eigen::Vector3d center_;
+        double torqueScale_;
+        GraspValidityOptions options_;
+        detail::PerThread<HandCloseData> data_;
+    };
+}  // namespace ompl_grasp
+
+#endif

@@ -1,0 +1,175 @@
+#include "ompl_grasp/ompl_plugins/GraspProblem.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    GraspProblem::GraspProblem(const Config &config) : config_(config)
+    {
+        if (config_.robot.empty())
+            throwError("GraspProblem: Config::robot (URDF path) is empty");
+        if (config_.scene.empty())
+            throwError("GraspProblem: Config::scene (scene YAML path) is empty");
+        scene_ = loadScene(config_.scene);
+        std::string target = config_.target;
+        if (target.empty())
+        {
+            if (!scene_.target)
+                throwError(config_.scene, ": no target given (set Config::target or ompl_grasp.target in the scene)");
+            target = *scene_.target;
+        }
+        config_.target = target;
+        scene_.object(target);  // throws "unknown object id" naming the known ones
+
+        RobotModelOptions ro;
+        if (config_.basePose)
+            ro.X_WB = config_.basePose->toIsometry();
+        else if (scene_.basePose)
+            ro.X_WB = scene_.basePose->toIsometry();
+        if (config_.handYaw)
+            ro.handYaw = *config_.handYaw;
+        else if (scene_.handYaw)
+            ro.handYaw = *scene_.handYaw;
+        model_ = RobotModel::fromUrdfFile(config_.robot, ro);
+        collision_ = std::make_shared<CollisionScene>(model_, scene_.objects);
+
+        space_ = std::make_shared<ArmStateSpace>(model_);
+        ss_ = std::make_shared<ompl::geometric::SimpleSetup>(space_);
+        auto si = ss_->getSpaceInformation();
+        if (!(config_.validityResolution > 0.0) || config_.validityResolution > 0.1)
+            throwError("GraspProblem: validityResolution must be in (0, 0.1], got ", config_.validityResolution);
+        si->setStateValidityCheckingResolution(config_.validityResolution);
+
+        goal_ = std::make_shared<GraspGoalRegion>(si, collision_, target, config_.goal);
+        // The arm travels with the hand open at spread 0; the goal region checks the turn to each grasp's
+        // preshape at its pre-grasp state and the straight approach with that preshape.
+        checker_ = std::make_shared<ArmValidityChecker>(si, collision_, goal_->graspChecker().hand().preshape(0.0));
+        ss_->setStateValidityChecker(checker_);
+        ss_->setGoal(goal_);
+
+        if (config_.start)
+        {
+            if (config_.start->size() != static_cast<std::size_t>(kArmDof))
+                throwError("GraspProblem: Config::start: expected ", kArmDof, " values, got ", config_.start->size());
+        }
+        const std::vector<double> *start = config_.start ? &*config_.start : (scene_.start ? &*scene_.start : nullptr);
+        if (!start)
+            throwError(config_.scene, ": no start configuration (set Config::start or ompl_grasp.start in the scene)");
+        ArmVector q;
+        for (int i = 0; i < kArmDof; ++i)
+            q[i] = (*start)[i];
+        setStartState(q);
+    }
+
+    void GraspProblem::setStartState(const ArmVector &q)
+    {
+        if (!q.allFinite())
+            throwError("GraspProblem: start state must be finite");
+        if (!model_->withinArmLimits(q))
+        {
+            std::ostringstream os;
+            for (int i = 0; i < kArmDof; ++i)
+                if (q[i] < model_->armLower()[i] || q[i] > model_->armUpper()[i])
+                    os << " " << model_->armJointNames()[i] << "=" << q[i] << " not in [" << model_->armLower()[i] << ", "
+                       << model_->armUpper()[i] << "]";
+            throwError("GraspProblem: start state outside the joint limits:", os.str());
+        }
+        CollisionReport report;
+        if (!checker_->isValid(q, &report))
+            throwError("GraspProblem: start state in collision: ", report.describe(*collision_));
+        start_ = q;
+        ompl::base::ScopedState<> s(space_);
+        ArmStateSpace::copyFromArm(q, s.get());
+        ss_->clearStartStates();
+        ss_->addStartState(s);
+    }
+
+    GraspResult GraspProblem::graspResultFor(const ArmVector &graspState) const
+    {
+        GraspResult r;
+        r.scorer = config_.goal.scorer;
+        Grasp g;
+        if (!goal_->graspForState(graspState, g))
+        {
+            r.reason = "the state is not a stored grasp";
+            return r;
+        }
+        r.graspState = g.q;
+        r.preGraspState = g.preGrasp;
+        r.X_WG = g.X_WG;
+        r.spread = g.spread;
+        r.preshape = g.preshape;
+        r.handJoints = g.handClosed;
+        r.contacts = g.contacts;
+        r.quality = g.quality;
+        r.forceClosure = g.forceClosure;
+        r.formClosureMargin = g.formClosureMargin;
+        r.internalForceMargin = g.internalForceMargin;
+        GraspEvaluation ev;
+        r.valid = goal_->graspChecker().evaluate(graspState, g.spread, ev);
+        if (!r.valid)
+            r.reason = "grasp does not re-validate: " + ev.reason;
+        return r;
+    }
+
+    GraspResult GraspProblem::graspResult() const
+    {
+        if (!ss_->haveExactSolutionPath())
+        {
+            GraspResult r;
+            r.scorer = config_.goal.scorer;
+            r.reason = goal_->graspCount() ? "no exact solution path" : goal_->failureReason();
+            if (r.reason.empty())
+                r.reason = "no exact solution path";
+            return r;
+        }
+        const auto &path = ss_->getProblemDefinition()->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+        return graspResultFor(ArmStateSpace::toArm(path->getStates().back()));
+    }
+
+    ompl::geometric::PathGeometric GraspProblem::executionPath(bool *approachVerified) const
+    {
+        auto si = ss_->getSpaceInformation();
+        if (approachVerified)
+            *approachVerified = false;
+        if (!ss_->haveExactSolutionPath())
+            return ompl::geometric::PathGeometric(si);
+        const auto &path = *ss_->getProblemDefinition()->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+        const std::size_t n = path.getStateCount();
+        Grasp g;
+        if (n < 2 || !goal_->graspForState(ArmStateSpace::toArm(path.getState(n - 1)), g))
+            return path;
+        // Find the latest state from which the pre-grasp is directly reachable; the approach pre-grasp ->
+        // grasp (with the preshape) was verified by the goal region.
+        ompl::base::State *pre = si->allocState();
+        ArmStateSpace::copyFromArm(g.preGrasp, pre);
+        for (std::size_t i = n - 1; i-- > 0;)
+        {
+            const ArmVector qi = ArmStateSpace::toArm(path.getState(i));
+            if ((qi - g.preGrasp).cwiseAbs().maxCoeff() < 1e-12 || si->checkMotion(path.getState(i), pre))
+            {
+                ompl::geometric::PathGeometric fixed(si);
+                for (std::size_t k = 0; k <= i; ++k)
+                    fixed.append(path.getState(k));
+                if ((qi - g.preGrasp).cwiseAbs().maxCoeff() >= 1e-12)
+                    fixed.append(pre);
+                fixed.append(path.getState(n - 1));
+                si->freeState(pre);
+                if (approachVerified)
+                    *approachVerified = true;
+                return fixed;
+            }
+        }
+        si->freeState(pre);
+        return path;
+    }
+
+    void GraspProblem::clear()
+    {
+        ss_->clear();
+        goal_->clear();
+    }
+}  // namespace ompl_grasp

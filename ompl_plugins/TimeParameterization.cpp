@@ -1,0 +1,545 @@
+#include "ompl_grasp/ompl_plugins/TimeParameterization.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <locale>
+#include <sstream>
+#include <utility>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        /* Geometric floor of the path tolerance: collinearity and duplicate tests never get stricter than
+           this, so that points collinear up to rounding are merged even with pathTolerance = 0. */
+        constexpr double kRoundingTolerance = 1e-12;
+        /* Floor of the state-continuity tolerance between phases. */
+        constexpr double kContinuityTolerance = 1e-9;
+        /* Largest number of samples build() produces (guards against a tiny dt on a long motion). */
+        constexpr double kMaxSamples = 1e8;
+
+        std::string phasePrefix(const std::string &phase)
+        {
+            return "trajectory phase '" + phase + "': ";
+        }
+
+        void requireFinite(const Eigen::VectorXd &v, const std::string &prefix, const char *field)
+        {
+            for (Eigen::Index i = 0; i < v.size(); ++i)
+                if (!std::isfinite(v[i]))
+                    throwError(prefix, field, "[", i, "]: expected a finite value, got ", v[i]);
+        }
+
+        double maxAbsDifference(const Eigen::VectorXd &a, const Eigen::VectorXd &b)
+        {
+            double d = 0.0;
+            for (Eigen::Index i = 0; i < a.size(); ++i)
+                d = std::max(d, std::abs(a[i] - b[i]));
+            return d;
+        }
+
+        /* Where d[m] lies relative to the chord d[a] -> d[b]: false if it is farther than tol from the chord
+           segment; otherwise s receives its arc length along the chord. */
+        bool nearChord(const std::vector<ArmVector> &d, std::size_t a, std::size_t b, std::size_t m, double tol,
+                       double &s)
+        {
+            const ArmVector c = d[b] - d[a];
+            const double length = c.norm();
+            const ArmVector r = d[m] - d[a];
+            if (!(length > 0.0))
+                return r.norm() <= tol && (s = 0.0, true);
+            const ArmVector u = c / length;
+            s = r.dot(u);
+            return s >= -tol && s <= length + tol && (r - s * u).norm() <= tol;
+        }
+
+        /* True when d[a+1 .. b-1] all lie within tol of the chord d[a] -> d[b], in order along it (arc length
+           non-decreasing up to tol). Then replacing them by the chord moves the path by at most tol. */
+        bool chordCovers(const std::vector<ArmVector> &d, std::size_t a, std::size_t b, double tol)
+        {
+            double previous = 0.0, s = 0.0;
+            for (std::size_t m = a + 1; m < b; ++m)
+            {
+                if (!nearChord(d, a, b, m, tol, s) || s < previous - tol)
+                    return false;
+                previous = std::max(previous, s);
+            }
+            return true;
+        }
+
+        /* The end b > a of the straight segment that starts at d[a]: d[a+1 .. b-1] are covered by the chord
+           d[a] -> d[b] (chordCovers). Grows the chord while its newest intermediate point lies on it (linear
+           time on a collinear run), verifies the whole run once, and if slowly drifting points make that fail,
+           binary-searches the longest covering chord (d[a] -> d[a+1] always covers). */
+        std::size_t segmentEnd(const std::vector<ArmVector> &d, std::size_t a, double tol)
+        {
+            std::size_t b = a + 1;
+            double previous = 0.0, s = 0.0;
+            while (b + 1 < d.size() && nearChord(d, a, b + 1, b, tol, s) && s >= previous - tol)
+            {
+                previous = std::max(previous, s);
+                ++b;
+            }
+            if (chordCovers(d, a, b, tol))
+                return b;
+            std::size_t lo = a + 1, hi = b;  // lo covers, hi does not
+            while (hi - lo > 1)
+            {
+                const std::size_t mid = lo + (hi - lo) / 2;
+                if (chordCovers(d, a, mid, tol))
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            return lo;
+        }
+
+        /* The vertices of the straight segments the path is executed as: near-duplicates (within tol of the
+           previous kept point) dropped, runs of collinear points (within tol) merged. The first and last
+           vertices are exactly the first and last waypoints. */
+        std::vector<ArmVector> straightSegments(const std::vector<ArmVector> &path, double tol)
+        {
+            std::vector<ArmVector> d;
+            d.reserve(path.size());
+            d.push_back(path.front());
+            for (std::size_t i = 1; i < path.size(); ++i)
+                if ((path[i] - d.back()).norm() > tol)
+                    d.push_back(path[i]);
+            if (d.back() != path.back())
+            {
+                if (d.size() > 1)
+                    d.back() = path.back();
+                else
+                    d.push_back(path.back());
+            }
+
+            std::vector<ArmVector> vertices;
+            vertices.reserve(d.size());
+            vertices.push_back(d.front());
+            for (std::size_t a = 0; a + 1 < d.size();)
+            {
+                a = segmentEnd(d, a, tol);
+                vertices.push_back(d[a]);
+            }
+            return vertices;
+        }
+
+        TrajectoryPiece makePiece(double t0, double t1, const ArmVector &q0, const ArmVector &q1,
+                                  const ArmVector &direction, double sd0, double sdd, const Eigen::VectorXd &hand0,
+                                  const Eigen::VectorXd &hand1)
+        {
+            TrajectoryPiece p;
+            p.t0 = t0;
+            p.t1 = t1;
+            p.q0 = q0;
+            p.q1 = q1;
+            p.direction = direction;
+            p.sd0 = sd0;
+            p.sdd = sdd;
+            p.hand0 = hand0;
+            p.hand1 = hand1;
+            return p;
+        }
+
+        /* Rest-to-rest time-optimal profile along the straight segment P -> Q (bang-coast-bang under the
+           projected path limits); appends its pieces from time t and advances t. */
+        void appendSegment(const ArmVector &P, const ArmVector &Q, const Eigen::VectorXd &hand,
+                           const TrajectoryLimits &limits, double &t, std::vector<TrajectoryPiece> &pieces)
+        {
+            const ArmVector delta = Q - P;
+            const double length = delta.norm();
+            if (!(length > 0.0))
+                return;
+            const ArmVector u = delta / length;
+            double vs = std::numeric_limits<double>::infinity();
+            double as = std::numeric_limits<double>::infinity();
+            for (int j = 0; j < kArmDof; ++j)
+            {
+                const double uj = std::abs(u[j]);
+                if (uj > 0.0)
+                {
+                    vs = std::min(vs, limits.maxVelocity[j] / uj);
+                    as = std::min(as, limits.maxAcceleration[j] / uj);
+                }
+            }
+            double ta = vs / as;
+            const double da = 0.5 * vs * ta;
+            if (2.0 * da >= length)
+            {
+                // Triangle: full acceleration to the midpoint, full braking after it.
+                const double peak = std::sqrt(length * as);
+                ta = peak / as;
+                const ArmVector mid = P + 0.5 * delta;
+                pieces.push_back(makePiece(t, t + ta, P, mid, u, 0.0, as, hand, hand));
+                pieces.push_back(makePiece(t + ta, t + 2.0 * ta, mid, Q, u, peak, -as, hand, hand));
+                t += 2.0 * ta;
+                return;
+            }
+            const double tc = (length - 2.0 * da) / vs;
+            const ArmVector A = P + delta * (da / length);
+            const ArmVector B = Q - delta * (da / length);
+            pieces.push_back(makePiece(t, t + ta, P, A, u, 0.0, as, hand, hand));
+            pieces.push_back(makePiece(t + ta, t + ta + tc, A, B, u, vs, 0.0, hand, hand));
+            pieces.push_back(makePiece(t + ta + tc, t + 2.0 * ta + tc, B, Q, u, vs, -as, hand, hand));
+            t += 2.0 * ta + tc;
+        }
+
+        /* State on one piece at time t (clamped into the piece). */
+        void evaluatePiece(const TrajectoryPiece &p, double t, ArmVector *q, ArmVector *qd, Eigen::VectorXd *hand)
+        {
+            const double span = p.t1 - p.t0;
+            const double tau = std::min(std::max(t - p.t0, 0.0), span);
+            const bool atEnd = !(tau < span);
+            if (q)
+                *q = atEnd ? p.q1 : ArmVector(p.q0 + p.direction * (p.sd0 * tau + 0.5 * p.sdd * tau * tau));
+            if (qd)
+                *qd = p.direction * (p.sd0 + p.sdd * tau);
+            if (hand)
+            {
+                if (atEnd)
+                    *hand = p.hand1;
+                else
+                {
+                    const double alpha = tau / span;
+                    *hand = (1.0 - alpha) * p.hand0 + alpha * p.hand1;
+                }
+            }
+        }
+
+        /* Index of the piece that holds time t: the first with t < t1, else the last. */
+        std::size_t pieceAt(const std::vector<TrajectoryPiece> &pieces, double t)
+        {
+            const auto it = std::upper_bound(pieces.begin(), pieces.end(), t,
+                                             [](double value, const TrajectoryPiece &p) { return value < p.t1; });
+            if (it == pieces.end())
+                return pieces.size() - 1;
+            return static_cast<std::size_t>(it - pieces.begin());
+        }
+
+        void requireSampleable(const Trajectory &traj, double t, const char *function)
+        {
+            if (traj.pieces.empty() && traj.points.empty())
+                throwError("Trajectory::", function, ": empty trajectory (no pieces, no points)");
+            if (std::isnan(t))
+                throwError("Trajectory::", function, ": t: expected a time, got NaN");
+        }
+
+        /* Linear interpolation between points (trajectories without pieces): the bracketing pair and the
+           weight of the second one. */
+        void bracketPoints(const std::vector<TrajectoryPoint> &points, double t, std::size_t &i, double &alpha)
+        {
+            const auto it = std::upper_bound(points.begin(), points.end(), t,
+                                             [](double value, const TrajectoryPoint &p) { return value < p.t; });
+            if (it == points.begin())
+            {
+                i = 0;
+                alpha = 0.0;
+                return;
+            }
+            if (it == points.end())
+            {
+                i = points.size() - 1;
+                alpha = 0.0;
+                return;
+            }
+            i = static_cast<std::size_t>(it - points.begin()) - 1;
+            const double span = points[i + 1].t - points[i].t;
+            alpha = span > 0.0 ? (t - points[i].t) / span : 0.0;
+        }
+
+        void checkCsvName(const std::string &name, const char *list, std::size_t i)
+        {
+            if (name.empty())
+                throwError("Trajectory::toCsv: ", list, "[", i, "]: empty column name");
+            if (name.find_first_of(",\"\r\n") != std::string::npos)
+                throwError("Trajectory::toCsv: ", list, "[", i, "]: column name '", name,
+                           "' contains a comma, quote or line break");
+        }
+    }  // namespace
+
+    ArmVector wamConservativeVelocity()
+    {
+        ArmVector v;
+        v << 0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5;
+        return v;
+    }
+
+    ArmVector wamDefaultAcceleration()
+    {
+        ArmVector a;
+        a << 3.0, 3.0, 6.0, 6.0, 10.0, 10.0, 10.0;
+        return a;
+    }
+
+    void TrajectoryLimits::validate() const
+    {
+        for (int j = 0; j < kArmDof; ++j)
+            if (!std::isfinite(maxVelocity[j]) || !(maxVelocity[j] > 0.0))
+                throwError("TrajectoryLimits.maxVelocity[", j, "]: expected a finite value > 0 (rad/s), got ",
+                           maxVelocity[j]);
+        for (int j = 0; j < kArmDof; ++j)
+            if (!std::isfinite(maxAcceleration[j]) || !(maxAcceleration[j] > 0.0))
+                throwError("TrajectoryLimits.maxAcceleration[", j, "]: expected a finite value > 0 (rad/s^2), got ",
+                           maxAcceleration[j]);
+        if (!std::isfinite(pathTolerance) || !(pathTolerance >= 0.0))
+            throwError("TrajectoryLimits.pathTolerance: expected a finite value >= 0 (rad), got ", pathTolerance);
+    }
+
+    ArmVector Trajectory::sample(double t) const
+    {
+        requireSampleable(*this, t, "sample");
+        if (!pieces.empty())
+        {
+            ArmVector q;
+            evaluatePiece(pieces[pieceAt(pieces, t)], t, &q, nullptr, nullptr);
+            return q;
+        }
+        std::size_t i;
+        double alpha;
+        bracketPoints(points, t, i, alpha);
+        if (alpha == 0.0)
+            return points[i].q;
+        return (1.0 - alpha) * points[i].q + alpha * points[i + 1].q;
+    }
+
+    ArmVector Trajectory::sampleVelocity(double t) const
+    {
+        requireSampleable(*this, t, "sampleVelocity");
+        if (t < 0.0 || t >= duration)
+            return ArmVector::Zero();
+        if (!pieces.empty())
+        {
+            ArmVector qd;
+            evaluatePiece(pieces[pieceAt(pieces, t)], t, nullptr, &qd, nullptr);
+            return qd;
+        }
+        std::size_t i;
+        double alpha;
+        bracketPoints(points, t, i, alpha);
+        if (alpha == 0.0)
+            return points[i].qd;
+        return (1.0 - alpha) * points[i].qd + alpha * points[i + 1].qd;
+    }
+
+    Eigen::VectorXd Trajectory::sampleHand(double t) const
+    {
+        requireSampleable(*this, t, "sampleHand");
+        Eigen::VectorXd hand;
+        if (!pieces.empty())
+        {
+            evaluatePiece(pieces[pieceAt(pieces, t)], t, nullptr, nullptr, &hand);
+            return hand;
+        }
+        std::size_t i;
+        double alpha;
+        bracketPoints(points, t, i, alpha);
+        if (alpha == 0.0)
+            return points[i].hand;
+        return (1.0 - alpha) * points[i].hand + alpha * points[i + 1].hand;
+    }
+
+    const TrajectoryPhase *Trajectory::findPhase(const std::string &name) const
+    {
+        for (const TrajectoryPhase &phase : phases)
+            if (phase.name == name)
+                return &phase;
+        return nullptr;
+    }
+
+    std::string Trajectory::toCsv(const std::vector<std::string> &armNames,
+                                  const std::vector<std::string> &handNames) const
+    {
+        if (armNames.size() != static_cast<std::size_t>(kArmDof))
+            throwError("Trajectory::toCsv: armNames: expected ", kArmDof, " names, got ", armNames.size());
+        const std::size_t handSize =
+            points.empty() ? handNames.size() : static_cast<std::size_t>(points.front().hand.size());
+        if (handNames.size() != handSize)
+            throwError("Trajectory::toCsv: handNames: expected ", handSize, " names (the hand size), got ",
+                       handNames.size());
+        for (std::size_t i = 0; i < armNames.size(); ++i)
+            checkCsvName(armNames[i], "armNames", i);
+        for (std::size_t i = 0; i < handNames.size(); ++i)
+            checkCsvName(handNames[i], "handNames", i);
+
+        std::ostringstream os;
+        os.imbue(std::locale::classic());
+        os.precision(12);
+        os << "t";
+        for (const std::string &name : armNames)
+            os << ',' << name;
+        for (const std::string &name : handNames)
+            os << ',' << name;
+        os << '\n';
+        for (std::size_t k = 0; k < points.size(); ++k)
+        {
+            const TrajectoryPoint &p = points[k];
+            if (static_cast<std::size_t>(p.hand.size()) != handSize)
+                throwError("Trajectory::toCsv: points[", k, "].hand: expected ", handSize, " values, got ",
+                           p.hand.size());
+            os << p.t;
+            for (int j = 0; j < kArmDof; ++j)
+                os << ',' << p.q[j];
+            for (Eigen::Index j = 0; j < p.hand.size(); ++j)
+                os << ',' << p.hand[j];
+            os << '\n';
+        }
+        return os.str();
+    }
+
+    TrajectoryBuilder::TrajectoryBuilder(TrajectoryLimits limits, double dt) : limits_(std::move(limits)), dt_(dt)
+    {
+        limits_.validate();
+        if (!std::isfinite(dt_) || !(dt_ > 0.0))
+            throwError("TrajectoryBuilder: dt: expected a finite sampling period > 0 (s), got ", dt_);
+    }
+
+    void TrajectoryBuilder::addArmPath(const std::vector<ArmVector> &waypoints, const Eigen::VectorXd &hand,
+                                       const std::string &phase)
+    {
+        const std::string prefix = phasePrefix(phase);
+        if (waypoints.empty())
+            throwError(prefix, "waypoints: empty path (expected at least 1 waypoint)");
+        for (std::size_t i = 0; i < waypoints.size(); ++i)
+            for (int j = 0; j < kArmDof; ++j)
+                if (!std::isfinite(waypoints[i][j]))
+                    throwError(prefix, "waypoints[", i, "][", j, "]: expected a finite joint value (rad), got ",
+                               waypoints[i][j]);
+        requireFinite(hand, prefix, "hand");
+
+        const double continuity = std::max(limits_.pathTolerance, kContinuityTolerance);
+        std::vector<ArmVector> path(waypoints);
+        if (hasState_)
+        {
+            if (hand.size() != hand_.size())
+                throwError(prefix, "hand: expected ", hand_.size(), " values (the size of the current hand), got ",
+                           hand.size());
+            const double dh = maxAbsDifference(hand, hand_);
+            if (dh > continuity)
+                throwError(prefix, "hand: differs from the current hand by ", dh, " rad (tolerance ", continuity,
+                           "); add a hand motion first");
+            const double dq = (waypoints.front() - arm_).norm();
+            if (dq > continuity)
+                throwError(prefix, "waypoints[0]: differs from the current arm configuration by ", dq,
+                           " rad (tolerance ", continuity, "); a path must start where the previous phase ended");
+            path.front() = arm_;
+        }
+        else
+            hand_ = hand;
+
+        double lowerBound = 0.0;
+        for (std::size_t i = 0; i + 1 < path.size(); ++i)
+            lowerBound += (path[i + 1] - path[i]).cwiseAbs().cwiseQuotient(limits_.maxVelocity).maxCoeff();
+
+        const double start = time_;
+        const std::size_t before = pieces_.size();
+        const std::vector<ArmVector> vertices =
+            straightSegments(path, std::max(limits_.pathTolerance, kRoundingTolerance));
+        for (std::size_t i = 0; i + 1 < vertices.size(); ++i)
+            appendSegment(vertices[i], vertices[i + 1], hand_, limits_, time_, pieces_);
+        if (pieces_.size() == before)
+            pieces_.push_back(makePiece(time_, time_, path.back(), path.back(), ArmVector::Zero(), 0.0, 0.0, hand_,
+                                        hand_));
+
+        TrajectoryPhase record;
+        record.name = phase;
+        record.start = start;
+        record.end = time_;
+        record.armMotion = true;
+        record.lowerBound = lowerBound;
+        phases_.push_back(record);
+        armMotionDuration_ += time_ - start;
+        lowerBound_ += lowerBound;
+        arm_ = path.back();
+        hasState_ = true;
+    }
+
+    void TrajectoryBuilder::addHandMotion(const Eigen::VectorXd &from, const Eigen::VectorXd &to, double handSpeed,
+                                          const std::string &phase)
+    {
+        const std::string prefix = phasePrefix(phase);
+        if (!hasState_)
+            throwError(prefix, "no arm configuration yet: call addArmPath first (a single waypoint sets it)");
+        if (from.size() != hand_.size())
+            throwError(prefix, "from: expected ", hand_.size(), " values (the size of the current hand), got ",
+                       from.size());
+        if (to.size() != from.size())
+            throwError(prefix, "to: expected ", from.size(), " values (the size of from), got ", to.size());
+        requireFinite(from, prefix, "from");
+        requireFinite(to, prefix, "to");
+        if (!std::isfinite(handSpeed) || !(handSpeed > 0.0))
+            throwError(prefix, "handSpeed: expected a finite value > 0 (rad/s), got ", handSpeed);
+        const double continuity = std::max(limits_.pathTolerance, kContinuityTolerance);
+        const double dh = maxAbsDifference(from, hand_);
+        if (dh > continuity)
+            throwError(prefix, "from: differs from the current hand by ", dh, " rad (tolerance ", continuity, ")");
+
+        const double travel = maxAbsDifference(to, hand_);
+        const double span = travel / handSpeed;
+        const double start = time_;
+        pieces_.push_back(makePiece(start, start + span, arm_, arm_, ArmVector::Zero(), 0.0, 0.0, hand_, to));
+        time_ = start + span;
+        hand_ = to;
+
+        TrajectoryPhase record;
+        record.name = phase;
+        record.start = start;
+        record.end = time_;
+        record.armMotion = false;
+        phases_.push_back(record);
+    }
+
+    Trajectory TrajectoryBuilder::build() const
+    {
+        if (!hasState_)
+            throwError("TrajectoryBuilder::build: nothing to build (add an arm path first)");
+        Trajectory traj;
+        traj.dt = dt_;
+        traj.duration = time_;
+        traj.armMotionDuration = armMotionDuration_;
+        traj.lowerBound = lowerBound_;
+        traj.phases = phases_;
+        traj.pieces = pieces_;
+
+        const double intervals = time_ > 0.0 ? std::ceil(time_ / dt_ - 1e-9) : 0.0;
+        if (intervals + 1.0 > kMaxSamples)
+            throwError("TrajectoryBuilder::build: dt: ", dt_, " s would need ", intervals + 1.0, " samples for ",
+                       time_, " s (limit ", kMaxSamples, "); increase dt");
+        const std::size_t last = static_cast<std::size_t>(std::max(intervals, 0.0));
+        traj.points.resize(last + 1);
+        std::size_t p = 0;
+        for (std::size_t k = 0; k <= last; ++k)
+        {
+            TrajectoryPoint &point = traj.points[k];
+            point.t = static_cast<double>(k) * dt_;
+            const double t = k == last ? time_ : std::min(point.t, time_);
+            while (p + 1 < pieces_.size() && !(t < pieces_[p].t1))
+                ++p;
+            evaluatePiece(pieces_[p], t, &point.q, &point.qd, &point.hand);
+            if (k == last)
+                point.qd.setZero();
+        }
+        return traj;
+    }
+
+    Trajectory timeParameterize(const std::vector<ArmVector> &waypoints, const TrajectoryLimits &limits, double dt)
+    {
+        TrajectoryBuilder builder(limits, dt);
+        builder.addArmPath(waypoints, Eigen::VectorXd(), "path");
+        return builder.build();
+    }
+
+    Trajectory graspAndLift(const std::vector<ArmVector> &approach, const Eigen::VectorXd &preshape,
+                            const Eigen::VectorXd &closed, const std::vector<ArmVector> &lift,
+                            const TrajectoryLimits &limits, double handSpeed, double dt)
+    {
+        TrajectoryBuilder builder(limits, dt);
+        builder.addArmPath(approach, preshape, "approach");
+        builder.addHandMotion(preshape, closed, handSpeed, "close");
+        builder.addArmPath(lift, closed, "lift");
+        return builder.build();
+    }
+}  // namespace ompl_grasp

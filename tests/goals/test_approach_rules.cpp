@@ -1,0 +1,519 @@
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/goals/ApproachRules.h"
+#include "ompl_grasp/goals/Primitive.h"
+#include "../test_common.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    constexpr double kPi = 3.14159265358979323846;
+
+    struct RulesCase
+    {
+        std::string name;
+        ShapeType type;
+        std::vector<double> dimensions;
+    };
+
+    std::ostream &operator<<(std::ostream &os, const RulesCase &c)
+    {
+        return os << c.name;
+    }
+
+    PrimitivePtr makePrimitive(ShapeType type, std::vector<double> dims)
+    {
+        ShapeSpec spec;
+        spec.type = type;
+        spec.dimensions = std::move(dims);
+        return Primitive::create(spec);
+    }
+
+    void expectProperRotation(const Eigen::Matrix3d &R)
+    {
+        EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+        EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+    }
+
+    /* The ray from the origin of X_OG along +z first meets the surface after exactly `standoff`. With a convex
+       shape the signed distance along the ray is convex, so "first" follows from f(standoff - eps) > 0. */
+    void expectRayHitsAtStandoff(const Primitive &p, const ApproachCandidate &c)
+    {
+        const Eigen::Vector3d o = c.X_OG.translation(), z = c.X_OG.linear().col(2);
+        EXPECT_LT(std::abs(p.signedDistance(o + c.standoff * z)), 1e-9) << "target not on the surface";
+        if (c.standoff > 0.0)
+        {
+            EXPECT_GT(p.signedDistance(o), 0.0);
+            EXPECT_GT(p.signedDistance(o + (c.standoff - 1e-7) * z), 0.0) << "the ray enters the shape earlier";
+        }
+    }
+
+    double angleBetween(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+    {
+        return std::atan2(a.cross(b).norm(), a.dot(b));
+    }
+
+    class ApproachRulesTest : public ::testing::TestWithParam<RulesCase>
+    {
+    protected:
+        PrimitivePtr primitive() const
+        {
+            return makePrimitive(GetParam().type, GetParam().dimensions);
+        }
+    };
+
+    TEST_P(ApproachRulesTest, BaseCandidatesApproachAlongTheNormal)
+    {
+        const auto p = primitive();
+        const ApproachRules rules(p);
+        ASSERT_FALSE(rules.empty());
+        ASSERT_FALSE(rules.candidates().empty());
+        std::size_t total = 0;
+        for (const auto &info : rules.rules())
+        {
+            EXPECT_EQ(info.feasible, info.candidateCount > 0) << info.name;
+            total += info.candidateCount;
+        }
+        EXPECT_EQ(total, rules.candidates().size());
+        int lastRule = 0;
+        for (const ApproachCandidate &c : rules.candidates())
+        {
+            ASSERT_GE(c.rule, lastRule) << "candidates are grouped by rule";
+            ASSERT_LT(c.rule, static_cast<int>(rules.rules().size()));
+            lastRule = c.rule;
+            expectProperRotation(c.X_OG.linear());
+            EXPECT_EQ(c.standoff, 0.08);
+            EXPECT_EQ(c.spread, rules.rules()[c.rule].spread);
+            expectRayHitsAtStandoff(*p, c);
+            // along the normal: the origin is exactly `standoff` from the shape
+            EXPECT_NEAR(p->signedDistance(c.X_OG.translation()), c.standoff, 1e-9) << rules.rules()[c.rule].name;
+            const Eigen::Vector3d z = c.X_OG.linear().col(2);
+            const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * z;
+            EXPECT_LT((z + p->outwardNormal(target)).norm(), 1e-9) << rules.rules()[c.rule].name;
+        }
+    }
+
+    TEST_P(ApproachRulesTest, SamplesHitTheObjectWithinTheJitter)
+    {
+        const auto p = primitive();
+        const ApproachRules rules(p);
+        const ApproachOptions &o = rules.options();
+        ompl::RNG rng(3);
+        for (int i = 0; i < 2000; ++i)
+        {
+            const ApproachCandidate c = rules.sample(rng);
+            ASSERT_GE(c.rule, 0);
+            ASSERT_TRUE(rules.rules()[c.rule].feasible);
+            expectProperRotation(c.X_OG.linear());
+            EXPECT_EQ(c.spread, rules.rules()[c.rule].spread);
+            expectRayHitsAtStandoff(*p, c);
+            const double sd = p->signedDistance(c.X_OG.translation());
+            EXPECT_LE(sd, c.standoff + 1e-9);
+            EXPECT_GT(sd, c.standoff * std::cos(o.maxTilt) - 1e-9);
+            const Eigen::Vector3d z = c.X_OG.linear().col(2);
+            const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * z;
+            EXPECT_LE(angleBetween(z, -p->outwardNormal(target)), o.maxTilt + 1e-9) << rules.rules()[c.rule].name;
+        }
+    }
+
+    TEST_P(ApproachRulesTest, SamplingIsDeterministic)
+    {
+        const ApproachRules rules(primitive());
+        ompl::RNG a(5), b(5), c(6);
+        bool anyDifferent = false;
+        for (int i = 0; i < 200; ++i)
+        {
+            const ApproachCandidate ca = rules.sample(a), cb = rules.sample(b), cc = rules.sample(c);
+            EXPECT_EQ(ca.X_OG.matrix(), cb.X_OG.matrix());
+            EXPECT_EQ(ca.rule, cb.rule);
+            EXPECT_EQ(ca.spread, cb.spread);
+            anyDifferent = anyDifferent || !(ca.X_OG.matrix() == cc.X_OG.matrix());
+        }
+        EXPECT_TRUE(anyDifferent);
+    }
+
+    TEST_P(ApproachRulesTest, RuleFrequenciesFollowWeights)
+    {
+        const ApproachRules rules(primitive());
+        const int n = 20000;
+        std::vector<int> counts(rules.rules().size(), 0);
+        ompl::RNG rng(8);
+        for (int i = 0; i < n; ++i)
+            ++counts[rules.sample(rng).rule];
+        double total = 0.0;
+        for (const auto &info : rules.rules())
+            total += info.feasible ? info.weight : 0.0;
+        for (std::size_t r = 0; r < counts.size(); ++r)
+        {
+            const double expected = rules.rules()[r].feasible ? rules.rules()[r].weight / total : 0.0;
+            const double sigma = std::sqrt(expected * (1.0 - expected) / n);
+            EXPECT_NEAR(static_cast<double>(counts[r]) / n, expected, 5.0 * sigma + 1e-12) << rules.rules()[r].name;
+        }
+    }
+
+    INSTANTIATE_TEST_SUITE_P(GraspableShapes, ApproachRulesTest,
+                             ::testing::Values(RulesCase{"sphere", ShapeType::Sphere, {0.04}},
+                                               RulesCase{"ellipsoid", ShapeType::Ellipsoid, {0.06, 0.04, 0.03}},
+                                               RulesCase{"box", ShapeType::Box, {0.07, 0.05, 0.12}},
+                                               RulesCase{"cube", ShapeType::Box, {0.07, 0.07, 0.07}},
+                                               RulesCase{"cylinder_can", ShapeType::Cylinder, {0.12, 0.03}},
+                                               RulesCase{"capsule", ShapeType::Capsule, {0.1, 0.03}},
+                                               RulesCase{"cone", ShapeType::Cone, {0.1, 0.04}},
+                                               RulesCase{"truncated_cone", ShapeType::TruncatedCone, {0.1, 0.04, 0.02}},
+                                               RulesCase{
+                                                   "truncated_cone_apex", ShapeType::TruncatedCone, {0.1, 0.04, 0.0}},
+                                               RulesCase{"cone_wide_base", ShapeType::Cone, {0.2, 0.15}}),
+                             [](const ::testing::TestParamInfo<RulesCase> &info) { return info.param.name; });
+
+    // ------------------------------------------------------------------------------------ per-shape rules
+
+    TEST(ApproachRulesShapes, CylinderSideGraspsHaveYAlongTheAxis)
+    {
+        const double h = 0.12, r = 0.03;
+        const ApproachRules rules(std::make_shared<CylinderPrimitive>(h, r));
+        ASSERT_EQ(rules.rules().size(), 3u);
+        EXPECT_EQ(rules.rules()[0].name, "cylinder_side");
+        EXPECT_EQ(rules.rules()[1].name, "cylinder_bottom_cap");
+        EXPECT_EQ(rules.rules()[2].name, "cylinder_top_cap");
+        EXPECT_EQ(rules.rules()[0].candidateCount, 8u * 3u * 2u);
+        EXPECT_EQ(rules.rules()[1].candidateCount, 4u);
+        std::set<long> heights;
+        for (const auto &c : rules.candidates())
+        {
+            const Eigen::Matrix3d R = c.X_OG.linear();
+            const Eigen::Vector3d o = c.X_OG.translation();
+            if (c.rule == 0)
+            {
+                EXPECT_NEAR(std::abs(R.col(1).dot(Eigen::Vector3d::UnitZ())), 1.0, 1e-12);
+                EXPECT_NEAR(R.col(2).z(), 0.0, 1e-12);
+                // z points at the axis: the horizontal ray through o hits the axis
+                EXPECT_NEAR(o.x() * R(1, 2) - o.y() * R(0, 2), 0.0, 1e-12);
+                EXPECT_LT(o.x() * R(0, 2) + o.y() * R(1, 2), 0.0);
+                EXPECT_EQ(c.spread, spread::twoOpposingOne);
+                EXPECT_LE(std::abs(o.z()), 0.5 * h - 0.01 + 1e-12);
+                heights.insert(std::lround(o.z() * 1e6));
+            }
+            else
+            {
+                EXPECT_NEAR(std::abs(R(2, 2)), 1.0, 1e-12);
+                EXPECT_EQ(c.spread, spread::circle);
+                EXPECT_NEAR(o.z(), c.rule == 1 ? -0.5 * h - 0.08 : 0.5 * h + 0.08, 1e-12);
+                EXPECT_NEAR(R(2, 2), c.rule == 1 ? 1.0 : -1.0, 1e-12);
+            }
+        }
+        EXPECT_EQ(heights.size(), 3u);
+
+        // without tilt and roll jitter every sampled side grasp keeps y exactly along the axis
+        ApproachOptions o;
+        o.maxTilt = 0.0;
+        o.maxRoll = 0.0;
+        const ApproachRules exact(std::make_shared<CylinderPrimitive>(h, r), o);
+        ompl::RNG rng(1);
+        int side = 0;
+        for (int i = 0; i < 500; ++i)
+        {
+            const ApproachCandidate c = exact.sample(rng);
+            if (c.rule != 0)
+                continue;
+            ++side;
+            EXPECT_NEAR(std::abs(c.X_OG.linear().col(1).z()), 1.0, 1e-12);
+        }
+        EXPECT_GT(side, 100);
+        // with the default jitter y stays within tilt + roll of the axis
+        ompl::RNG rng2(2);
+        for (int i = 0; i < 500; ++i)
+        {
+            const ApproachCandidate c = rules.sample(rng2);
+            if (c.rule == 0)
+            {
+                EXPECT_LE(std::acos(std::min(1.0, std::abs(c.X_OG.linear().col(1).z()))),
+                          rules.options().maxTilt + rules.options().maxRoll + 1e-9);
+            }
+        }
+    }
+
+    TEST(ApproachRulesShapes, SphereDirectionsPassThroughTheCentre)
+    {
+        for (int count : {6, 14, 26})
+        {
+            ApproachOptions o;
+            o.directionCount = count;
+            o.maxTilt = 0.0;
+            const ApproachRules rules(std::make_shared<SpherePrimitive>(0.04), o);
+            ASSERT_EQ(rules.candidates().size(), static_cast<std::size_t>(count));
+            EXPECT_EQ(rules.rules()[0].name, "sphere_directions");
+            EXPECT_TRUE(rules.rules()[0].anyRoll);
+            for (const auto &c : rules.candidates())
+            {
+                EXPECT_LT(c.X_OG.translation().cross(c.X_OG.linear().col(2)).norm(), 1e-12);
+                EXPECT_NEAR(c.X_OG.translation().norm(), 0.12, 1e-12);
+                EXPECT_EQ(c.spread, spread::circle);
+            }
+            ompl::RNG rng(4);
+            for (int i = 0; i < 100; ++i)
+            {
+                const ApproachCandidate c = rules.sample(rng);
+                EXPECT_LT(c.X_OG.translation().cross(c.X_OG.linear().col(2)).norm(), 1e-12);
+            }
+        }
+    }
+
+    TEST(ApproachRulesShapes, BoxFingersCloseAcrossTheShorterSide)
+    {
+        const Eigen::Vector3d size(0.07, 0.05, 0.12);
+        const ApproachRules rules(std::make_shared<BoxPrimitive>(size.x(), size.y(), size.z()));
+        EXPECT_EQ(rules.rules()[0].name, "box_face_short_side");
+        EXPECT_EQ(rules.rules()[1].name, "box_face_long_side");
+        EXPECT_LT(rules.rules()[1].weight, rules.rules()[0].weight);
+        EXPECT_EQ(rules.rules()[0].candidateCount, 12u);
+        EXPECT_EQ(rules.rules()[1].candidateCount, 12u);
+        for (const auto &c : rules.candidates())
+        {
+            const Eigen::Matrix3d R = c.X_OG.linear();
+            int axis;
+            R.col(2).cwiseAbs().maxCoeff(&axis);
+            EXPECT_NEAR(std::abs(R(axis, 2)), 1.0, 1e-12);
+            const int j = (axis + 1) % 3, k = (axis + 2) % 3;
+            const int shorter = size[j] <= size[k] ? j : k, longer = shorter == j ? k : j;
+            EXPECT_NEAR(std::abs(R(c.rule == 0 ? shorter : longer, 0)), 1.0, 1e-12);
+            // target at the face centre
+            const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * R.col(2);
+            EXPECT_NEAR(target[j], 0.0, 1e-12);
+            EXPECT_NEAR(target[k], 0.0, 1e-12);
+        }
+        // sampled targets keep the edge margin
+        ompl::RNG rng(9);
+        const Eigen::Vector3d h = 0.5 * size;
+        for (int i = 0; i < 1000; ++i)
+        {
+            const ApproachCandidate c = rules.sample(rng);
+            const Eigen::Vector3d z = c.X_OG.linear().col(2);
+            const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * z;
+            int axis;
+            (target.cwiseAbs() - h).maxCoeff(&axis);
+            for (int a = 0; a < 3; ++a)
+                if (a != axis)
+                {
+                    EXPECT_LE(std::abs(target[a]), h[a] - 0.01 + 1e-12);
+                }
+        }
+    }
+
+    TEST(ApproachRulesShapes, WideBoxFacesAreSkipped)
+    {
+        const ApproachRules rules(std::make_shared<BoxPrimitive>(0.25, 0.1, 0.3));
+        EXPECT_TRUE(rules.rules()[0].feasible);
+        EXPECT_FALSE(rules.rules()[1].feasible);   // longer sides 0.3 and 0.25 exceed 0.18
+        EXPECT_EQ(rules.candidates().size(), 8u);  // faces +-x and +-z, two rolls each
+        for (const auto &c : rules.candidates())
+            EXPECT_NEAR(c.X_OG.linear()(1, 2), 0.0, 1e-12) << "no approach along y (short side 0.25)";
+        ompl::RNG rng(1);
+        for (int i = 0; i < 200; ++i)
+            EXPECT_EQ(rules.sample(rng).rule, 0);
+    }
+
+    TEST(ApproachRulesShapes, TooWideObjectsHaveNoCandidates)
+    {
+        const std::vector<PrimitivePtr> wide = {std::make_shared<CylinderPrimitive>(0.3, 0.1),
+                                                std::make_shared<SpherePrimitive>(0.1),
+                                                std::make_shared<CapsulePrimitive>(0.2, 0.1),
+                                                std::make_shared<BoxPrimitive>(0.2, 0.19, 0.3),
+                                                std::make_shared<EllipsoidPrimitive>(0.2, 0.3, 0.25),
+                                                std::make_shared<TruncatedConePrimitive>(0.1, 0.1, 0.12)};
+        for (const auto &p : wide)
+        {
+            const ApproachRules rules(p);
+            EXPECT_TRUE(rules.empty()) << p->describe();
+            EXPECT_TRUE(rules.candidates().empty()) << p->describe();
+            ompl::RNG rng(1);
+            const ApproachCandidate c = rules.sample(rng);
+            EXPECT_EQ(c.rule, -1);
+            EXPECT_TRUE(c.X_OG.isApprox(Eigen::Isometry3d::Identity()));
+        }
+        // a wide cone keeps the narrow part of its side and the apex, but not the base
+        const double h = 0.2, R = 0.15;
+        const ApproachRules cone(std::make_shared<ConePrimitive>(h, R));
+        EXPECT_TRUE(cone.rules()[0].feasible);
+        EXPECT_FALSE(cone.rules()[1].feasible);
+        EXPECT_TRUE(cone.rules()[2].feasible);
+        for (const auto &c : cone.candidates())
+        {
+            const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * c.X_OG.linear().col(2);
+            EXPECT_LE(2.0 * std::hypot(target.x(), target.y()), 0.18 + 1e-12);
+        }
+        ompl::RNG rng(2);
+        for (int i = 0; i < 500; ++i)
+        {
+            const ApproachCandidate c = cone.sample(rng);
+            const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * c.X_OG.linear().col(2);
+            EXPECT_LE(2.0 * std::hypot(target.x(), target.y()), 0.18 + 1e-12);
+        }
+    }
+
+    TEST(ApproachRulesShapes, ConeSideIsPerpendicularToTheSlant)
+    {
+        const double h = 0.1, R = 0.04;
+        const ApproachRules rules(std::make_shared<ConePrimitive>(h, R));
+        EXPECT_EQ(rules.rules()[0].name, "cone_side");
+        EXPECT_EQ(rules.rules()[1].name, "cone_base");
+        EXPECT_EQ(rules.rules()[2].name, "cone_apex");
+        int apex = 0;
+        for (const auto &c : rules.candidates())
+        {
+            const Eigen::Matrix3d Rg = c.X_OG.linear();
+            const Eigen::Vector3d o = c.X_OG.translation();
+            const Eigen::Vector3d target = o + c.standoff * Rg.col(2);
+            if (c.rule == 0)
+            {
+                const double rho = std::hypot(target.x(), target.y());
+                const Eigen::Vector3d u(target.x() / rho, target.y() / rho, 0.0);
+                const Eigen::Vector3d generatrix = (-R * u + h * Eigen::Vector3d::UnitZ()).normalized();
+                EXPECT_NEAR(Rg.col(2).dot(generatrix), 0.0, 1e-12);
+                EXPECT_NEAR(std::abs(Rg.col(1).dot(generatrix)), 1.0, 1e-12);
+                EXPECT_LT(Rg.col(2).dot(u), 0.0);  // toward the axis
+                EXPECT_LT(Rg.col(2).z(), 0.0);     // tilted down, perpendicular to the slant
+                EXPECT_NEAR(Rg.col(2).dot(-(h * u + R * Eigen::Vector3d::UnitZ()).normalized()), 1.0, 1e-12);
+            }
+            else if (c.rule == 1)
+            {
+                EXPECT_NEAR(Rg(2, 2), 1.0, 1e-12);
+            }
+            else
+            {
+                ++apex;
+                EXPECT_LT((target - Eigen::Vector3d(0.0, 0.0, 0.5 * h)).norm(), 1e-12);
+                EXPECT_NEAR(Rg(2, 2), -1.0, 1e-12);
+                EXPECT_EQ(c.spread, spread::circle);
+            }
+        }
+        EXPECT_EQ(apex, 4);
+    }
+
+    TEST(ApproachRulesShapes, TruncatedConeRuleNames)
+    {
+        const ApproachRules f(std::make_shared<TruncatedConePrimitive>(0.1, 0.04, 0.02));
+        EXPECT_EQ(f.rules()[0].name, "truncated_cone_side");
+        EXPECT_EQ(f.rules()[1].name, "truncated_cone_bottom_cap");
+        EXPECT_EQ(f.rules()[2].name, "truncated_cone_top_cap");
+        const ApproachRules a(std::make_shared<TruncatedConePrimitive>(0.1, 0.04, 0.0));
+        EXPECT_EQ(a.rules()[2].name, "truncated_cone_apex");
+    }
+
+    TEST(ApproachRulesShapes, CapsuleSideAndEnds)
+    {
+        const double l = 0.1, r = 0.03;
+        const ApproachRules rules(std::make_shared<CapsulePrimitive>(l, r));
+        EXPECT_EQ(rules.rules()[0].name, "capsule_side");
+        EXPECT_EQ(rules.rules()[1].name, "capsule_ends");
+        EXPECT_EQ(rules.rules()[1].candidateCount, 18u);  // 9 of the 26 directions per hemisphere
+        for (const auto &c : rules.candidates())
+        {
+            const Eigen::Matrix3d R = c.X_OG.linear();
+            const Eigen::Vector3d o = c.X_OG.translation();
+            if (c.rule == 0)
+            {
+                EXPECT_NEAR(std::abs(R(2, 1)), 1.0, 1e-12);
+            }
+            else
+            {
+                const Eigen::Vector3d centre(0.0, 0.0, o.z() > 0 ? 0.5 * l : -0.5 * l);
+                EXPECT_LT((o - centre).cross(R.col(2)).norm(), 1e-12) << "through the hemisphere centre";
+                EXPECT_GT(std::abs((o + c.standoff * R.col(2)).z()), 0.5 * l);
+                EXPECT_EQ(c.spread, spread::circle);
+            }
+        }
+    }
+
+    TEST(ApproachRulesShapes, EllipsoidPrincipalAxesCloseAcrossTheShorterAxis)
+    {
+        const Eigen::Vector3d e(0.3, 0.2, 0.05);
+        const ApproachRules rules(std::make_shared<EllipsoidPrimitive>(e.x(), e.y(), e.z()));
+        EXPECT_EQ(rules.rules()[0].name, "ellipsoid_principal_axes");
+        EXPECT_EQ(rules.rules()[1].name, "ellipsoid_surface_normals");
+        EXPECT_EQ(rules.rules()[0].candidateCount, 8u);  // +-x, +-y (across z); +-z would need 0.4 m
+        for (const auto &c : rules.candidates())
+        {
+            if (c.rule != 0)
+                continue;
+            const Eigen::Matrix3d R = c.X_OG.linear();
+            EXPECT_NEAR(R(2, 2), 0.0, 1e-12);
+            EXPECT_NEAR(std::abs(R(2, 0)), 1.0, 1e-12) << "G x along the z axis (semi-axis 0.05)";
+        }
+        ApproachOptions six;
+        six.directionCount = 6;
+        const ApproachRules noNormals(std::make_shared<EllipsoidPrimitive>(0.06, 0.04, 0.03), six);
+        EXPECT_FALSE(noNormals.rules()[1].feasible);
+        EXPECT_EQ(noNormals.candidates().size(), 12u);
+    }
+
+    TEST(ApproachRulesShapes, RuleWeightsAndZeroStandoff)
+    {
+        ApproachOptions o;
+        o.ruleWeights = {1.0, 0.0, 0.0};
+        o.standoff = 0.0;
+        const auto p = std::make_shared<CylinderPrimitive>(0.12, 0.03);
+        const ApproachRules rules(p, o);
+        EXPECT_EQ(rules.rules()[1].weight, 0.0);
+        EXPECT_EQ(rules.rules()[1].candidateCount, 4u);  // weights only affect sampling
+        ompl::RNG rng(3);
+        for (int i = 0; i < 300; ++i)
+        {
+            const ApproachCandidate c = rules.sample(rng);
+            EXPECT_EQ(c.rule, 0);
+            EXPECT_LT(std::abs(p->signedDistance(c.X_OG.translation())), 1e-9);
+        }
+    }
+
+    // ------------------------------------------------------------------------------------ bad input
+
+    TEST(ApproachRulesErrors, BadOptionsThrow)
+    {
+        const auto p = std::make_shared<CylinderPrimitive>(0.12, 0.03);
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        auto expectBad = [&](auto mutate, const std::string &pattern)
+        {
+            ApproachOptions o;
+            mutate(o);
+            EXPECT_ERROR_MATCHES(ApproachRules(p, o), pattern);
+            EXPECT_ERROR_MATCHES(o.validate(), pattern);
+        };
+        expectBad([](ApproachOptions &o) { o.standoff = -0.01; }, "ApproachOptions.standoff must be finite and >= 0");
+        expectBad([&](ApproachOptions &o) { o.standoff = nan; }, "ApproachOptions.standoff");
+        expectBad([](ApproachOptions &o) { o.maxAperture = 0.0; },
+                  "ApproachOptions.maxAperture must be finite and > 0");
+        expectBad([](ApproachOptions &o) { o.directionCount = 8; },
+                  "ApproachOptions.directionCount must be 6, 14 or 26, got 8");
+        expectBad([](ApproachOptions &o) { o.sideAzimuths = 0; }, "ApproachOptions.sideAzimuths");
+        expectBad([](ApproachOptions &o) { o.sideLevels = -2; }, "ApproachOptions.sideLevels");
+        expectBad([](ApproachOptions &o) { o.edgeMargin = -1.0; }, "ApproachOptions.edgeMargin");
+        expectBad([](ApproachOptions &o) { o.maxSurfaceOffset = std::numeric_limits<double>::infinity(); },
+                  "ApproachOptions.maxSurfaceOffset");
+        expectBad([](ApproachOptions &o) { o.maxTilt = 0.5 * kPi; }, "ApproachOptions.maxTilt must be < pi/2");
+        expectBad([](ApproachOptions &o) { o.maxTilt = -0.1; }, "ApproachOptions.maxTilt");
+        expectBad([](ApproachOptions &o) { o.maxRoll = 4.0; }, "ApproachOptions.maxRoll must be <= pi");
+        expectBad([&](ApproachOptions &o) { o.ruleWeights = {1.0, nan, 1.0}; }, "ApproachOptions.ruleWeights\\[1\\]");
+        expectBad([](ApproachOptions &o) { o.ruleWeights = {1.0, -1.0, 1.0}; }, "ApproachOptions.ruleWeights\\[1\\]");
+
+        ApproachOptions wrongSize;
+        wrongSize.ruleWeights = {1.0, 1.0};
+        EXPECT_ERROR_MATCHES(ApproachRules(p, wrongSize), "cylinder has 3 rules, got 2 weights");
+        ApproachOptions zero;
+        zero.ruleWeights = {0.0, 0.0, 0.0};
+        EXPECT_ERROR_MATCHES(ApproachRules(p, zero), "every feasible rule of the cylinder has weight 0");
+        // zero weights are fine when only an infeasible rule would have had weight
+        ApproachOptions wideZero;
+        wideZero.ruleWeights = {0.0, 0.0};
+        EXPECT_NO_THROW(ApproachRules(std::make_shared<BoxPrimitive>(0.2, 0.2, 0.2), wideZero));
+
+        EXPECT_ERROR_MATCHES(ApproachRules(nullptr), "ApproachRules: primitive is null");
+    }
+}  // namespace

@@ -1,0 +1,264 @@
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/tools/multiplan/ParallelPlan.h>
+#include <ompl/util/Console.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/ompl_plugins/BiGraspRRT.h"
+#include "ompl_grasp/ompl_plugins/GraspProblem.h"
+#include "ompl_grasp/ompl_plugins/GraspRRT.h"
+#include "../test_common.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    const char *kScenes[] = {"motion_bench_maker/table",  "motion_bench_maker/box", "motion_bench_maker/bookshelf_small",
+                             "shape_sphere",              "shape_ellipsoid",        "shape_box",
+                             "shape_cylinder",            "shape_capsule",          "shape_cone",
+                             "shape_truncated_cone"};
+
+    GraspProblem::Config config(const std::string &scene)
+    {
+        GraspProblem::Config cfg;
+        cfg.robot = ompl_grasp_test::robotUrdf();
+        cfg.scene = ompl_grasp_test::sourcePath("scenes/" + scene + ".yaml");
+        return cfg;
+    }
+
+    template <typename P>
+    std::shared_ptr<P> makePlanner(GraspProblem &problem)
+    {
+        auto planner = std::make_shared<P>(problem.spaceInformation());
+        problem.simpleSetup().setPlanner(planner);
+        return planner;
+    }
+
+    /** Every state and motion valid; the path ends in a stored, re-validated force-closure grasp. */
+    void expectValidGraspPath(GraspProblem &problem)
+    {
+        auto &ss = problem.simpleSetup();
+        ASSERT_TRUE(ss.haveExactSolutionPath());
+        auto &path = ss.getSolutionPath();
+        auto si = ss.getSpaceInformation();
+        ASSERT_GE(path.getStateCount(), 2u);
+        for (std::size_t i = 0; i < path.getStateCount(); ++i)
+            EXPECT_TRUE(si->isValid(path.getState(i))) << "state " << i;
+        for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
+            EXPECT_TRUE(si->checkMotion(path.getState(i), path.getState(i + 1))) << "motion " << i;
+        const GraspResult r = problem.graspResult();
+        EXPECT_TRUE(r.valid) << r.reason;
+        EXPECT_TRUE(r.forceClosure);
+        EXPECT_GE(r.contacts.size(), 3u);
+        EXPECT_GT(r.quality, 0.0);
+        EXPECT_LT((ArmStateSpace::toArm(path.getStates().front()) - problem.startState()).norm(), 1e-12);
+    }
+
+    std::string writeTemp(const std::string &name, const std::string &text)
+    {
+        const std::string path = std::string(::testing::TempDir()) + name;
+        std::ofstream(path) << text;
+        return path;
+    }
+}  // namespace
+
+class PlannersOnScene : public ::testing::TestWithParam<const char *>
+{
+protected:
+    void SetUp() override
+    {
+        ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    }
+};
+
+TEST_P(PlannersOnScene, BiGraspRRTFindsValidGrasps)
+{
+    for (int seed = 1; seed <= 3; ++seed)
+    {
+        ompl::RNG::setSeed(seed);
+        GraspProblem problem(config(GetParam()));
+        makePlanner<BiGraspRRT>(problem);
+        ASSERT_EQ(problem.simpleSetup().solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION) << "seed " << seed;
+        expectValidGraspPath(problem);
+    }
+}
+
+TEST_P(PlannersOnScene, GraspRRTFindsValidGrasps)
+{
+    int solved = 0;
+    for (int seed = 1; seed <= 2; ++seed)
+    {
+        ompl::RNG::setSeed(seed);
+        GraspProblem problem(config(GetParam()));
+        makePlanner<GraspRRT>(problem);
+        if (problem.simpleSetup().solve(10.0) != ompl::base::PlannerStatus::EXACT_SOLUTION)
+            continue;
+        ++solved;
+        expectValidGraspPath(problem);
+    }
+    EXPECT_GE(solved, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledScenes, PlannersOnScene, ::testing::ValuesIn(kScenes),
+                         [](const ::testing::TestParamInfo<const char *> &info) {
+                             std::string n = info.param;
+                             for (auto &c : n)
+                                 if (c == '/')
+                                     c = '_';
+                             return n;
+                         });
+
+template <typename P>
+std::vector<ArmVector> solvePath(int seed)
+{
+    ompl::RNG::setSeed(seed);
+    GraspProblem problem(config("motion_bench_maker/table"));
+    makePlanner<P>(problem);
+    EXPECT_EQ(problem.simpleSetup().solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    std::vector<ArmVector> out;
+    if (problem.simpleSetup().haveExactSolutionPath())
+        for (auto *s : problem.simpleSetup().getSolutionPath().getStates())
+            out.push_back(ArmStateSpace::toArm(s));
+    return out;
+}
+
+TEST(Planners, SameSeedSamePath)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    const auto a = solvePath<BiGraspRRT>(5), b = solvePath<BiGraspRRT>(5);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        EXPECT_EQ(a[i], b[i]);
+    const auto c = solvePath<GraspRRT>(6), d = solvePath<GraspRRT>(6);
+    ASSERT_EQ(c.size(), d.size());
+    for (std::size_t i = 0; i < c.size(); ++i)
+        EXPECT_EQ(c[i], d[i]);
+}
+
+TEST(Planners, ClearThenSolveAgain)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(3);
+    GraspProblem problem(config("shape_cylinder"));
+    auto planner = makePlanner<BiGraspRRT>(problem);
+    auto &ss = problem.simpleSetup();
+    ASSERT_TRUE(ss.solve(5.0));
+    ompl::base::PlannerData pd(ss.getSpaceInformation());
+    planner->getPlannerData(pd);
+    EXPECT_GT(pd.numVertices(), 1u);
+    EXPECT_EQ(pd.properties.count("time_rrt REAL"), 1u);
+    EXPECT_EQ(pd.properties.count("grasp_attempts INTEGER"), 1u);
+    EXPECT_GE(std::stol(pd.properties["goal_roots INTEGER"]), 1);
+    EXPECT_GT(std::stod(pd.properties["grasp_quality REAL"]), 0.0);
+    problem.clear();
+    EXPECT_EQ(problem.goalRegion()->graspCount(), 0u);
+    EXPECT_EQ(planner->timing().goalRoots, 0);
+    ASSERT_TRUE(ss.solve(5.0));
+    expectValidGraspPath(problem);
+    // GraspRRT too
+    auto g = makePlanner<GraspRRT>(problem);
+    problem.clear();
+    ASSERT_TRUE(ss.solve(10.0));
+    expectValidGraspPath(problem);
+    g->clear();
+    problem.clear();
+    ASSERT_TRUE(ss.solve(10.0));
+    expectValidGraspPath(problem);
+}
+
+TEST(Planners, ParallelPlanWithTwoInstances)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(4);
+    GraspProblem problem(config("motion_bench_maker/table"));
+    auto &ss = problem.simpleSetup();
+    ss.setup();
+    ompl::tools::ParallelPlan pp(ss.getProblemDefinition());
+    pp.addPlanner(std::make_shared<BiGraspRRT>(ss.getSpaceInformation()));
+    pp.addPlanner(std::make_shared<BiGraspRRT>(ss.getSpaceInformation()));
+    const auto status = pp.solve(10.0, 1, 2, false);
+    ASSERT_EQ(status, ompl::base::PlannerStatus::EXACT_SOLUTION);
+    expectValidGraspPath(problem);
+}
+
+TEST(Planners, ParametersBySetParam)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    GraspProblem problem(config("shape_sphere"));
+    auto p = makePlanner<BiGraspRRT>(problem);
+    EXPECT_TRUE(p->params().setParam("new_goal_probability", "0.3"));
+    EXPECT_DOUBLE_EQ(p->getNewGoalProbability(), 0.3);
+    EXPECT_TRUE(p->params().setParam("scorer", "harada"));
+    EXPECT_EQ(p->getScorer(), "harada");
+    EXPECT_TRUE(p->params().setParam("approach_step_rotation", "5"));
+    EXPECT_NEAR(p->getApproachStepRotation(), 5.0, 1e-12);
+    for (const char *name : {"range", "grasp_probability", "new_goal_probability", "approach_step_translation",
+                             "approach_step_rotation", "max_approach_steps", "min_quality", "min_contacts", "scorer"})
+        EXPECT_TRUE(p->params().hasParam(name)) << name;
+    EXPECT_FALSE(p->params().setParam("scorer", "best"));  // invalid value is refused
+    EXPECT_EQ(p->getScorer(), "harada");
+    ompl::RNG::setSeed(2);
+    ASSERT_TRUE(problem.simpleSetup().solve(5.0));
+    expectValidGraspPath(problem);
+    EXPECT_EQ(problem.goalRegion()->options().scorer, "harada");
+}
+
+TEST(Planners, UnsupportedGoal)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    GraspProblem problem(config("shape_sphere"));
+    auto &ss = problem.simpleSetup();
+    auto si = ss.getSpaceInformation();
+    // a plain goal state: GraspRRT refuses it in setup, BiGraspRRT plans to it (goal-forest RRT-Connect)
+    ompl::base::ScopedState<> goalState(si->getStateSpace());
+    ArmVector q;
+    q << 0.3, -0.5, 0, 1.5, 0, 0.5, 0;
+    ArmStateSpace::copyFromArm(q, goalState.get());
+    ASSERT_TRUE(si->isValid(goalState.get()));
+    ss.setGoalState(goalState);
+    ss.setPlanner(std::make_shared<GraspRRT>(si));
+    EXPECT_ERROR_MATCHES(ss.setup(), "GraspRRT: the goal must be an ompl_grasp::GraspGoalRegion");
+    ss.setPlanner(std::make_shared<BiGraspRRT>(si));
+    ASSERT_EQ(ss.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    auto &path = ss.getSolutionPath();
+    EXPECT_LT(si->distance(path.getStates().back(), goalState.get()), 1e-9);
+    EXPECT_TRUE(path.check());
+}
+
+TEST(Planners, ImpossibleTargetEndsCleanlyWithReason)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    const std::string yaml = R"(world:
+  collision_objects:
+    - id: FarBall
+      primitives:
+        - {type: sphere, dimensions: [0.04]}
+      primitive_poses:
+        - {position: [2.5, 0.5, 0.8], orientation: [0, 0, 0, 1]}
+ompl_grasp:
+  base_pose: [0, 0, 0.5, 0]
+  target: FarBall
+  start: [0, -1.9, 0, 3.0, 0, 0, 0]
+)";
+    auto cfg = config("shape_sphere");
+    cfg.scene = writeTemp("farball.yaml", yaml);
+    for (int k = 0; k < 2; ++k)
+    {
+        GraspProblem problem(cfg);
+        auto &ss = problem.simpleSetup();
+        if (k == 0)
+            makePlanner<BiGraspRRT>(problem);
+        else
+            makePlanner<GraspRRT>(problem);
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto status = ss.solve(1.0);
+        const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        EXPECT_NE(status, ompl::base::PlannerStatus::EXACT_SOLUTION);
+        EXPECT_LT(took, 30.0);  // ends (the budget is 1 s; generous bound against a hang, not a timing test)
+        EXPECT_FALSE(problem.graspResult().valid);
+        EXPECT_FALSE(problem.graspResult().reason.empty());
+    }
+}

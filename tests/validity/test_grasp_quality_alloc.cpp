@@ -1,0 +1,113 @@
+/* ompl_grasp: the grasp-quality hot paths allocate nothing after warm-up (global operator new is counted). */
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/validity/grasp_quality.h"
+
+namespace
+{
+    std::atomic<long> allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions (this test binary only).
+void *operator new(std::size_t size)
+{
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    if (void *p = std::malloc(size == 0 ? 1 : size))
+        return p;
+    throw std::bad_alloc();
+}
+
+void *operator new[](std::size_t size)
+{
+    return operator new(size);
+}
+
+void operator delete(void *p) noexcept
+{
+    std::free(p);
+}
+
+void operator delete[](void *p) noexcept
+{
+    std::free(p);
+}
+
+void operator delete(void *p, std::size_t) noexcept
+{
+    std::free(p);
+}
+
+void operator delete[](void *p, std::size_t) noexcept
+{
+    std::free(p);
+}
+
+using namespace ompl_grasp;
+
+namespace
+{
+    std::vector<std::vector<Contact>> randomSets(int count, int contacts)
+    {
+        ompl::RNG rng(17);
+        std::vector<std::vector<Contact>> sets;
+        for (int s = 0; s < count; ++s)
+        {
+            std::vector<Contact> cs;
+            for (int i = 0; i < contacts; ++i)
+            {
+                Eigen::Vector3d d(rng.gaussian01(), rng.gaussian01(), rng.gaussian01());
+                d.normalize();
+                Contact c;
+                c.position = 0.05 * d;
+                c.normal = -d;
+                c.mu = rng.uniformReal(0.2, 1.0);
+                cs.push_back(c);
+            }
+            sets.push_back(cs);
+        }
+        return sets;
+    }
+}  // namespace
+
+TEST(GraspQualityAllocation, EpsilonAndHaradaAllocateNothingAfterWarmUp)
+{
+    const auto sets = randomSets(100, 5);
+    std::vector<std::vector<Contact>> smaller;
+    for (const auto &cs : sets)
+        smaller.emplace_back(cs.begin(), cs.begin() + 4);
+    GraspQualityWorkspace ws;
+    double sum = 0.0;
+    for (const auto &cs : sets)  // warm-up with the largest size
+        sum += epsilonQuality(cs, Eigen::Vector3d::Zero(), 0.05, 8, ws) + haradaQuality(cs, Eigen::Vector3d::Zero(), 0.05, ws);
+    const long before = allocations.load();
+    for (int round = 0; round < 3; ++round)
+        for (std::size_t i = 0; i < sets.size(); ++i)
+        {
+            sum += epsilonQuality(sets[i], Eigen::Vector3d::Zero(), 0.05, 8, ws);
+            sum += epsilonQuality(smaller[i], Eigen::Vector3d::Zero(), 0.05, 8, ws);
+            sum += haradaQuality(sets[i], Eigen::Vector3d::Zero(), 0.05, ws);
+        }
+    EXPECT_EQ(allocations.load() - before, 0);
+    EXPECT_EQ(ws.epsilonFallbackCount(), 0u);
+    EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(GraspQualityAllocation, ThreadLocalOverloadsAllocateNothingAfterWarmUp)
+{
+    const auto sets = randomSets(50, 4);
+    double sum = 0.0;
+    for (const auto &cs : sets)
+        sum += epsilonQuality(cs, Eigen::Vector3d::Zero(), 0.05) + haradaQuality(cs, Eigen::Vector3d::Zero(), 0.05);
+    const long before = allocations.load();
+    for (const auto &cs : sets)
+        sum += epsilonQuality(cs, Eigen::Vector3d::Zero(), 0.05) + haradaQuality(cs, Eigen::Vector3d::Zero(), 0.05);
+    EXPECT_EQ(allocations.load() - before, 0);
+    EXPECT_TRUE(std::isfinite(sum));
+}

@@ -1,0 +1,174 @@
+#include <gtest/gtest.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/validity/BarrettHand.h"
+#include "ompl_grasp/validity/GraspValidityChecker.h"
+#include "../test_common.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    /** A robot at a fixed arm state with one object placed in the hand's grasp frame G. */
+    struct HandFixture
+    {
+        RobotModelPtr model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+        ArmVector q;
+        Eigen::Isometry3d X_WG;
+        HandFixture()
+        {
+            q << 0.2, 0.6, 0.1, 1.6, 0.3, 0.6, 0.4;
+            RobotData data(*model);
+            forwardKinematics(*model, data, q, model->openHand());
+            X_WG = data.X_WL[model->graspFrame()];
+        }
+        SceneObject object(const std::string &id, const ShapeSpec &shape, const Eigen::Isometry3d &X_GS) const
+        {
+            SceneObject o;
+            o.id = id;
+            ScenePrimitive p;
+            p.shape = shape;
+            p.X_WS = X_WG * X_GS;
+            o.primitives.push_back(p);
+            return o;
+        }
+        /** Cylinder axis along G's y axis (side grasp), centred at G + offset along the approach. */
+        Eigen::Isometry3d sideCylinderPose(double alongApproach = 0.0) const
+        {
+            Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+            X.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+            X.translation() << 0, 0, alongApproach;
+            return X;
+        }
+    };
+}  // namespace
+
+TEST(BarrettHand, ClosesOnCylinderWithForceClosure)
+{
+    HandFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("can", {ShapeType::Cylinder, {0.12, 0.03}}, f.sideCylinderPose())});
+    BarrettHand hand(scene, 0);
+    HandCloseData data(*scene);
+    HandCloseResult res;
+    HandCloseOptions opt;
+    ASSERT_TRUE(hand.close(f.q, 0.0, opt, data, res)) << res.reason;
+    EXPECT_FALSE(res.obstacleHit);
+    EXPECT_GE(res.contacts.size(), 3u);
+    const Eigen::Vector3d axis = f.X_WG.linear().col(1);
+    const Eigen::Vector3d c = f.X_WG.translation();
+    for (const Contact &ct : res.contacts)
+    {
+        // on the cylinder surface, normal pointing into it (toward the axis)
+        const Eigen::Vector3d r = (ct.position - c) - axis * axis.dot(ct.position - c);
+        EXPECT_NEAR(r.norm(), 0.03, 2e-3);
+        EXPECT_GT(ct.normal.dot(-r.normalized()), 0.9);
+        EXPECT_TRUE(hand.isHandLink(ct.link));
+    }
+    ForceClosureOptions fo;
+    fo.center = c;
+    fo.torqueScale = std::hypot(0.06, 0.03);
+    const Eigen::MatrixXd J = hand.contactJacobian(res.contacts, fo.model, data);
+    EXPECT_EQ(J.rows(), 4 * static_cast<int>(res.contacts.size()));
+    fo.handJacobian = &J;
+    const ForceClosureResult fc = checkForceClosure(res.contacts, fo);
+    EXPECT_EQ(fc.rankG, 6);
+    EXPECT_TRUE(fc.frictionalFormClosure) << "LP2 " << fc.formClosureMargin;
+    // Six soft contacts, three finger motors: dim N(G) = 18 > n_q = 3, so internal forces the motors cannot
+    // control exist (the seed's LP3 finds a compressive one): the strict Prattichizzo-Trinkle force closure
+    // fails for this underactuated hand, as expected; GraspValidityChecker reports it but does not require it
+    // by default (GraspValidityOptions::requireInternalForceControl).
+    EXPECT_GT(fc.internalForceMargin, 0.0);
+    EXPECT_FALSE(fc.forceClosure);
+    GraspValidityChecker checker(scene, "can", createGraspScorer("epsilon"), c, fo.torqueScale);
+    GraspEvaluation ev;
+    EXPECT_TRUE(checker.evaluate(f.q, 0.0, ev)) << ev.reason;
+    EXPECT_GT(ev.internalForceMargin, 0.0);
+    GraspValidityOptions strict;
+    strict.requireInternalForceControl = true;
+    GraspValidityChecker strictChecker(scene, "can", createGraspScorer("epsilon"), c, fo.torqueScale, strict);
+    EXPECT_FALSE(strictChecker.evaluate(f.q, 0.0, ev));
+    EXPECT_NE(ev.reason.find("LP3"), std::string::npos) << ev.reason;
+}
+
+TEST(BarrettHand, ClosesOnSphereWithCirclePreshape)
+{
+    HandFixture f;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() << 0, 0, -0.0035;  // 1.5 mm in front of the palm (the palm surface is at z = -0.04)
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("ball", {ShapeType::Sphere, {0.035}}, X)});
+    GraspValidityChecker checker(scene, "ball", createGraspScorer("epsilon"), f.X_WG * X.translation(), 0.035);
+    GraspEvaluation ev;
+    EXPECT_TRUE(checker.evaluate(f.q, M_PI / 3, ev)) << ev.reason;
+    EXPECT_GE(ev.contacts.size(), 3u);
+    EXPECT_TRUE(ev.forceClosure);
+    EXPECT_GT(ev.score, 0.0);
+    EXPECT_EQ(ev.rankG, 6);
+}
+
+TEST(BarrettHand, ObstacleInTheWayIsReported)
+{
+    HandFixture f;
+    Eigen::Isometry3d Xo = Eigen::Isometry3d::Identity();
+    Xo.translation() << 0.0385, 0, -0.01;  // a thin plate between F3's proximal link and the can
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("can", {ShapeType::Cylinder, {0.12, 0.03}}, f.sideCylinderPose()),
+                                          f.object("plate", {ShapeType::Box, {0.003, 0.1, 0.04}}, Xo)});
+    BarrettHand hand(scene, 0);
+    HandCloseData data(*scene);
+    HandCloseResult res;
+    ASSERT_TRUE(hand.close(f.q, 0.0, HandCloseOptions(), data, res)) << res.reason;
+    EXPECT_TRUE(res.obstacleHit);
+    GraspValidityChecker checker(scene, "can", createGraspScorer("lp"), f.X_WG.translation(), 0.067);
+    GraspEvaluation ev;
+    EXPECT_FALSE(checker.evaluate(f.q, 0.0, ev));
+    EXPECT_FALSE(ev.reason.empty());
+}
+
+TEST(BarrettHand, PenetratingStartIsRejected)
+{
+    HandFixture f;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() << 0, 0, -0.03;  // overlaps the palm
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("ball", {ShapeType::Sphere, {0.04}}, X)});
+    BarrettHand hand(scene, 0);
+    HandCloseData data(*scene);
+    HandCloseResult res;
+    EXPECT_FALSE(hand.close(f.q, 0.0, HandCloseOptions(), data, res));
+    EXPECT_TRUE(res.penetrating);
+    EXPECT_NE(res.reason.find("penetrates the target"), std::string::npos);
+}
+
+TEST(BarrettHand, EmptyHandHasNoContacts)
+{
+    HandFixture f;
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() << 0.5, 0, 0;  // far away
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("ball", {ShapeType::Sphere, {0.03}}, X)});
+    GraspValidityChecker checker(scene, "ball", createGraspScorer("harada"), f.X_WG * X.translation(), 0.03);
+    GraspEvaluation ev;
+    EXPECT_FALSE(checker.evaluate(f.q, 0.0, ev));
+    EXPECT_TRUE(ev.contacts.empty());
+    EXPECT_NE(ev.reason.find("only 0 contacts"), std::string::npos);
+    // fully closed fingers reach their limits
+    auto model = f.model;
+    EXPECT_NEAR(ev.qHand[model->handJointIndex("bh_j12")], 2.44, 1e-9);
+}
+
+TEST(GraspScorers, ByNameAndBadInput)
+{
+    EXPECT_EQ(createGraspScorer("epsilon")->name(), "epsilon");
+    EXPECT_EQ(createGraspScorer("lp")->name(), "lp");
+    EXPECT_EQ(createGraspScorer("harada")->name(), "harada");
+    EXPECT_ERROR_MATCHES(createGraspScorer("best"), "unknown grasp scorer 'best'");
+    HandFixture f;
+    auto scene = std::make_shared<CollisionScene>(f.model, std::vector<SceneObject>{
+                                                               f.object("ball", {ShapeType::Sphere, {0.03}}, Eigen::Isometry3d::Identity())});
+    EXPECT_ERROR_MATCHES(GraspValidityChecker(scene, "nope", createGraspScorer("lp"), Eigen::Vector3d::Zero(), 0.03),
+                         "unknown target object 'nope'");
+    EXPECT_ERROR_MATCHES(GraspValidityChecker(scene, "ball", createGraspScorer("lp"), Eigen::Vector3d::Zero(), 0.0),
+                         "torqueScale");
+}

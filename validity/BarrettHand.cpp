@@ -1,0 +1,351 @@
+#include "ompl_grasp/validity/BarrettHand.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        int jointByName(const RobotModel &model, const std::string &name)
+        {
+            for (std::size_t j = 0; j < model.joints().size(); ++j)
+                if (model.joints()[j].name == name)
+                    return static_cast<int>(j);
+            throwError(model.source(), ": BarrettHand needs joint '", name, "'");
+        }
+
+        std::vector<int> geomsOfLink(const CollisionScene &scene, int link)
+        {
+            std::vector<int> out;
+            for (std::size_t g = 0; g < scene.robotGeometries().size(); ++g)
+                if (scene.robotGeometries()[g].link == link)
+                    out.push_back(static_cast<int>(g));
+            return out;
+        }
+
+        inline bool sphereOverlapsBox(const Eigen::Vector3d &c, double r, const fcl::AABB<double> &box)
+        {
+            double d2 = 0.0;
+            for (int i = 0; i < 3; ++i)
+            {
+                const double v = c[i] < box.min_[i] ? box.min_[i] - c[i] : (c[i] > box.max_[i] ? c[i] - box.max_[i] : 0.0);
+                d2 += v * v;
+            }
+            return d2 <= r * r;
+        }
+    }  // namespace
+
+    HandCloseData::HandCloseData(const CollisionScene &scene) : collision(scene)
+    {
+        collision.distanceRequest.enable_nearest_points = true;
+        collision.distanceRequest.enable_signed_distance = true;
+        result.contacts.reserve(16);
+    }
+
+    BarrettHand::BarrettHand(CollisionScenePtr scene, int target) : scene_(std::move(scene)), target_(target)
+    {
+        if (!scene_)
+            throwError("BarrettHand: null collision scene");
+        if (target_ < 0 || target_ >= static_cast<int>(scene_->objects().size()))
+            throwError("BarrettHand: target index ", target_, " out of range (scene has ", scene_->objects().size(),
+                       " objects)");
+        const RobotModel &model = *scene_->robot();
+        spreadIndex_ = model.joints()[jointByName(model, "bh_j11")].index;
+        jointByName(model, "bh_j21");
+        palmLink_ = model.requireLink("bh_palm");
+        palmGeoms_ = geomsOfLink(*scene_, palmLink_);
+        const char *prox[3] = {"bh_j12", "bh_j22", "bh_j32"};
+        const char *dist[3] = {"bh_j13", "bh_j23", "bh_j33"};
+        for (int k = 0; k < 3; ++k)
+        {
+            Finger &f = fingers_[k];
+            f.proximalJoint = jointByName(model, prox[k]);
+            f.distalJoint = jointByName(model, dist[k]);
+            f.proximalIndex = model.joints()[f.proximalJoint].index;
+            f.distalIndex = model.joints()[f.distalJoint].index;
+            f.proximalLink = model.joints()[f.proximalJoint].childLink;
+            f.distalLink = model.joints()[f.distalJoint].childLink;
+            if (model.joints()[f.distalJoint].parentLink != f.proximalLink)
+                throwError(model.source(), ": BarrettHand: joint '", dist[k], "' must follow '", prox[k], "'");
+            f.proximalGeoms = geomsOfLink(*scene_, f.proximalLink);
+            f.distalGeoms = geomsOfLink(*scene_, f.distalLink);
+        }
+        for (std::size_t g = 0; g < scene_->objectGeometries().size(); ++g)
+        {
+            const ObjectGeometry &og = scene_->objectGeometries()[g];
+            if (og.object == target_)
+                targetGeoms_.push_back(static_cast<int>(g));
+            else if (scene_->objectMode(og.object) == ObjectMode::Obstacle)
+                obstacleGeoms_.push_back(static_cast<int>(g));
+        }
+        if (targetGeoms_.empty())
+            throwError("BarrettHand: target '", scene_->objects()[target_].id, "' has no primitives");
+    }
+
+    bool BarrettHand::isHandLink(int link) const
+    {
+        if (link == palmLink_)
+            return true;
+        for (const Finger &f : fingers_)
+            if (link == f.proximalLink || link == f.distalLink)
+                return true;
+        return false;
+    }
+
+    Eigen::VectorXd BarrettHand::preshape(double spread) const
+    {
+        Eigen::VectorXd q = scene_->robot()->openHand();
+        const RobotJoint &sj = scene_->robot()->joints()[scene_->robot()->handJoints()[spreadIndex_]];
+        q[spreadIndex_] = std::min(std::max(spread, sj.lower), sj.upper);
+        scene_->robot()->applyMimic(q);
+        return q;
+    }
+
+    void BarrettHand::placeGeoms(const std::vector<int> &geoms, CollisionData &data) const
+    {
+        const auto &rg = scene_->robotGeometries();
+        for (int g : geoms)
+            data.X_WG[g] = data.robot.X_WL[rg[g].link] * rg[g].X_LS;
+    }
+
+    void BarrettHand::placeFinger(const Finger &f, const Eigen::VectorXd &qHand, HandCloseData &data) const
+    {
+        const RobotModel &model = *scene_->robot();
+        auto &X = data.collision.robot.X_WL;
+        const RobotJoint &pj = model.joints()[f.proximalJoint];
+        const RobotJoint &dj = model.joints()[f.distalJoint];
+        X[f.proximalLink] = X[pj.parentLink] * jointTransform(pj, qHand[f.proximalIndex]);
+        X[f.distalLink] = X[f.proximalLink] * jointTransform(dj, qHand[f.distalIndex]);
+        placeGeoms(f.proximalGeoms, data.collision);
+        placeGeoms(f.distalGeoms, data.collision);
+    }
+
+    bool BarrettHand::linkBlocked(const std::vector<int> &geoms, HandCloseData &data, bool &obstacle) const
+    {
+        const auto &rg = scene_->robotGeometries();
+        const auto &og = scene_->objectGeometries();
+        CollisionData &cd = data.collision;
+        for (int g : geoms)
+        {
+            const Eigen::Vector3d c = cd.X_WG[g].translation();
+            for (int o : targetGeoms_)
+            {
+                if (!sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
+                    continue;
+                cd.result.clear();
+                fcl::collide(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS, cd.request, cd.result);
+                if (cd.result.isCollision())
+                    return true;
+            }
+            for (int o : obstacleGeoms_)
+            {
+                if (!sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
+                    continue;
+                cd.result.clear();
+                fcl::collide(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS, cd.request, cd.result);
+                if (cd.result.isCollision())
+                {
+                    obstacle = true;
+                    return true;
+                }
+            }
+        }
+        return false;
+    }
+
+    bool BarrettHand::addContact(int link, const std::vector<int> &geoms, const HandCloseOptions &options,
+                                 HandCloseData &data, std::vector<Contact> &contacts) const
+    {
+        const auto &rg = scene_->robotGeometries();
+        const auto &og = scene_->objectGeometries();
+        CollisionData &cd = data.collision;
+        double best = std::numeric_limits<double>::infinity();
+        Eigen::Vector3d pLink = Eigen::Vector3d::Zero(), pObj = Eigen::Vector3d::Zero(), center = Eigen::Vector3d::Zero();
+        for (int g : geoms)
+            for (int o : targetGeoms_)
+            {
+                if (!sphereOverlapsBox(cd.X_WG[g].translation(), rg[g].radius + options.contactDistance, og[o].aabb))
+                    continue;
+                cd.distanceResult.clear();
+                const double d = fcl::distance(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS,
+                                               cd.distanceRequest, cd.distanceResult);
+                if (d < best)
+                {
+                    best = d;
+                    pLink = cd.distanceResult.nearest_points[0];
+                    pObj = cd.distanceResult.nearest_points[1];
+                    center = og[o].X_WS.translation();
+                }
+            }
+        if (!(best < options.contactDistance))
+            return false;
+        Contact c;
+        c.position = pObj;
+        c.mu = options.mu;
+        c.link = link;
+        if (options.inwardNormal)
+            c.normal = options.inwardNormal(pObj);
+        else if (best > 1e-7)
+            c.normal = (pObj - pLink).normalized();
+        else
+            c.normal = (center - pObj).normalized();
+        if (!c.normal.allFinite() || c.normal.norm() < 0.5)
+            return false;
+        contacts.push_back(c);
+        return true;
+    }
+
+    bool BarrettHand::close(const ArmVector &qArm, double spread, const HandCloseOptions &options,
+                            HandCloseData &data, HandCloseResult &result) const
+    {
+        const RobotModel &model = *scene_->robot();
+        result.contacts.clear();
+        result.obstacleHit = result.penetrating = result.interrupted = false;
+        result.steps = 0;
+        result.reason.clear();
+        result.qHand = preshape(spread);
+        Eigen::VectorXd &q = result.qHand;
+        updateRobotGeometry(*scene_, data.collision, qArm, q);
+
+        // The open hand must start free of the target and of obstacles.
+        bool obstacle = false;
+        if (linkBlocked(palmGeoms_, data, obstacle))
+        {
+            result.penetrating = true;
+            result.reason = obstacle ? "open hand (palm) penetrates an obstacle" : "open hand (palm) penetrates the target";
+            return false;
+        }
+        for (const Finger &f : fingers_)
+            if (linkBlocked(f.proximalGeoms, data, obstacle) || linkBlocked(f.distalGeoms, data, obstacle))
+            {
+                result.penetrating = true;
+                result.reason = obstacle ? "open hand (finger) penetrates an obstacle" : "open hand (finger) penetrates the target";
+                return false;
+            }
+
+        bool proxMoving[3] = {true, true, true}, distMoving[3] = {true, true, true};
+        const double step = options.step > 0.0 ? options.step : 0.02;
+        const double tol = options.refineTolerance > 0.0 ? options.refineTolerance : 1e-3;
+        while (true)
+        {
+            bool any = false;
+            for (int k = 0; k < 3; ++k)
+                any = any || proxMoving[k] || distMoving[k];
+            if (!any)
+                break;
+            if (options.interrupted && options.interrupted())
+            {
+                result.interrupted = true;
+                result.reason = "interrupted";
+                return false;
+            }
+            ++result.steps;
+            for (int k = 0; k < 3; ++k)
+            {
+                if (!proxMoving[k] && !distMoving[k])
+                    continue;
+                const Finger &f = fingers_[k];
+                const RobotJoint &pj = model.joints()[f.proximalJoint];
+                const RobotJoint &dj = model.joints()[f.distalJoint];
+                const double qp0 = q[f.proximalIndex], qd0 = q[f.distalIndex];
+                const double dp = proxMoving[k] ? std::min(step, pj.upper - qp0) : 0.0;
+                const double dd = distMoving[k] ? std::min(proxMoving[k] ? step / 3.0 : step, dj.upper - qd0) : 0.0;
+                auto blockedAt = [&](double t, bool &pBlocked, bool &dBlocked, bool &obs) {
+                    q[f.proximalIndex] = qp0 + t * dp;
+                    q[f.distalIndex] = qd0 + t * dd;
+                    placeFinger(f, q, data);
+                    pBlocked = dp > 0.0 && linkBlocked(f.proximalGeoms, data, obs);
+                    dBlocked = linkBlocked(f.distalGeoms, data, obs);
+                    return pBlocked || dBlocked;
+                };
+                bool pB = false, dB = false, obs = false;
+                if (!blockedAt(1.0, pB, dB, obs))
+                {
+                    if (proxMoving[k] && q[f.proximalIndex] >= pj.upper - 1e-12)
+                        proxMoving[k] = false;
+                    if (distMoving[k] && q[f.distalIndex] >= dj.upper - 1e-12)
+                        distMoving[k] = false;
+                    if (dp <= 0.0 && dd <= 0.0)
+                        proxMoving[k] = distMoving[k] = false;
+                    continue;
+                }
+                // Bisect for the last free fraction of this step.
+                double lo = 0.0, hi = 1.0;
+                const double span = std::max(std::abs(dp), std::abs(dd));
+                while ((hi - lo) * span > tol)
+                {
+                    const double mid = 0.5 * (lo + hi);
+                    bool a = false, b = false, o = false;
+                    if (blockedAt(mid, a, b, o))
+                    {
+                        hi = mid;
+                        pB = a;
+                        dB = b;
+                        obs = o;
+                    }
+                    else
+                        lo = mid;
+                }
+                bool a = false, b = false, o = false;
+                blockedAt(lo, a, b, o);
+                if (obs)
+                    result.obstacleHit = true;
+                if (dB)
+                    proxMoving[k] = distMoving[k] = false;  // blocked distal stalls the finger
+                else if (pB)
+                    proxMoving[k] = false;  // breakaway: the distal keeps closing
+            }
+        }
+        // Contacts: every hand link within contactDistance of the target.
+        addContact(palmLink_, palmGeoms_, options, data, result.contacts);
+        for (const Finger &f : fingers_)
+        {
+            addContact(f.proximalLink, f.proximalGeoms, options, data, result.contacts);
+            addContact(f.distalLink, f.distalGeoms, options, data, result.contacts);
+        }
+        if (result.obstacleHit)
+            result.reason = "a finger stopped at an obstacle";
+        return true;
+    }
+
+    Eigen::MatrixXd BarrettHand::contactJacobian(const std::vector<Contact> &contacts, ContactModel model,
+                                                 const HandCloseData &data) const
+    {
+        const RobotModel &robot = *scene_->robot();
+        const int rows = model == ContactModel::SoftFinger ? 4 : 3;
+        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows * static_cast<int>(contacts.size()), 3);
+        const auto &X = data.collision.robot.X_WL;
+        for (std::size_t i = 0; i < contacts.size(); ++i)
+        {
+            const Contact &c = contacts[i];
+            const Eigen::Matrix3d R = contactFrame(c);
+            for (int k = 0; k < 3; ++k)
+            {
+                const Finger &f = fingers_[k];
+                if (c.link != f.proximalLink && c.link != f.distalLink)
+                    continue;
+                const RobotJoint &pj = robot.joints()[f.proximalJoint];
+                const RobotJoint &dj = robot.joints()[f.distalJoint];
+                const Eigen::Vector3d ap = X[f.proximalLink].linear() * pj.axis;
+                Eigen::Vector3d v = ap.cross(c.position - X[f.proximalLink].translation());
+                Eigen::Vector3d w = ap;
+                if (c.link == f.distalLink)
+                {
+                    const Eigen::Vector3d ad = X[f.distalLink].linear() * dj.axis;
+                    v += ad.cross(c.position - X[f.distalLink].translation()) / 3.0;
+                    w += ad / 3.0;
+                }
+                J.block<3, 1>(rows * static_cast<int>(i), k) = R.transpose() * v;
+                if (rows == 4)
+                    J(rows * static_cast<int>(i) + 3, k) = R.col(0).dot(w);
+            }
+        }
+        return J;
+    }
+}  // namespace ompl_grasp

@@ -1,0 +1,144 @@
+#include "ompl_grasp/validity/GraspValidityChecker.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "ompl_grasp/Error.h"
+
+namespace ompl_grasp
+{
+    namespace
+    {
+        int targetIndex(const CollisionScenePtr &scene, const std::string &target)
+        {
+            if (!scene)
+                throwError("GraspValidityChecker: null collision scene");
+            const int i = scene->objectIndex(target);
+            if (i < 0)
+            {
+                std::ostringstream known;
+                for (std::size_t k = 0; k < scene->objects().size(); ++k)
+                    known << (k ? ", " : "") << scene->objects()[k].id;
+                throwError("GraspValidityChecker: unknown target object '", target, "' (known: ", known.str(), ")");
+            }
+            return i;
+        }
+
+        double since(std::chrono::steady_clock::time_point t0)
+        {
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+    }  // namespace
+
+    GraspValidityChecker::GraspValidityChecker(CollisionScenePtr scene, const std::string &target,
+                                               GraspScorerPtr scorer, const Eigen::Vector3d &center_W,
+                                               double torqueScale, GraspValidityOptions options)
+      : scene_(std::move(scene))
+      , target_(target)
+      , hand_(scene_, targetIndex(scene_, target))
+      , scorer_(std::move(scorer))
+      , center_(center_W)
+      , torqueScale_(torqueScale)
+      , options_(std::move(options))
+      , data_([s = scene_.get()] { return std::make_unique<HandCloseData>(*s); })
+    {
+        if (!scorer_)
+            throwError("GraspValidityChecker: null scorer");
+        if (!center_.allFinite())
+            throwError("GraspValidityChecker: object centre must be finite");
+        if (!(torqueScale_ > 0.0) || !std::isfinite(torqueScale_))
+            throwError("GraspValidityChecker: torqueScale must be finite and > 0, got ", torqueScale_);
+        if (options_.minContacts < 1)
+            throwError("GraspValidityChecker: minContacts must be >= 1, got ", options_.minContacts);
+        if (!std::isfinite(options_.minScore))
+            throwError("GraspValidityChecker: minScore must be finite");
+    }
+
+    bool GraspValidityChecker::evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out) const
+    {
+        out.accepted = false;
+        out.score = out.formClosureMargin = out.internalForceMargin = 0.0;
+        out.forceClosure = false;
+        out.rankG = 0;
+        out.spread = spread;
+        out.reason.clear();
+        out.closeSeconds = out.scoreSeconds = 0.0;
+        if (!qArm.allFinite() || !std::isfinite(spread))
+        {
+            out.reason = "non-finite arm state or spread";
+            return false;
+        }
+        HandCloseData &data = data_.local();
+        const auto t0 = std::chrono::steady_clock::now();
+        const bool closed = hand_.close(qArm, spread, options_.hand, data, data.result);
+        out.closeSeconds = since(t0);
+        out.contacts = data.result.contacts;
+        out.qHand = data.result.qHand;
+        out.obstacleHit = data.result.obstacleHit;
+        if (!closed)
+        {
+            out.reason = data.result.reason;
+            return false;
+        }
+        if (static_cast<int>(out.contacts.size()) < options_.minContacts)
+        {
+            out.reason = "only " + std::to_string(out.contacts.size()) + " contacts (need " +
+                         std::to_string(options_.minContacts) + ")";
+            return false;
+        }
+        if (out.obstacleHit && options_.rejectObstacleContact)
+        {
+            out.reason = "a finger stopped at an obstacle";
+            return false;
+        }
+        const auto t1 = std::chrono::steady_clock::now();
+        try
+        {
+            ForceClosureOptions fo = options_.forceClosure;
+            fo.center = center_;
+            fo.torqueScale = torqueScale_;
+            Eigen::MatrixXd J;
+            if (options_.useHandJacobian)
+            {
+                J = hand_.contactJacobian(out.contacts, fo.model, data);
+                fo.handJacobian = &J;
+            }
+            else
+                fo.handJacobian = nullptr;
+            const ForceClosureResult fc = checkForceClosure(out.contacts, fo);
+            out.rankG = fc.rankG;
+            out.formClosureMargin = fc.formClosureMargin;
+            out.internalForceMargin = fc.internalForceMargin;
+            out.forceClosure = fc.frictionalFormClosure &&
+                               (!options_.requireInternalForceControl || !fo.handJacobian || fc.forceClosure);
+            if (options_.requireForceClosure && !out.forceClosure)
+            {
+                std::ostringstream os;
+                os << "no force closure (rank G " << fc.rankG << ", LP2 d* " << fc.formClosureMargin << ", LP3 d* "
+                   << fc.internalForceMargin << ")";
+                out.reason = os.str();
+                out.scoreSeconds = since(t1);
+                return false;
+            }
+            GraspContacts gc{out.contacts, center_, torqueScale_, fo.handJacobian};
+            out.score = scorer_->score(gc);
+        }
+        catch (const Error &e)
+        {
+            out.reason = std::string("grasp analysis failed: ") + e.what();
+            out.scoreSeconds = since(t1);
+            return false;
+        }
+        out.scoreSeconds = since(t1);
+        if (!(out.score > options_.minScore))
+        {
+            std::ostringstream os;
+            os << scorer_->name() << " score " << out.score << " not above " << options_.minScore;
+            out.reason = os.str();
+            return false;
+        }
+        out.accepted = true;
+        return true;
+    }
+}  // namespace ompl_grasp
