@@ -1,5 +1,37 @@
-# Examples and command-line tools (installed).
-add_executable(ompl_grasp_demo ompl_grasp_demo.cpp)
-target_link_libraries(ompl_grasp_demo PRIVATE ompl_grasp::ompl_grasp)
-target_compile_options(ompl_grasp_demo PRIVATE -Wall -Wextra)
-install(TARGETS ompl_grasp_demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Examples and command-line tools. The tools (ompl_grasp_plan, ompl_grasp_benchmark) are installed; the per-shape
+# examples and embed_in_existing_app are run by ctest (tests/CMakeLists.txt, "examples" block).
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Code shared by the tools (and their tests): planner allocation, execution trajectory, JSON.
+set(OMPL_GRASP_TOOLS_SOURCES tools/PlanRunner.cpp tools/JsonWriter.cpp)
+set(OMPL_GRASP_TOOLS_DEFINITIONS "")
+# The HTML report is written by another part of the project; use it when both files are there.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.h AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.cpp)
+  list(APPEND OMPL_GRASP_TOOLS_SOURCES tools/HtmlReport.cpp)
+  list(APPEND OMPL_GRASP_TOOLS_DEFINITIONS OMPL_GRASP_HAVE_HTML_REPORT)
+endif()
+add_library(ompl_grasp_tools STATIC ${OMPL_GRASP_TOOLS_SOURCES})
+target_include_directories(ompl_grasp_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ompl_grasp_tools PUBLIC ompl_grasp::ompl_grasp PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(ompl_grasp_tools PUBLIC ${OMPL_GRASP_TOOLS_DEFINITIONS})
+target_compile_options(ompl_grasp_tools PRIVATE -Wall -Wextra)
+set_target_properties(ompl_grasp_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Installed command-line tools.
+foreach(tool ompl_grasp_plan ompl_grasp_benchmark)
+  add_executable(${tool} ${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE ompl_grasp_tools CLI11::CLI11)
+  target_compile_options(${tool} PRIVATE -Wall -Wextra)
+  set_target_properties(${tool} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endforeach()
+install(TARGETS ompl_grasp_plan ompl_grasp_benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Short examples: one per primitive shape, and adding GraspGoalRegion to an existing SimpleSetup.
+foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone shape_truncated_cone
+                embed_in_existing_app)
+  add_executable(example_${example} ${example}.cpp)
+  target_link_libraries(example_${example} PRIVATE ompl_grasp::ompl_grasp)
+  target_compile_options(example_${example} PRIVATE -Wall -Wextra)
+  target_compile_definitions(example_${example} PRIVATE OMPL_GRASP_DATA_DIR="${OMPL_GRASP_DATA_DIR}")
+endforeach()

@@ -95,6 +95,11 @@ namespace ompl_grasp
 
     void BiGraspRRT::freeMemory()
     {
+        if (scratch_)
+        {
+            si_->freeState(scratch_);
+            scratch_ = nullptr;
+        }
         for (Motion *m : motions_)
         {
             if (m->state)
@@ -123,24 +128,20 @@ namespace ompl_grasp
     {
         Motion *nmotion = tree->nearest(target);
         const ompl::base::State *dstate = target->state;
-        ompl::base::State *xstate = nullptr;
         bool reach = true;
         const double d = si_->distance(nmotion->state, target->state);
         if (d > maxDistance_)
         {
-            xstate = si_->allocState();
-            si_->getStateSpace()->interpolate(nmotion->state, target->state, maxDistance_ / d, xstate);
-            dstate = xstate;
+            if (!scratch_)
+                scratch_ = si_->allocState();
+            si_->getStateSpace()->interpolate(nmotion->state, target->state, maxDistance_ / d, scratch_);
+            dstate = scratch_;
             reach = false;
         }
         const bool valid = nmotion->startTree ? si_->checkMotion(nmotion->state, dstate)
                                               : si_->checkMotion(dstate, nmotion->state);
         if (!valid)
-        {
-            if (xstate)
-                si_->freeState(xstate);
             return TRAPPED;
-        }
         auto *m = new Motion();
         m->state = si_->allocState();
         si_->copyState(m->state, dstate);
@@ -150,8 +151,6 @@ namespace ompl_grasp
         motions_.push_back(m);
         tree->add(m);
         added = m;
-        if (xstate)
-            si_->freeState(xstate);
         return reach ? REACHED : ADVANCED;
     }
 
@@ -200,12 +199,19 @@ namespace ompl_grasp
         if (!robotData_ || motions_.empty())
             return false;
         const RobotModel &model = *region.collisionScene()->robot();
-        // a random start-tree node
-        std::vector<Motion *> nodes;
-        tStart_->list(nodes);
-        if (nodes.empty())
+        // a random start-tree node (motions_ holds both trees; start-tree nodes are never rare: the start tree
+        // always has at least its root, and rejection stops after a few draws)
+        Motion *node = nullptr;
+        for (int k = 0; k < 16 && !node; ++k)
+        {
+            Motion *m = motions_[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<int>(motions_.size()) - 1))];
+            if (m->startTree)
+                node = m;
+        }
+        if (!node)
+            node = motions_.front()->startTree ? motions_.front() : nullptr;
+        if (!node)
             return false;
-        Motion *node = nodes[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<int>(nodes.size()) - 1))];
         const auto t0 = std::chrono::steady_clock::now();
         const ArmVector q0 = ArmStateSpace::toArm(node->state);
         armForwardKinematics(model, *robotData_, q0);

@@ -12,7 +12,8 @@ PACKAGES=(
   coinor-libclp-dev libqhull-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev
-  python3
+  libmujoco-dev libjs-three chromium
+  python3 sqlite3
 )
 
 missing=()

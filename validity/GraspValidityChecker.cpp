@@ -99,14 +99,15 @@ namespace ompl_grasp
             fo.center = center_;
             fo.torqueScale = torqueScale_;
             Eigen::MatrixXd J;
-            if (options_.useHandJacobian)
+            if (options_.useHandJacobian || options_.requireInternalForceControl)
             {
                 J = hand_.contactJacobian(out.contacts, fo.model, data);
                 fo.handJacobian = &J;
             }
             else
                 fo.handJacobian = nullptr;
-            const ForceClosureResult fc = checkForceClosure(out.contacts, fo);
+            thread_local GraspQualityWorkspace workspace;
+            const ForceClosureResult fc = checkForceClosure(out.contacts, fo, workspace);
             out.rankG = fc.rankG;
             out.formClosureMargin = fc.formClosureMargin;
             out.internalForceMargin = fc.internalForceMargin;

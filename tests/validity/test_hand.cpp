@@ -80,7 +80,9 @@ TEST(BarrettHand, ClosesOnCylinderWithForceClosure)
     // by default (GraspValidityOptions::requireInternalForceControl).
     EXPECT_GT(fc.internalForceMargin, 0.0);
     EXPECT_FALSE(fc.forceClosure);
-    GraspValidityChecker checker(scene, "can", createGraspScorer("epsilon"), c, fo.torqueScale);
+    GraspValidityOptions report;
+    report.useHandJacobian = true;  // LP3 reported, not required
+    GraspValidityChecker checker(scene, "can", createGraspScorer("epsilon"), c, fo.torqueScale, report);
     GraspEvaluation ev;
     EXPECT_TRUE(checker.evaluate(f.q, 0.0, ev)) << ev.reason;
     EXPECT_GT(ev.internalForceMargin, 0.0);

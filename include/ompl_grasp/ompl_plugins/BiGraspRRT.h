@@ -178,6 +178,7 @@ namespace ompl_grasp
         detail::ApproachSettings approach_;
         ompl::RNG rng_;
         std::unique_ptr<RobotData> robotData_;
+        ompl::base::State *scratch_ = nullptr;  ///< interpolation target of growTree (no allocation per call)
 
         GraspPlannerTiming timing_;
         std::atomic<double> pTimeRrt_{0.0}, pTimeApproach_{0.0}, pTimeScoring_{0.0}, pTimeIk_{0.0}, pQuality_{0.0};

@@ -20,8 +20,9 @@ namespace ompl_grasp
         double minScore = 0.0;              ///< the scorer's value must be > minScore (strictly)
         /** \brief rank(G) = 6 and LP2 d* > 0 (frictional form closure with soft fingers) must hold. */
         bool requireForceClosure = true;
-        /** \brief Run LP3 with the BarrettHand contact Jacobian (3 finger motors) and report its d*. */
-        bool useHandJacobian = true;
+        /** \brief Run LP3 with the BarrettHand contact Jacobian (3 finger motors) and report its d* (one more
+            LP per grasp; off by default since acceptance does not need it unless requireInternalForceControl). */
+        bool useHandJacobian = false;
         /** \brief Also require the seed's LP3 condition (d* = 0: no internal force the motors cannot
             control). Off by default: with 3 finger motors and n_c soft contacts dim N(G) = 4 n_c - 6 > 3
             whenever n_c >= 3, so N(G) and N(J^T) always intersect and LP3 typically finds a compressive

@@ -1,0 +1,94 @@
+// Google Benchmark: hand closing, grasp evaluation and goal sampling per primitive (not a test).
+#include <benchmark/benchmark.h>
+#include <ompl/util/Console.h>
+
+#include "ompl_grasp/ompl_plugins/GraspProblem.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    const char *kShapes[] = {"sphere", "ellipsoid", "box", "cylinder", "capsule", "cone", "truncated_cone"};
+
+    GraspProblem &problemFor(const std::string &shape)
+    {
+        static std::map<std::string, std::unique_ptr<GraspProblem>> cache;
+        auto &p = cache[shape];
+        if (!p)
+        {
+            ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+            GraspProblem::Config cfg;
+            cfg.robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/robots/wam7_bh280.urdf";
+            cfg.scene = std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/shape_" + shape + ".yaml";
+            p = std::make_unique<GraspProblem>(cfg);
+        }
+        return *p;
+    }
+
+    /** A found grasp of the shape (searched once). */
+    const Grasp &graspFor(const std::string &shape)
+    {
+        static std::map<std::string, Grasp> cache;
+        auto it = cache.find(shape);
+        if (it != cache.end())
+            return it->second;
+        Grasp g;
+        GraspProblem &p = problemFor(shape);
+        while (!p.goalRegion()->findGrasp(g))
+        {
+        }
+        return cache[shape] = g;
+    }
+}  // namespace
+
+static void BM_HandClose(benchmark::State &st)
+{
+    const std::string shape = kShapes[st.range(0)];
+    GraspProblem &p = problemFor(shape);
+    const Grasp &g = graspFor(shape);
+    const BarrettHand &hand = p.goalRegion()->graspChecker().hand();
+    HandCloseData data(*p.collisionScene());
+    HandCloseResult res;
+    HandCloseOptions opt;
+    for (auto _ : st)
+        hand.close(g.q, g.spread, opt, data, res);
+    st.counters["contacts"] = static_cast<double>(res.contacts.size());
+    st.counters["steps"] = res.steps;
+    st.SetLabel(shape);
+}
+BENCHMARK(BM_HandClose)->DenseRange(0, 6)->Unit(benchmark::kMicrosecond);
+
+static void BM_GraspEvaluate(benchmark::State &st)
+{
+    const std::string shape = kShapes[st.range(0)];
+    GraspProblem &p = problemFor(shape);
+    const Grasp &g = graspFor(shape);
+    GraspEvaluation ev;
+    for (auto _ : st)
+        p.goalRegion()->graspChecker().evaluate(g.q, g.spread, ev);
+    st.counters["close_us"] = ev.closeSeconds * 1e6;
+    st.counters["score_us"] = ev.scoreSeconds * 1e6;
+    st.SetLabel(shape);
+}
+BENCHMARK(BM_GraspEvaluate)->DenseRange(0, 6)->Unit(benchmark::kMicrosecond);
+
+/** Time per valid goal and attempt success rate of GraspGoalRegion::findGrasp per primitive. */
+static void BM_SampleGoal(benchmark::State &st)
+{
+    const std::string shape = kShapes[st.range(0)];
+    GraspProblem &p = problemFor(shape);
+    auto goal = p.goalRegion();
+    goal->clear();
+    Grasp g;
+    long found = 0;
+    for (auto _ : st)
+        found += goal->findGrasp(g);
+    const GraspGoalStatistics s = goal->statistics();
+    st.counters["attempt_success"] = s.attempts ? static_cast<double>(s.found) / s.attempts : 0.0;
+    st.counters["ms_per_goal"] = s.found ? 1e3 * s.timeTotal / s.found : 0.0;
+    st.counters["calls_found"] = static_cast<double>(found) / st.iterations();
+    st.SetLabel(shape);
+}
+BENCHMARK(BM_SampleGoal)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

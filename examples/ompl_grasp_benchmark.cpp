@@ -1,0 +1,284 @@
+// ompl_grasp_benchmark: ompl::tools::Benchmark of grasp planners on one scene, with the timing breakdown and the
+// execution duration as run properties. The .log loads in ompl_benchmark_statistics (scripts/bench-report.sh).
+//
+//   ompl_grasp_benchmark --robot URDF --scene YAML [--target ID] [--base X Y Z YAW] --planners A,B,...
+//                        --runs N --time SEC --seed N --output FILE.log [--param PLANNER.key=value ...]
+//
+// Planner names: those of ompl_grasp_plan plus "Oracle" (RRTConnect to a fixed grasp found beforehand with
+// BiGraspRRT: pure motion planning). Exit code 0 when the log was written, 2 on bad input. See docs/CLI.md.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <ompl_grasp/ompl_grasp.h>
+
+#include "tools/PlanRunner.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    std::vector<std::string> splitList(const std::string &text)
+    {
+        std::vector<std::string> out;
+        std::stringstream ss(text);
+        std::string item;
+        while (std::getline(ss, item, ','))
+        {
+            const auto b = item.find_first_not_of(" \t");
+            const auto e = item.find_last_not_of(" \t");
+            if (b != std::string::npos)
+                out.push_back(item.substr(b, e - b + 1));
+        }
+        return out;
+    }
+
+    std::string num(double v)
+    {
+        std::ostringstream os;
+        os << std::setprecision(9) << v;
+        return os.str();
+    }
+
+    std::string stem(const std::string &path)
+    {
+        std::string s = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+        const auto dot = s.find_last_of('.');
+        if (dot != std::string::npos)
+            s = s.substr(0, dot);
+        for (char &c : s)
+            if (c == ' ')
+                c = '_';
+        return s;
+    }
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    CLI::App app{"ompl_grasp_benchmark: ompl::tools::Benchmark of grasp planners with the timing breakdown"};
+    tools::PlanOptions opt;
+    std::vector<double> base, start;
+    std::vector<std::string> params;
+    std::string plannerList, output;
+    unsigned int runs = 10, seed = 1;
+    double timeLimit = 5.0, oracleTime = 30.0, memory = 4096.0;
+    bool noExecution = false, verbose = false;
+    app.add_option("--robot", opt.robot, "robot URDF")->required();
+    app.add_option("--scene", opt.scene, "scene YAML")->required();
+    app.add_option("--target", opt.target, "object id to grasp (default: the scene's)");
+    app.add_option("--base", base, "robot base pose X Y Z (m) YAW (rad)")->expected(4);
+    app.add_option("--start", start, "start joint values q1..q7 (rad)")->expected(7);
+    app.add_option("--planners", plannerList, "comma-separated planner names (GraspRRT, BiGraspRRT, RRTConnect, RRT, "
+                                              "RRTstar, PRM, KPIECE1, BiTRRT, Oracle)")
+        ->required();
+    app.add_option("--runs", runs, "runs per planner")->required();
+    app.add_option("--time", timeLimit, "time limit per run (s)")->required();
+    app.add_option("--seed", seed, "random seed (>= 1)")->required();
+    app.add_option("--output", output, "benchmark log to write (.log)")->required();
+    app.add_option("--param", params, "planner parameter PLANNER.key=value (repeatable)");
+    app.add_option("--scorer", opt.scorer, "grasp scorer for all planners: epsilon, lp, harada");
+    app.add_option("--oracle-time", oracleTime, "time (s) BiGraspRRT may take to find the Oracle's grasp");
+    app.add_option("--memory", memory, "memory limit per run (MB)");
+    app.add_flag("--no-execution", noExecution, "skip the execution trajectory (execution_* properties empty)");
+    app.add_flag("--verbose", verbose, "show OMPL's informational messages");
+    try
+    {
+        app.parse(argc, argv);
+    }
+    catch (const CLI::Success &e)
+    {
+        return app.exit(e);
+    }
+    catch (const CLI::ParseError &e)
+    {
+        app.exit(e);
+        return 2;
+    }
+    if (seed == 0)
+    {
+        std::cerr << "error: --seed must be >= 1 (OMPL cannot use seed 0)\n";
+        return 2;
+    }
+    ompl::RNG::setSeed(seed);
+    ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
+
+    try
+    {
+        if (runs < 1)
+            throwError("--runs must be >= 1");
+        if (!(timeLimit > 0.0) || !std::isfinite(timeLimit))
+            throwError("--time must be a finite number of seconds > 0, got ", timeLimit);
+        if (!(oracleTime > 0.0) || !std::isfinite(oracleTime))
+            throwError("--oracle-time must be > 0, got ", oracleTime);
+        if (!base.empty())
+            opt.basePose = BasePose{base[0], base[1], base[2], base[3]};
+        if (!start.empty())
+            opt.start = start;
+        const std::vector<std::string> names = splitList(plannerList);
+        if (names.empty())
+            throwError("--planners: no planner given");
+        std::set<std::string> seen;
+        for (const auto &n : names)
+        {
+            if (!seen.insert(n).second)
+                throwError("--planners: '", n, "' is listed twice");
+            if (n != "Oracle" && std::find(tools::plannerNames().begin(), tools::plannerNames().end(), n) ==
+                                     tools::plannerNames().end())
+                throwError("--planners: unknown planner '", n, "' (known: GraspRRT, BiGraspRRT, RRTConnect, RRT, "
+                           "RRTstar, PRM, KPIECE1, BiTRRT, Oracle)");
+        }
+        std::map<std::string, std::vector<std::pair<std::string, std::string>>> plannerParams;
+        for (const std::string &p : params)
+        {
+            const auto dot = p.find('.');
+            const auto eq = p.find('=');
+            if (dot == std::string::npos || (eq != std::string::npos && eq < dot))
+                throwError("--param: expected PLANNER.key=value, got '", p, "'");
+            const std::string planner = p.substr(0, dot);
+            if (!seen.count(planner))
+                throwError("--param ", p, ": planner '", planner, "' is not in --planners");
+            plannerParams[planner].push_back(tools::parseKeyValue(p.substr(dot + 1), "--param " + p));
+        }
+        {
+            std::ofstream probe(output, std::ios::app);
+            if (!probe)
+                throwError("--output ", output, ": cannot open for writing");
+        }
+
+        GraspProblem problem(tools::makeProblemConfig(opt));
+        auto &ss = problem.simpleSetup();
+        const GraspGoalRegionPtr &region = problem.goalRegion();
+
+        Grasp oracleGrasp;
+        if (seen.count("Oracle"))
+        {
+            if (!tools::findReachableGrasp(problem, oracleTime, oracleGrasp))
+            {
+                std::cerr << "error: Oracle: BiGraspRRT found no reachable grasp in " << oracleTime
+                          << " s: " << region->failureReason() << "\n";
+                return 1;
+            }
+            std::cerr << "Oracle grasp: quality " << oracleGrasp.quality << ", " << oracleGrasp.contacts.size()
+                      << " contacts\n";
+        }
+
+        ompl::tools::Benchmark bench(ss, "ompl_grasp_" + stem(opt.scene) + "_" + problem.config().target);
+        bench.addExperimentParameter("scene", "VARCHAR(512)", opt.scene);
+        bench.addExperimentParameter("target", "VARCHAR(128)", problem.config().target);
+        bench.addExperimentParameter("scorer", "VARCHAR(16)", opt.scorer.empty() ? "epsilon" : opt.scorer);
+        std::vector<ompl::base::PlannerPtr> planners;
+        for (const auto &n : names)
+        {
+            ompl::base::PlannerPtr p;
+            if (n == "Oracle")
+                p = std::make_shared<tools::OraclePlanner>(problem.spaceInformation(), oracleGrasp, region);
+            else
+            {
+                p = tools::makePlanner(n, problem.spaceInformation());
+                if (tools::isGraspPlanner(n) && !opt.scorer.empty())
+                    tools::setPlannerParams(*p, {{"scorer", opt.scorer}});
+            }
+            tools::setPlannerParams(*p, plannerParams[n]);
+            planners.push_back(p);
+            bench.addPlanner(p);
+        }
+        ss.setPlanner(planners.front());
+
+        const std::size_t total = static_cast<std::size_t>(runs) * planners.size();
+        std::size_t done = 0;
+        std::map<const ompl::base::Planner *, unsigned int> runOf;
+        GraspGoalStatistics before;
+        bench.setPreRunEvent([&](const ompl::base::PlannerPtr &) {
+            region->clear();  // independent runs: no grasps from earlier runs
+            ss.getProblemDefinition()->clearSolutionPaths();
+            before = region->statistics();
+        });
+        bench.setPostRunEvent([&](const ompl::base::PlannerPtr &planner, ompl::tools::Benchmark::RunProperties &run) {
+            double planTime = 0.0;
+            try
+            {
+                planTime = std::stod(run["time REAL"]);
+            }
+            catch (const std::exception &)
+            {
+            }
+            const tools::Breakdown b = tools::computeBreakdown(*planner, planTime, before, region->statistics());
+            const bool own = dynamic_cast<const BiGraspRRT *>(planner.get()) != nullptr;
+            if (!own)
+            {
+                run["time_rrt REAL"] = num(b.rrt);
+                run["time_approach REAL"] = num(b.approach);
+                run["time_scoring REAL"] = num(b.scoring);
+                run["time_ik REAL"] = num(b.ik);
+                run["grasp_attempts INTEGER"] = std::to_string(b.graspAttempts);
+                run["goal_roots INTEGER"] = std::to_string(planner->getName() == "Oracle" ? 1 : b.goalRoots);
+            }
+            std::string quality, exec, bound, arm, totalTime, liftOk;
+            const bool exact = ss.haveExactSolutionPath();
+            bool graspValid = false;
+            if (exact)
+            {
+                const GraspResult g = problem.graspResult();
+                graspValid = g.valid;
+                if (g.valid)
+                {
+                    quality = num(g.quality);
+                    if (!noExecution)
+                    {
+                        const tools::Execution ex = tools::computeExecution(problem, g);
+                        if (ex.ok)
+                        {
+                            exec = num(ex.trajectory.duration);
+                            bound = num(ex.lowerBound);
+                            arm = num(ex.armMotionDuration);
+                            totalTime = num(planTime + ex.seconds + ex.trajectory.duration);
+                            liftOk = ex.liftOk ? "1" : "0";
+                        }
+                    }
+                }
+            }
+            if (!own || !exact)
+                run["grasp_quality REAL"] = quality;
+            run["grasp_valid BOOLEAN"] = graspValid ? "1" : "0";
+            run["execution_duration REAL"] = exec;
+            run["execution_lower_bound REAL"] = bound;
+            run["arm_motion_duration REAL"] = arm;
+            run["plan_and_execute_time REAL"] = totalTime;
+            run["lift_ok BOOLEAN"] = liftOk;
+            ++done;
+            const unsigned int r = ++runOf[planner.get()];
+            std::cerr << "[" << done << "/" << total << "] " << planner->getName() << " run " << r << "/" << runs
+                      << ": " << (exact && graspValid ? "solved" : "not solved") << " in " << std::fixed
+                      << std::setprecision(4) << planTime << " s" << std::defaultfloat
+                      << (exec.empty() ? "" : ", execution " + exec + " s") << "\n";
+        });
+
+        ompl::tools::Benchmark::Request req(timeLimit, memory, runs);
+        req.displayProgress = false;
+        req.saveConsoleOutput = false;
+        req.simplify = false;  // the execution trajectory simplifies the path itself
+        bench.benchmark(req);
+        if (!bench.saveResultsToFile(output.c_str()))
+            throwError("--output ", output, ": could not write the benchmark log");
+        std::cerr << "wrote " << output << " (" << total << " runs)\n";
+    }
+    catch (const Error &e)
+    {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    }
+    return 0;
+}

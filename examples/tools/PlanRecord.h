@@ -1,0 +1,76 @@
+/* ompl_grasp tools: everything one planning run produced, for the summary, JSON, CSV, HTML and physics. */
+#ifndef OMPL_GRASP_EXAMPLES_TOOLS_PLAN_RECORD_H
+#define OMPL_GRASP_EXAMPLES_TOOLS_PLAN_RECORD_H
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include <ompl_grasp/ompl_grasp.h>
+
+namespace ompl_grasp
+{
+    namespace tools
+    {
+        /** \brief One robot collision primitive and its world pose at every trajectory sample (for drawing). */
+        struct LinkTrack
+        {
+            std::string link;
+            ShapeSpec shape;
+            std::vector<Eigen::Isometry3d> X_WS;  ///< one per trajectory sample
+        };
+
+        /** \brief The outcome of one ompl_grasp_plan run. Filled by the planning tool; read by the writers. */
+        struct PlanRecord
+        {
+            // inputs
+            std::string robot, scene, target, planner;
+            unsigned int seed = 0;
+            double timeLimit = 0.0;
+            std::vector<std::pair<std::string, std::string>> params;
+
+            // outcome
+            bool success = false;
+            std::string reason;          ///< why not (empty on success)
+            double planTime = 0.0;       ///< s, wall time of solve()
+            double timeRrt = 0.0, timeApproach = 0.0, timeScoring = 0.0, timeIk = 0.0;  ///< s
+            long graspAttempts = 0;
+            GraspResult grasp;           ///< contacts etc. (GraspProblem::graspResult())
+            std::vector<ArmVector> path; ///< executable path (GraspProblem::executionPath())
+            double pathLength = 0.0;     ///< rad (OMPL path length)
+            std::vector<Eigen::Vector3d> treePoints;  ///< grasp-frame positions of the planner's graph vertices
+
+            // execution (time parameterised approach, hand closing, lift)
+            Trajectory trajectory;
+            double executionDuration = 0.0;    ///< s, whole trajectory
+            double armMotionDuration = 0.0;    ///< s, arm motion before the grasp (path)
+            double executionLowerBound = 0.0;  ///< s, sum over path segments of max_j |dq_j| / v_j
+            std::vector<std::string> armJointNames, handJointNames;
+
+            // scene for drawing
+            std::vector<SceneObject> objects;
+            std::vector<LinkTrack> links;  ///< robot primitives along the trajectory (same sampling as trajectory.points)
+
+            // physics validation (filled by --validate-physics)
+            bool physicsRan = false;
+            bool physicsPass = false;
+            bool physicsLifted = false;
+            double physicsDrift = 0.0;  ///< m, largest object displacement relative to the hand frame after lift-off
+            std::string physicsReason;
+
+            // added by the plan runner (tools/PlanRunner.h)
+            std::string scorer;                ///< scorer the grasp was accepted with
+            long goalRoots = 0;                ///< goal roots / grasps found during the solve
+            double postTime = 0.0;             ///< s, wall time of path simplification, time parameterisation, lift IK
+            bool approachVerified = false;     ///< the path ends pre-grasp -> grasp (straight approach verified)
+            bool liftOk = false;               ///< lift IK solved, lift free of obstacle contacts (target ignored)
+            std::string executionNote;         ///< warnings about the execution trajectory (empty if none)
+            std::size_t rawPathStates = 0;     ///< states of GraspProblem::executionPath() before simplification
+            std::vector<ArmVector> lift;       ///< lift waypoints (rad), from the grasp state
+            std::vector<std::string> robotLinkNames;  ///< robot link names by link index (Contact::link)
+        };
+    }  // namespace tools
+}  // namespace ompl_grasp
+
+#endif

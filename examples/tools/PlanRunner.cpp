@@ -1,0 +1,711 @@
+#include "tools/PlanRunner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/BiTRRT.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/RandomNumbers.h>
+
+namespace ompl_grasp
+{
+    namespace tools
+    {
+        namespace
+        {
+            using Clock = std::chrono::steady_clock;
+
+            double since(Clock::time_point t0)
+            {
+                return std::chrono::duration<double>(Clock::now() - t0).count();
+            }
+
+            std::string trim(const std::string &s)
+            {
+                const auto b = s.find_first_not_of(" \t");
+                if (b == std::string::npos)
+                    return "";
+                const auto e = s.find_last_not_of(" \t");
+                return s.substr(b, e - b + 1);
+            }
+
+            std::string joined(const std::vector<std::string> &names)
+            {
+                std::string out;
+                for (const auto &n : names)
+                    out += (out.empty() ? "" : ", ") + n;
+                return out;
+            }
+
+            /** Re-check every state and motion of a path (rad). */
+            bool pathValid(const ompl::base::SpaceInformationPtr &si, const ompl::geometric::PathGeometric &path)
+            {
+                for (std::size_t i = 0; i < path.getStateCount(); ++i)
+                    if (!si->isValid(path.getState(i)))
+                        return false;
+                for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
+                    if (!si->checkMotion(path.getState(i), path.getState(i + 1)))
+                        return false;
+                return true;
+            }
+
+            /** Shortcut the path start ... pre-grasp (both ends kept): PathSimplifier rounds, then a greedy
+                pass that jumps from each kept vertex to the farthest later vertex it sees directly. Returns the
+                input unchanged if the result does not re-validate. */
+            std::vector<ArmVector> simplifyPrefix(const ompl::base::SpaceInformationPtr &si,
+                                                  const std::vector<ArmVector> &prefix)
+            {
+                if (prefix.size() < 3)
+                    return prefix;
+                ompl::geometric::PathGeometric path(si);
+                ompl::base::State *tmp = si->allocState();
+                for (const ArmVector &q : prefix)
+                {
+                    ArmStateSpace::copyFromArm(q, tmp);
+                    path.append(tmp);
+                }
+                si->freeState(tmp);
+                ompl::geometric::PathSimplifier simplifier(si);
+                for (int round = 0; round < 4; ++round)
+                {
+                    bool changed = simplifier.reduceVertices(path, 0, 0, 1.0);
+                    changed = simplifier.shortcutPath(path, 0, 0, 1.0) || changed;
+                    changed = simplifier.collapseCloseVertices(path) || changed;
+                    if (!changed)
+                        break;
+                }
+                // greedy farthest-visible pass (deterministic)
+                const std::vector<ompl::base::State *> &states = path.getStates();
+                std::vector<std::size_t> keep{0};
+                std::size_t i = 0;
+                while (i + 1 < states.size())
+                {
+                    std::size_t next = i + 1;
+                    for (std::size_t j = states.size() - 1; j > i + 1; --j)
+                        if (si->checkMotion(states[i], states[j]))
+                        {
+                            next = j;
+                            break;
+                        }
+                    keep.push_back(next);
+                    i = next;
+                }
+                ompl::geometric::PathGeometric greedy(si);
+                for (std::size_t k : keep)
+                    greedy.append(states[k]);
+                if (!pathValid(si, greedy))
+                    return prefix;
+                std::vector<ArmVector> out;
+                for (std::size_t k = 0; k < greedy.getStateCount(); ++k)
+                    out.push_back(ArmStateSpace::toArm(greedy.getState(k)));
+                out.front() = prefix.front();
+                out.back() = prefix.back();
+                return out;
+            }
+
+            /** Duration (s) of the BarrettHand close from \a from to \a to: per finger, the motor drives the
+                proximal joint at \a speed and the distal at a third of it until the proximal stops (breakaway),
+                then the distal at \a speed; the slowest finger sets the time. Falls back to the largest joint
+                travel / speed when the finger joints are not found by name. */
+            double closeDuration(const RobotModel &model, const Eigen::VectorXd &from, const Eigen::VectorXd &to,
+                                 double speed)
+            {
+                double motor = 0.0;
+                for (int f = 1; f <= 3; ++f)
+                {
+                    const int p = model.handJointIndex("bh_j" + std::to_string(f) + "2");
+                    const int d = model.handJointIndex("bh_j" + std::to_string(f) + "3");
+                    if (p < 0 || d < 0)
+                        return (to - from).cwiseAbs().maxCoeff() / speed;
+                    const double dp = std::abs(to[p] - from[p]);
+                    const double dd = std::abs(to[d] - from[d]);
+                    motor = std::max(motor, dp + std::max(0.0, dd - dp / 3.0));
+                }
+                return motor / speed;
+            }
+
+            struct LiftContext
+            {
+                const RobotModel &model;
+                RobotData data;
+                ompl::RNG rng;
+                Eigen::Isometry3d X_WG0;  ///< grasp frame at the grasp state
+                double tolerance;
+                bool failed = false;
+                std::string reason;
+            };
+
+            bool liftIk(LiftContext &c, double height, const ArmVector &seed, ArmVector &q)
+            {
+                IkRequest req;
+                req.X_WF = c.X_WG0;
+                req.X_WF.translation().z() += height;
+                req.seed = &seed;
+                req.positionTolerance = 1e-4;
+                req.orientationTolerance = 1e-3;
+                req.maxIterations = 200;
+                req.maxAttempts = 1;  // stay on the seed's branch (no random restart)
+                req.maxStep = 0.1;
+                IkResult res;
+                if (!solveIk(c.model, c.data, req, c.rng, res))
+                {
+                    std::ostringstream os;
+                    os << "lift IK failed at " << height << " m (error " << res.positionError * 1000 << " mm, "
+                       << res.orientationError << " rad)";
+                    c.reason = os.str();
+                    return false;
+                }
+                q = res.q;
+                return true;
+            }
+
+            /** Largest deviation of the grasp frame from the vertical lift line along the straight joint-space
+                segment qa -> qb (position m + orientation rad / 20). */
+            double liftDeviation(LiftContext &c, const ArmVector &qa, const ArmVector &qb)
+            {
+                double worst = 0.0;
+                const int n = 8;
+                for (int k = 1; k < n; ++k)
+                {
+                    const ArmVector q = qa + (qb - qa) * (static_cast<double>(k) / n);
+                    armForwardKinematics(c.model, c.data, q);
+                    const Eigen::Isometry3d &X = framePose(c.data, c.model.graspFrame());
+                    const Eigen::Vector3d d = X.translation() - c.X_WG0.translation();
+                    const double lateral = std::hypot(d.x(), d.y());
+                    const double angle = Eigen::AngleAxisd(X.linear() * c.X_WG0.linear().transpose()).angle();
+                    worst = std::max(worst, std::max(lateral, angle / 20.0));
+                }
+                return worst;
+            }
+
+            /** Append the waypoints after qa up to qb (heights ha, hb), splitting where the line strays. */
+            void refineLift(LiftContext &c, const ArmVector &qa, double ha, const ArmVector &qb, double hb, int depth,
+                            std::vector<ArmVector> &out)
+            {
+                if (c.failed)
+                    return;
+                if (depth <= 0 || liftDeviation(c, qa, qb) <= c.tolerance)
+                {
+                    out.push_back(qb);
+                    return;
+                }
+                const double hm = 0.5 * (ha + hb);
+                const ArmVector seed = 0.5 * (qa + qb);
+                ArmVector qm;
+                if (!liftIk(c, hm, seed, qm))
+                {
+                    c.failed = true;
+                    return;
+                }
+                refineLift(c, qa, ha, qm, hm, depth - 1, out);
+                refineLift(c, qm, hm, qb, hb, depth - 1, out);
+            }
+
+            std::string fixed(double v, int digits)
+            {
+                std::ostringstream os;
+                os << std::fixed << std::setprecision(digits) << v;
+                return os.str();
+            }
+        }  // namespace
+
+        const std::vector<std::string> &plannerNames()
+        {
+            static const std::vector<std::string> names{"GraspRRT", "BiGraspRRT", "RRTConnect", "RRT",
+                                                        "RRTstar",  "PRM",        "KPIECE1",    "BiTRRT"};
+            return names;
+        }
+
+        bool isGraspPlanner(const std::string &name)
+        {
+            return name == "GraspRRT" || name == "BiGraspRRT";
+        }
+
+        ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::base::SpaceInformationPtr &si)
+        {
+            if (name == "GraspRRT")
+                return std::make_shared<GraspRRT>(si);
+            if (name == "BiGraspRRT")
+                return std::make_shared<BiGraspRRT>(si);
+            if (name == "RRTConnect")
+                return std::make_shared<ompl::geometric::RRTConnect>(si);
+            if (name == "RRT")
+                return std::make_shared<ompl::geometric::RRT>(si);
+            if (name == "RRTstar")
+                return std::make_shared<ompl::geometric::RRTstar>(si);
+            if (name == "PRM")
+                return std::make_shared<ompl::geometric::PRM>(si);
+            if (name == "KPIECE1")
+                return std::make_shared<ompl::geometric::KPIECE1>(si);
+            if (name == "BiTRRT")
+                return std::make_shared<ompl::geometric::BiTRRT>(si);
+            throwError("unknown planner '", name, "' (known: ", joined(plannerNames()), ")");
+        }
+
+        std::pair<std::string, std::string> parseKeyValue(const std::string &text, const std::string &context)
+        {
+            const auto eq = text.find('=');
+            if (eq != std::string::npos)
+            {
+                std::string key = trim(text.substr(0, eq)), value = trim(text.substr(eq + 1));
+                if (!key.empty() && !value.empty())
+                    return {key, value};
+            }
+            throwError(context, ": expected key=value, got '", text, "'");
+        }
+
+        void setPlannerParams(ompl::base::Planner &planner,
+                              const std::vector<std::pair<std::string, std::string>> &params)
+        {
+            ompl::base::ParamSet &set = planner.params();
+            for (const auto &kv : params)
+            {
+                if (!set.hasParam(kv.first))
+                {
+                    std::vector<std::string> names;
+                    set.getParamNames(names);
+                    throwError(planner.getName(), ": unknown parameter '", kv.first, "' (known: ", joined(names), ")");
+                }
+                bool ok = false;
+                try
+                {
+                    ok = set.setParam(kv.first, kv.second);
+                }
+                catch (const std::exception &e)
+                {
+                    throwError(planner.getName(), ": parameter ", kv.first, "=", kv.second, ": ", e.what());
+                }
+                if (!ok)
+                    throwError(planner.getName(), ": invalid value '", kv.second, "' for parameter '", kv.first, "'");
+            }
+        }
+
+        GraspProblem::Config makeProblemConfig(const PlanOptions &options)
+        {
+            GraspProblem::Config cfg;
+            cfg.robot = options.robot;
+            cfg.scene = options.scene;
+            cfg.target = options.target;
+            cfg.basePose = options.basePose;
+            cfg.start = options.start;
+            if (!options.scorer.empty())
+            {
+                createGraspScorer(options.scorer);  // throws Error for an unknown name
+                cfg.goal.scorer = options.scorer;
+            }
+            return cfg;
+        }
+
+        Breakdown computeBreakdown(const ompl::base::Planner &planner, double planTime,
+                                   const GraspGoalStatistics &before, const GraspGoalStatistics &after)
+        {
+            Breakdown b;
+            if (const auto *g = dynamic_cast<const BiGraspRRT *>(&planner))
+            {
+                const GraspPlannerTiming t = g->timing();
+                b.rrt = t.rrt;
+                b.approach = t.approach;
+                b.scoring = t.scoring;
+                b.ik = t.ik;
+                b.graspAttempts = t.graspAttempts;
+                b.goalRoots = t.goalRoots;
+                return b;
+            }
+            b.ik = std::max(0.0, after.timeIk - before.timeIk);
+            b.scoring = std::max(0.0, after.timeScoring - before.timeScoring);
+            const double sampling = std::max(0.0, after.timeTotal - before.timeTotal);
+            b.approach = std::max(0.0, sampling - b.ik - b.scoring);
+            b.rrt = std::max(0.0, planTime - sampling);
+            b.graspAttempts = after.attempts - before.attempts;
+            b.goalRoots = after.found - before.found;
+            return b;
+        }
+
+        Execution computeExecution(const GraspProblem &problem, const GraspResult &grasp,
+                                   const ExecutionOptions &options)
+        {
+            if (!(options.liftHeight >= 0.0) || !std::isfinite(options.liftHeight))
+                throwError("ExecutionOptions.liftHeight must be finite and >= 0, got ", options.liftHeight);
+            if (!(options.handSpeed > 0.0) || !std::isfinite(options.handSpeed))
+                throwError("ExecutionOptions.handSpeed must be finite and > 0, got ", options.handSpeed);
+            if (!(options.spreadSpeed > 0.0) || !std::isfinite(options.spreadSpeed))
+                throwError("ExecutionOptions.spreadSpeed must be finite and > 0, got ", options.spreadSpeed);
+            if (!(options.liftTolerance > 0.0) || !std::isfinite(options.liftTolerance))
+                throwError("ExecutionOptions.liftTolerance must be finite and > 0, got ", options.liftTolerance);
+            const auto t0 = Clock::now();
+            Execution ex;
+            const auto si = problem.spaceInformation();
+            const RobotModel &model = *problem.robotModel();
+            if (!grasp.valid)
+            {
+                ex.reason = "no valid grasp: " + grasp.reason;
+                ex.seconds = since(t0);
+                return ex;
+            }
+            const ompl::geometric::PathGeometric raw = problem.executionPath(&ex.approachVerified);
+            ex.rawStates = raw.getStateCount();
+            if (ex.rawStates < 2)
+            {
+                ex.reason = "the solution path has fewer than 2 states";
+                ex.seconds = since(t0);
+                return ex;
+            }
+            std::vector<ArmVector> prefix;
+            for (std::size_t i = 0; i + 1 < ex.rawStates; ++i)
+                prefix.push_back(ArmStateSpace::toArm(raw.getState(i)));
+            const ArmVector qGrasp = ArmStateSpace::toArm(raw.getState(ex.rawStates - 1));
+            if (!ex.approachVerified)
+                ex.reason = "approach not verified: the path's last segment is used as the approach; ";
+            if (options.simplify)
+                prefix = simplifyPrefix(si, prefix);
+            ex.path = prefix;
+            ex.path.push_back(qGrasp);
+            for (std::size_t i = 0; i + 1 < ex.path.size(); ++i)
+            {
+                const ArmVector d = ex.path[i + 1] - ex.path[i];
+                ex.pathLength += d.norm();  // RealVectorStateSpace distance (L2)
+            }
+
+            // lift: IK waypoints seeded from the grasp state, straight joint segments
+            LiftContext lc{model, RobotData(model), ompl::RNG(), Eigen::Isometry3d::Identity(), options.liftTolerance};
+            armForwardKinematics(model, lc.data, qGrasp);
+            lc.X_WG0 = framePose(lc.data, model.graspFrame());
+            ex.lift.push_back(qGrasp);
+            ex.liftOk = true;
+            if (options.liftHeight > 0.0)
+            {
+                ArmVector qTop;
+                if (!liftIk(lc, options.liftHeight, qGrasp, qTop))
+                    lc.failed = true;
+                else
+                    refineLift(lc, qGrasp, 0.0, qTop, options.liftHeight, 4, ex.lift);
+                if (lc.failed)
+                {
+                    ex.liftOk = false;
+                    ex.lift.resize(1);
+                    ex.reason += lc.reason + "; the trajectory ends after closing";
+                }
+                else
+                {
+                    // the closed hand holds the target: check the lift against the other objects only
+                    const auto liftScene = problem.collisionScene()->withObjectMode(problem.config().target,
+                                                                                     ObjectMode::Ignored);
+                    CollisionData cd(*liftScene);
+                    const double step = 0.01;  // rad
+                    for (std::size_t i = 0; i + 1 < ex.lift.size() && ex.liftOk; ++i)
+                    {
+                        const ArmVector d = ex.lift[i + 1] - ex.lift[i];
+                        const int n = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().maxCoeff() / step)));
+                        for (int k = 1; k <= n; ++k)
+                        {
+                            const ArmVector q = ex.lift[i] + d * (static_cast<double>(k) / n);
+                            CollisionReport report;
+                            if (!model.withinArmLimits(q) || inCollision(*liftScene, cd, q, grasp.handJoints, &report))
+                            {
+                                ex.liftOk = false;
+                                ex.reason += "lift leaves the joint limits or collides (" +
+                                             (report.collision ? report.describe(*liftScene) : std::string("limits")) +
+                                             "); ";
+                                break;
+                            }
+                        }
+                    }
+                }
+            }
+
+            TrajectoryLimits limits;
+            limits.maxVelocity = model.armVelocity();
+            limits.maxAcceleration = wamDefaultAcceleration();
+            TrajectoryBuilder builder(limits, options.dt);
+            const Eigen::VectorXd &travelHand = problem.validityChecker()->handConfiguration();
+            builder.addArmPath(prefix, travelHand, "transfer");
+            builder.addHandMotion(travelHand, grasp.preshape, options.spreadSpeed, "preshape");
+            builder.addArmPath({prefix.back(), qGrasp}, grasp.preshape, "approach");
+            const double closeTravel = (grasp.handJoints - grasp.preshape).cwiseAbs().maxCoeff();
+            const double closeTime = closeDuration(model, grasp.preshape, grasp.handJoints, options.handSpeed);
+            const double closeSpeed = closeTime > 0.0 ? closeTravel / closeTime : options.handSpeed;
+            builder.addHandMotion(grasp.preshape, grasp.handJoints, closeSpeed > 0.0 ? closeSpeed : options.handSpeed,
+                                  "close");
+            builder.addArmPath(ex.lift, grasp.handJoints, "lift");
+            ex.trajectory = builder.build();
+            for (const TrajectoryPhase &p : ex.trajectory.phases)
+                if (p.armMotion && (p.name == "transfer" || p.name == "approach"))
+                {
+                    ex.armMotionDuration += p.end - p.start;
+                    ex.lowerBound += p.lowerBound;
+                }
+            ex.ok = true;
+            if (!ex.reason.empty() && ex.reason.size() >= 2 && ex.reason.compare(ex.reason.size() - 2, 2, "; ") == 0)
+                ex.reason.resize(ex.reason.size() - 2);
+            ex.seconds = since(t0);
+            return ex;
+        }
+
+        void fillLinkTracks(const GraspProblem &problem, PlanRecord &record)
+        {
+            const RobotModel &model = *problem.robotModel();
+            const auto &geoms = problem.collisionScene()->robotGeometries();
+            record.links.clear();
+            record.links.resize(geoms.size());
+            for (std::size_t g = 0; g < geoms.size(); ++g)
+            {
+                record.links[g].link = model.links()[geoms[g].link].name;
+                record.links[g].shape = geoms[g].shape;
+                record.links[g].X_WS.reserve(record.trajectory.points.size());
+            }
+            RobotData data(model);
+            for (const TrajectoryPoint &p : record.trajectory.points)
+            {
+                forwardKinematics(model, data, p.q, p.hand);
+                for (std::size_t g = 0; g < geoms.size(); ++g)
+                    record.links[g].X_WS.push_back(data.X_WL[geoms[g].link] * geoms[g].X_LS);
+            }
+        }
+
+        std::vector<Eigen::Vector3d> treePoints(const GraspProblem &problem, const ompl::base::Planner &planner)
+        {
+            const RobotModel &model = *problem.robotModel();
+            ompl::base::PlannerData pd(problem.spaceInformation());
+            planner.getPlannerData(pd);
+            RobotData data(model);
+            std::vector<Eigen::Vector3d> points;
+            points.reserve(pd.numVertices());
+            for (unsigned int i = 0; i < pd.numVertices(); ++i)
+            {
+                const ompl::base::State *s = pd.getVertex(i).getState();
+                if (!s)
+                    continue;
+                armForwardKinematics(model, data, ArmStateSpace::toArm(s));
+                points.push_back(framePose(data, model.graspFrame()).translation());
+            }
+            return points;
+        }
+
+        bool findReachableGrasp(GraspProblem &problem, double timeLimit, Grasp &grasp)
+        {
+            auto &ss = problem.simpleSetup();
+            auto planner = std::make_shared<BiGraspRRT>(problem.spaceInformation());
+            ss.setPlanner(planner);
+            bool found = false;
+            if (ss.solve(timeLimit) && ss.haveExactSolutionPath())
+            {
+                const auto &path = ss.getSolutionPath();
+                found = problem.goalRegion()->graspForState(ArmStateSpace::toArm(path.getStates().back()), grasp);
+            }
+            problem.clear();
+            ss.getProblemDefinition()->clearSolutionPaths();
+            return found;
+        }
+
+        OraclePlanner::OraclePlanner(const ompl::base::SpaceInformationPtr &si, const Grasp &grasp,
+                                     GraspGoalRegionPtr region)
+          : ompl::base::Planner(si, "Oracle"), grasp_(grasp), region_(std::move(region))
+        {
+            specs_.recognizedGoal = ompl::base::GOAL_ANY;
+            inner_ = std::make_shared<ompl::geometric::RRTConnect>(si);
+            auto *rrt = static_cast<ompl::geometric::RRTConnect *>(inner_.get());
+            declareParam<double>(
+                "range", this, [rrt](double r) { rrt->setRange(r); }, [rrt] { return rrt->getRange(); },
+                "0.:1.:10000.");
+        }
+
+        void OraclePlanner::setup()
+        {
+            ompl::base::Planner::setup();
+            innerPdef_ = std::make_shared<ompl::base::ProblemDefinition>(si_);
+            for (unsigned int i = 0; i < pdef_->getStartStateCount(); ++i)
+                innerPdef_->addStartState(pdef_->getStartState(i));
+            auto goal = std::make_shared<ompl::base::GoalState>(si_);
+            ompl::base::State *pre = si_->allocState();
+            ArmStateSpace::copyFromArm(grasp_.preGrasp, pre);
+            goal->setState(pre);
+            si_->freeState(pre);
+            innerPdef_->setGoal(goal);
+            inner_->setProblemDefinition(innerPdef_);
+            inner_->setup();
+        }
+
+        void OraclePlanner::clear()
+        {
+            ompl::base::Planner::clear();
+            inner_->clear();
+            if (innerPdef_)
+                innerPdef_->clearSolutionPaths();
+        }
+
+        ompl::base::PlannerStatus OraclePlanner::solve(const ompl::base::PlannerTerminationCondition &ptc)
+        {
+            checkValidity();
+            innerPdef_->clearSolutionPaths();
+            const ompl::base::PlannerStatus status = inner_->solve(ptc);
+            if (!innerPdef_->hasExactSolution())
+                return status == ompl::base::PlannerStatus::EXACT_SOLUTION ? ompl::base::PlannerStatus::TIMEOUT
+                                                                             : status;
+            auto path = std::make_shared<ompl::geometric::PathGeometric>(
+                *innerPdef_->getSolutionPath()->as<ompl::geometric::PathGeometric>());
+            ompl::base::State *g = si_->allocState();
+            ArmStateSpace::copyFromArm(grasp_.q, g);
+            path->append(g);
+            si_->freeState(g);
+            region_->addGrasp(grasp_);
+            pdef_->addSolutionPath(path, false, 0.0, getName());
+            return ompl::base::PlannerStatus::EXACT_SOLUTION;
+        }
+
+        void OraclePlanner::getPlannerData(ompl::base::PlannerData &data) const
+        {
+            inner_->getPlannerData(data);
+        }
+
+        PlanRecord runPlan(const PlanOptions &options, const ExecutionOptions &execution)
+        {
+            if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit))
+                throwError("time limit must be a finite number of seconds > 0, got ", options.timeLimit);
+            GraspProblem problem(makeProblemConfig(options));
+            auto &ss = problem.simpleSetup();
+            auto planner = makePlanner(options.planner, problem.spaceInformation());
+            if (isGraspPlanner(options.planner) && !options.scorer.empty())
+                setPlannerParams(*planner, {{"scorer", options.scorer}});
+            setPlannerParams(*planner, options.params);
+            ss.setPlanner(planner);
+
+            PlanRecord r;
+            r.robot = options.robot;
+            r.scene = options.scene;
+            r.target = problem.config().target;
+            r.planner = options.planner;
+            r.seed = ompl::RNG::getSeed();
+            r.timeLimit = options.timeLimit;
+            r.params = options.params;
+            r.objects = problem.scene().objects;
+            const RobotModel &model = *problem.robotModel();
+            r.armJointNames = model.armJointNames();
+            for (int j : model.handJoints())
+                r.handJointNames.push_back(model.joints()[j].name);
+            for (const RobotLink &l : model.links())
+                r.robotLinkNames.push_back(l.name);
+
+            const GraspGoalStatistics before = problem.goalRegion()->statistics();
+            const auto t0 = Clock::now();
+            ss.solve(options.timeLimit);
+            r.planTime = since(t0);
+            const GraspGoalStatistics after = problem.goalRegion()->statistics();
+            const Breakdown b = computeBreakdown(*planner, r.planTime, before, after);
+            r.timeRrt = b.rrt;
+            r.timeApproach = b.approach;
+            r.timeScoring = b.scoring;
+            r.timeIk = b.ik;
+            r.graspAttempts = b.graspAttempts;
+            r.goalRoots = b.goalRoots;
+
+            r.grasp = problem.graspResult();
+            r.scorer = r.grasp.scorer;
+            if (isGraspPlanner(options.planner))
+                r.scorer = planner->params().getParam("scorer")->getValue();
+            r.success = ss.haveExactSolutionPath() && r.grasp.valid;
+            if (!r.success)
+            {
+                std::ostringstream os;
+                const std::string failure = problem.goalRegion()->failureReason();
+                if (!failure.empty())
+                    os << failure;
+                else if (problem.goalRegion()->graspCount() > 0)
+                    os << "found " << problem.goalRegion()->graspCount()
+                       << " grasp(s) but no collision-free path to one within " << options.timeLimit << " s";
+                else
+                    os << "no grasp found within " << options.timeLimit << " s";
+                if (!r.grasp.reason.empty() && r.grasp.reason != failure && ss.haveExactSolutionPath())
+                    os << " (" << r.grasp.reason << ")";
+                os << "; goal sampling: " << after.attempts << " candidates, " << after.noCandidate
+                   << " without a feasible approach, " << after.handBlocked << " hand blocked, " << after.ikFailed
+                   << " IK failed, " << after.armInCollision << " arm in collision, " << after.graspRejected
+                   << " grasps rejected, " << after.preGraspFailed << " pre-grasp failed";
+                r.reason = os.str();
+            }
+            else
+            {
+                const Execution ex = computeExecution(problem, r.grasp, execution);
+                r.postTime = ex.seconds;
+                r.approachVerified = ex.approachVerified;
+                r.liftOk = ex.liftOk;
+                r.executionNote = ex.reason;
+                r.rawPathStates = ex.rawStates;
+                r.path = ex.path;
+                r.lift = ex.lift;
+                r.pathLength = ex.pathLength;
+                if (ex.ok)
+                {
+                    r.trajectory = ex.trajectory;
+                    r.executionDuration = ex.trajectory.duration;
+                    r.armMotionDuration = ex.armMotionDuration;
+                    r.executionLowerBound = ex.lowerBound;
+                    fillLinkTracks(problem, r);
+                }
+            }
+            r.treePoints = treePoints(problem, *planner);
+            return r;
+        }
+
+        std::string contactLinkName(const PlanRecord &record, const Contact &contact)
+        {
+            if (contact.link >= 0 && static_cast<std::size_t>(contact.link) < record.robotLinkNames.size())
+                return record.robotLinkNames[contact.link];
+            return "link#" + std::to_string(contact.link);
+        }
+
+        std::string summaryText(const PlanRecord &r)
+        {
+            std::ostringstream os;
+            os << "planner " << r.planner << " on " << r.scene << ", target " << r.target << ", seed " << r.seed
+               << ", time limit " << r.timeLimit << " s\n";
+            os << "success: " << (r.success ? "yes" : "no") << "\n";
+            if (!r.success)
+                os << "reason: " << r.reason << "\n";
+            os << "plan time: " << fixed(r.planTime, 4) << " s (RRT " << fixed(r.timeRrt, 4) << ", approach "
+               << fixed(r.timeApproach, 4) << ", scoring " << fixed(r.timeScoring, 4) << ", IK " << fixed(r.timeIk, 4)
+               << "; " << r.graspAttempts << " grasp attempts, " << r.goalRoots << " goal roots)\n";
+            if (!r.success)
+                return os.str();
+            os << "grasp: quality " << fixed(r.grasp.quality, 4) << " (" << r.scorer << "), "
+               << (r.grasp.forceClosure ? "force closure" : "no force closure") << ", spread "
+               << fixed(r.grasp.spread, 3) << " rad, " << r.grasp.contacts.size() << " contacts:";
+            for (const Contact &c : r.grasp.contacts)
+                os << " " << contactLinkName(r, c);
+            os << "\n";
+            os << "path: " << r.path.size() << " waypoints (" << r.rawPathStates << " before simplification), length "
+               << fixed(r.pathLength, 3) << " rad" << (r.approachVerified ? ", straight approach from the pre-grasp" : "")
+               << "\n";
+            if (r.trajectory.points.empty())
+            {
+                os << "execution: not available (" << r.executionNote << ")\n";
+                return os.str();
+            }
+            os << "execution: " << fixed(r.executionDuration, 3) << " s =";
+            bool first = true;
+            for (const TrajectoryPhase &p : r.trajectory.phases)
+            {
+                os << (first ? " " : " + ") << p.name << " " << fixed(p.end - p.start, 3);
+                first = false;
+            }
+            os << "\n";
+            os << "arm motion: " << fixed(r.armMotionDuration, 3) << " s, velocity-limited lower bound "
+               << fixed(r.executionLowerBound, 3) << " s (ratio "
+               << fixed(r.executionLowerBound > 0.0 ? r.armMotionDuration / r.executionLowerBound : 1.0, 3) << ")\n";
+            os << "post-processing " << fixed(r.postTime, 4) << " s; plan + post-processing + execution "
+               << fixed(r.planTime + r.postTime + r.executionDuration, 3) << " s\n";
+            if (!r.executionNote.empty())
+                os << "note: " << r.executionNote << "\n";
+            return os.str();
+        }
+    }  // namespace tools
+}  // namespace ompl_grasp

@@ -1,0 +1,174 @@
+/* ompl_grasp tools: what ompl_grasp_plan and ompl_grasp_benchmark share: planner allocation by name, string
+   parameters, the timing breakdown, and the executable trajectory (simplified path, hand preshape and closing,
+   lift) of a solution. */
+#ifndef OMPL_GRASP_EXAMPLES_TOOLS_PLAN_RUNNER_H
+#define OMPL_GRASP_EXAMPLES_TOOLS_PLAN_RUNNER_H
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+
+#include "tools/PlanRecord.h"
+
+namespace ompl_grasp
+{
+    namespace tools
+    {
+        /** \brief The names makePlanner() knows: GraspRRT, BiGraspRRT and the stock OMPL planners RRTConnect,
+            RRT, RRTstar, PRM, KPIECE1, BiTRRT (these are used with the problem's GraspGoalRegion as goal). */
+        const std::vector<std::string> &plannerNames();
+
+        /** \brief True for the planners of this project (GraspRRT, BiGraspRRT): they publish their own timing
+            breakdown (BiGraspRRT::timing()) and take the "scorer" parameter. */
+        bool isGraspPlanner(const std::string &name);
+
+        /** \brief A new planner called \a name on \a si. Throws ompl_grasp::Error naming the known planners for
+            an unknown name. */
+        ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::base::SpaceInformationPtr &si);
+
+        /** \brief Split "key=value" (both non-empty after trimming blanks). Throws ompl_grasp::Error
+            "<context>: expected key=value, got '...'" otherwise. */
+        std::pair<std::string, std::string> parseKeyValue(const std::string &text, const std::string &context);
+
+        /** \brief planner.params().setParam for each pair, in order. Throws ompl_grasp::Error for an unknown key
+            (the message lists the planner's parameters) or a value the parameter rejects (unparsable, or refused
+            by the setter, e.g. grasp_probability=2). */
+        void setPlannerParams(ompl::base::Planner &planner,
+                              const std::vector<std::pair<std::string, std::string>> &params);
+
+        /** \brief Inputs of one planning run (the ompl_grasp_plan command line). */
+        struct PlanOptions
+        {
+            std::string robot;                          ///< URDF path
+            std::string scene;                          ///< scene YAML path
+            std::string target;                         ///< object id; empty: the scene's target
+            std::optional<BasePose> basePose;           ///< m, rad; default: the scene's
+            std::optional<std::vector<double>> start;   ///< rad, 7 values; default: the scene's
+            std::string planner = "BiGraspRRT";
+            std::vector<std::pair<std::string, std::string>> params;  ///< planner parameters, applied in order
+            double timeLimit = 5.0;                     ///< s, > 0
+            std::string scorer;                         ///< "epsilon" | "lp" | "harada"; empty: the default (epsilon)
+        };
+
+        /** \brief GraspProblem::Config for \a options (scorer into the goal options). Throws ompl_grasp::Error
+            for an unknown scorer. */
+        GraspProblem::Config makeProblemConfig(const PlanOptions &options);
+
+        /** \brief Timing breakdown of one solve (s). */
+        struct Breakdown
+        {
+            double rrt = 0.0, approach = 0.0, scoring = 0.0, ik = 0.0;
+            long graspAttempts = 0;
+            long goalRoots = 0;
+        };
+
+        /** \brief The breakdown of the last solve of \a planner, whose wall time was \a planTime (s). GraspRRT /
+            BiGraspRRT: their timing(). Other planners: IK, scoring and approach (the rest of sampleGoal: slide,
+            pre-grasp checks) from the difference of the goal region's statistics \a after - \a before; RRT =
+            planTime minus those (clamped at 0). */
+        Breakdown computeBreakdown(const ompl::base::Planner &planner, double planTime,
+                                   const GraspGoalStatistics &before, const GraspGoalStatistics &after);
+
+        /** \brief Options of the executable trajectory. */
+        struct ExecutionOptions
+        {
+            double liftHeight = 0.1;                    ///< m, vertical (world +z) lift of the grasp frame
+            double dt = 0.01;                           ///< s, trajectory sampling period
+            double handSpeed = kBarrettHandCloseSpeed;  ///< rad/s, finger motor speed (proximal joint)
+            /** \brief rad/s, speed of the spread joint when it turns to the preshape at the pre-grasp (chosen:
+                the finger speed; Barrett publishes only the closing time). */
+            double spreadSpeed = kBarrettHandCloseSpeed;
+            bool simplify = true;                       ///< shortcut the path before the pre-grasp
+            /** \brief The lift is a straight joint-space line between IK waypoints; a segment whose grasp frame
+                strays more than this from the vertical line (m, or 20x this in rad of orientation) is split at
+                its midpoint (IK), at most 4 times deep. */
+            double liftTolerance = 2e-3;
+        };
+
+        /** \brief The executable motion of a solution. */
+        struct Execution
+        {
+            bool ok = false;           ///< a trajectory was built (it may still carry a lift warning)
+            std::string reason;        ///< why not / warnings
+            bool approachVerified = false;  ///< GraspProblem::executionPath() found the pre-grasp connection
+            bool liftOk = false;       ///< lift IK solved and the lift is free of obstacle contacts (target ignored)
+            std::size_t rawStates = 0;  ///< states of the execution path before simplification
+            std::vector<ArmVector> path;  ///< executed arm path: start ... pre-grasp, grasp (rad)
+            std::vector<ArmVector> lift;  ///< lift waypoints, from the grasp state (rad)
+            double pathLength = 0.0;   ///< rad, of path
+            Trajectory trajectory;     ///< phases transfer, preshape, approach, close, lift
+            double armMotionDuration = 0.0;  ///< s, transfer + approach (the arm motion before the grasp)
+            double lowerBound = 0.0;   ///< s, their velocity-limited lower bound
+            double seconds = 0.0;      ///< s, wall time spent here (simplification, parameterisation, IK)
+        };
+
+        /** \brief Turn the current solution of \a problem into an executable trajectory:
+            GraspProblem::executionPath() (start ... pre-grasp, grasp), the part before the pre-grasp shortcut
+            (PathSimplifier reduceVertices / shortcutPath, then a greedy farthest-visible pass; every motion
+            re-checked, else the unsimplified part is kept), then a TrajectoryBuilder at the URDF velocity limits
+            and wamDefaultAcceleration(): "transfer" (to the pre-grasp, hand open at spread 0), "preshape" (the
+            spread turns to the grasp's preshape), "approach" (straight stand-off to the grasp state), "close"
+            (hand from the preshape to \a grasp.handJoints; duration from the finger motor: per finger proximal
+            travel plus the distal's travel after breakaway, at handSpeed), "lift" (liftHeight up, IK waypoints
+            seeded from the grasp state). Randomness (simplifier, IK) from ompl::RNG. Never throws for a
+            failed lift (liftOk false, reason says why); throws ompl_grasp::Error only for invalid options. */
+        Execution computeExecution(const GraspProblem &problem, const GraspResult &grasp,
+                                   const ExecutionOptions &options = {});
+
+        /** \brief Fill record.links (world pose of every robot collision primitive at every trajectory sample)
+            from record.trajectory. */
+        void fillLinkTracks(const GraspProblem &problem, PlanRecord &record);
+
+        /** \brief Grasp-frame positions (world, m) of the vertices of \a planner's PlannerData. */
+        std::vector<Eigen::Vector3d> treePoints(const GraspProblem &problem, const ompl::base::Planner &planner);
+
+        /** \brief Search a grasp that is reachable from the problem's start: BiGraspRRT is run for at most
+            \a timeLimit s and the grasp its solution ends in is returned (false when none was found). Leaves the
+            problem cleared (no solution, no stored grasps). */
+        bool findReachableGrasp(GraspProblem &problem, double timeLimit, Grasp &grasp);
+
+        /** \brief The benchmark's "Oracle": RRTConnect from the start to a fixed, known grasp (found beforehand),
+            i.e. pure motion planning. The inner RRTConnect plans to the grasp's pre-grasp state (GoalState); the
+            solution, reported to the problem's own definition as exact, is that path plus the grasp state (the
+            straight approach the goal region verified), and the grasp is stored in \a region so that the result
+            re-validates like the other planners'. Parameter: range (of the inner RRTConnect). */
+        class OraclePlanner : public ompl::base::Planner
+        {
+        public:
+            OraclePlanner(const ompl::base::SpaceInformationPtr &si, const Grasp &grasp, GraspGoalRegionPtr region);
+
+            ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition &ptc) override;
+            void clear() override;
+            void setup() override;
+            void getPlannerData(ompl::base::PlannerData &data) const override;
+
+            const Grasp &grasp() const
+            {
+                return grasp_;
+            }
+
+        private:
+            Grasp grasp_;
+            GraspGoalRegionPtr region_;
+            ompl::base::PlannerPtr inner_;
+            ompl::base::ProblemDefinitionPtr innerPdef_;
+        };
+
+        /** \brief One planning run as ompl_grasp_plan does it: build the GraspProblem, the planner (parameters,
+            scorer), solve with the time limit, breakdown, grasp result, execution trajectory, link tracks and
+            tree points. The caller seeds ompl::RNG first (record.seed = ompl::RNG::getSeed()). Throws
+            ompl_grasp::Error for bad input (files, target, start, planner name, parameters, time limit). */
+        PlanRecord runPlan(const PlanOptions &options, const ExecutionOptions &execution = {});
+
+        /** \brief Name of the robot link a contact is on (record.robotLinkNames), "link#i" if unknown. */
+        std::string contactLinkName(const PlanRecord &record, const Contact &contact);
+
+        /** \brief The human summary ompl_grasp_plan prints (several lines, each ending in '\n'). */
+        std::string summaryText(const PlanRecord &record);
+    }  // namespace tools
+}  // namespace ompl_grasp
+
+#endif

@@ -1,0 +1,15 @@
+# Self-contained HTML plan report (examples/tools/HtmlReport.cpp): unit tests, and a check of the page in
+# headless Chromium (skipped, exit code 77, where chromium or python3 is missing).
+set(OMPL_GRASP_HTML_REPORT_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/../../examples/tools/HtmlReport.cpp)
+
+ompl_grasp_add_test(test_html_report test_html_report.cpp ${OMPL_GRASP_HTML_REPORT_SOURCE})
+
+# Writes the synthetic report page (tests/html/sample_record.h) the Chromium check renders.
+add_executable(html_report_sample make_sample_report.cpp ${OMPL_GRASP_HTML_REPORT_SOURCE})
+target_link_libraries(html_report_sample PRIVATE ompl_grasp::ompl_grasp)
+target_compile_options(html_report_sample PRIVATE -Wall -Wextra)
+
+add_test(NAME html_report_chromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_html_chromium.sh
+    $<TARGET_FILE:html_report_sample> ${CMAKE_CURRENT_BINARY_DIR}/chromium_check)
+set_tests_properties(html_report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
