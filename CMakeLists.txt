@@ -40,6 +40,7 @@ set(OMPL_GRASP_SOURCES
   validity/ArmValidityChecker.cpp
   validity/grasp_quality.cpp
   validity/grasp_quality_lp.cpp
+  validity/grasp_quality_simplex.cpp
   validity/grasp_quality_epsilon.cpp
   validity/BarrettHand.cpp
   validity/GraspScorer.cpp

@@ -2,12 +2,15 @@
 
    Each benchmark cycles through 64 fixed force-closure contact sets (contacts on a 5 cm sphere with normals
    towards the centre, mu in [0.3, 1], drawn from ompl::RNG with a fixed seed), so that warm caches of one set do
-   not flatter the figures. Goals (one core): checkForceClosure <= 20 us, epsilonQuality (fast) <= 50 us. */
+   not flatter the figures. Goals (one core): checkForceClosure <= 20 us, epsilonQuality (fast) <= 50 us.
+   checkForceClosure (fast exact LP path) and checkForceClosureClp (the Clp reference path) run side by side on the
+   same sets; "fallbacks" counts the LPs the fast path handed to Clp. */
 #include <vector>
 
 #include <benchmark/benchmark.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "ompl_grasp/validity/detail/grasp_quality_detail.h"
 #include "ompl_grasp/validity/grasp_quality.h"
 
 using namespace ompl_grasp;
@@ -43,7 +46,10 @@ namespace
         return sets;
     }
 
-    void forceClosure(benchmark::State &state, ContactModel model)
+    using ForceClosureFunction = ForceClosureResult (*)(const std::vector<Contact> &, const ForceClosureOptions &,
+                                                        GraspQualityWorkspace &);
+
+    void forceClosure(benchmark::State &state, ContactModel model, ForceClosureFunction check)
     {
         const auto &sets = closureSets(static_cast<int>(state.range(0)));
         ForceClosureOptions options;
@@ -52,34 +58,70 @@ namespace
         std::size_t i = 0;
         for (auto _ : state)
         {
-            const ForceClosureResult r = checkForceClosure(sets[i++ % sets.size()], options, ws);
+            const ForceClosureResult r = check(sets[i++ % sets.size()], options, ws);
             benchmark::DoNotOptimize(r.formClosureMargin);
         }
+        state.counters["fallbacks"] = static_cast<double>(detail::forceClosureFallbackCount(ws));
     }
 
-    void BM_CheckForceClosureSoftFinger(benchmark::State &state)
-    {
-        forceClosure(state, ContactModel::SoftFinger);
-    }
-
-    void BM_CheckForceClosurePointContact(benchmark::State &state)
-    {
-        forceClosure(state, ContactModel::PointWithFriction);
-    }
-
-    void BM_CheckForceClosureWithHandJacobian(benchmark::State &state)
+    void handJacobian(benchmark::State &state, ForceClosureFunction check)
     {
         const auto &sets = closureSets(static_cast<int>(state.range(0)));
-        const Eigen::MatrixXd jacobian = Eigen::MatrixXd::Identity(4 * state.range(0), 4 * state.range(0));
+        // J = I: fully actuated contacts (LP3 has only lambda = 0 left); J = 0 (one locked joint): LP3 is the full
+        // internal-force LP over N(G)
+        const Eigen::Index m = 4 * state.range(0);
+        const Eigen::MatrixXd jacobian =
+            state.range(1) == 0 ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(m, m)) : Eigen::MatrixXd::Zero(m, 1);
         ForceClosureOptions options;
         options.handJacobian = &jacobian;
         GraspQualityWorkspace ws;
         std::size_t i = 0;
         for (auto _ : state)
         {
-            const ForceClosureResult r = checkForceClosure(sets[i++ % sets.size()], options, ws);
+            const ForceClosureResult r = check(sets[i++ % sets.size()], options, ws);
             benchmark::DoNotOptimize(r.internalForceMargin);
         }
+        state.counters["fallbacks"] = static_cast<double>(detail::forceClosureFallbackCount(ws));
+    }
+
+    ForceClosureResult fastPath(const std::vector<Contact> &cs, const ForceClosureOptions &o, GraspQualityWorkspace &ws)
+    {
+        return checkForceClosure(cs, o, ws);
+    }
+
+    ForceClosureResult clpPath(const std::vector<Contact> &cs, const ForceClosureOptions &o, GraspQualityWorkspace &ws)
+    {
+        return checkForceClosureClp(cs, o, ws);
+    }
+
+    void BM_CheckForceClosureSoftFinger(benchmark::State &state)
+    {
+        forceClosure(state, ContactModel::SoftFinger, fastPath);
+    }
+
+    void BM_CheckForceClosureSoftFingerClp(benchmark::State &state)
+    {
+        forceClosure(state, ContactModel::SoftFinger, clpPath);
+    }
+
+    void BM_CheckForceClosurePointContact(benchmark::State &state)
+    {
+        forceClosure(state, ContactModel::PointWithFriction, fastPath);
+    }
+
+    void BM_CheckForceClosurePointContactClp(benchmark::State &state)
+    {
+        forceClosure(state, ContactModel::PointWithFriction, clpPath);
+    }
+
+    void BM_CheckForceClosureWithHandJacobian(benchmark::State &state)
+    {
+        handJacobian(state, fastPath);
+    }
+
+    void BM_CheckForceClosureWithHandJacobianClp(benchmark::State &state)
+    {
+        handJacobian(state, clpPath);
     }
 
     void BM_EpsilonFast(benchmark::State &state)
@@ -115,8 +157,12 @@ namespace
 }  // namespace
 
 BENCHMARK(BM_CheckForceClosureSoftFinger)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckForceClosureSoftFingerClp)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CheckForceClosurePointContact)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_CheckForceClosureWithHandJacobian)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckForceClosurePointContactClp)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);
+// Args: contacts, Jacobian (0: J = I, 1: J = 0 with one column)
+BENCHMARK(BM_CheckForceClosureWithHandJacobian)->Args({4, 0})->Args({4, 1})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckForceClosureWithHandJacobianClp)->Args({4, 0})->Args({4, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EpsilonFast)->Args({3, 8})->Args({4, 8})->Args({6, 8})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EpsilonQhull)->Args({3, 8})->Args({4, 8})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Harada)->Arg(3)->Arg(4)->Arg(6)->Unit(benchmark::kMicrosecond);

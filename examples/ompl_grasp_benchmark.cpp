@@ -7,7 +7,6 @@
 // Planner names: those of ompl_grasp_plan plus "Oracle" (RRTConnect to a fixed grasp found beforehand with
 // BiGraspRRT: pure motion planning). Exit code 0 when the log was written, 2 on bad input. See docs/CLI.md.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -260,10 +259,13 @@ int main(int argc, char **argv)
             run["lift_ok BOOLEAN"] = liftOk;
             ++done;
             const unsigned int r = ++runOf[planner.get()];
-            std::cerr << "[" << done << "/" << total << "] " << planner->getName() << " run " << r << "/" << runs
-                      << ": " << (exact && graspValid ? "solved" : "not solved") << " in " << std::fixed
-                      << std::setprecision(4) << planTime << " s" << std::defaultfloat
-                      << (exec.empty() ? "" : ", execution " + exec + " s") << "\n";
+            std::ostringstream progress;
+            progress << "[" << done << "/" << total << "] " << planner->getName() << " run " << r << "/" << runs
+                     << ": " << (exact && graspValid ? "solved" : "not solved") << " in " << std::fixed
+                     << std::setprecision(4) << planTime << " s";
+            if (!exec.empty())
+                progress << ", execution " << std::setprecision(3) << std::stod(exec) << " s";
+            std::cerr << progress.str() << "\n";
         });
 
         ompl::tools::Benchmark::Request req(timeLimit, memory, runs);

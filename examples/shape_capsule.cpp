@@ -1,4 +1,5 @@
-// Shape example: grasp a capsule (scenes/shape_capsule.yaml) with BiGraspRRT and print the grasp it ends in.
+// Shape example: grasp a capsule (scenes/shape_capsule.yaml) with BiGraspRRT and the LP scorer (the LP2 margin
+// d* of frictional form closure), requiring at least 4 contacts.
 // Usage: example_shape_capsule [SOURCE_DIR]   (exit 0: grasp found, 1: none, 2: bad input)
 #include <iostream>
 #include <memory>
@@ -11,32 +12,31 @@
 int main(int argc, char **argv)
 {
     const std::string root = argc > 1 ? argv[1] : OMPL_GRASP_DATA_DIR;
-    ompl::RNG::setSeed(1);  // before anything random is created: same seed, same grasp
+    ompl::RNG::setSeed(1);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     try
     {
         ompl_grasp::GraspProblem::Config cfg;
         cfg.robot = root + "/robots/wam7_bh280.urdf";
-        cfg.scene = root + "/scenes/shape_capsule.yaml";  // target, base pose and start come from the scene
+        cfg.scene = root + "/scenes/shape_capsule.yaml";
         ompl_grasp::GraspProblem problem(cfg);
 
         auto &ss = problem.simpleSetup();
-        ss.setPlanner(std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation()));
+        auto planner = std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation());
+        planner->setScorer("lp");
+        planner->setMinContacts(4);
+        ss.setPlanner(planner);
         const bool solved = ss.solve(5.0) && ss.haveExactSolutionPath();
         const ompl_grasp::GraspResult grasp = problem.graspResult();
-        if (!solved || !grasp.valid)
+        if (!solved || !grasp.valid || grasp.contacts.size() < 4)
         {
             std::cerr << "capsule: no grasp found: " << grasp.reason << "\n";
             return 1;
         }
-        // A capsule has no preferred axis: the approach rules take directions around it (Miller et al. 2003).
-        std::cout << "capsule: grasp with " << grasp.contacts.size() << " contacts, epsilon quality "
-                  << grasp.quality << ", spread " << grasp.spread << " rad\n";
-        for (const ompl_grasp::Contact &c : grasp.contacts)
-            std::cout << "  contact at " << c.position.transpose() << " (m), inward normal " << c.normal.transpose()
-                      << "\n";
-        std::cout << "path: " << ss.getSolutionPath().getStateCount() << " states, planned in "
-                  << ss.getLastPlanComputationTime() << " s\n";
+        // Capsule rules: side grasps on the cylindrical part and grasps onto the hemispherical ends.
+        std::cout << "capsule: grasp with " << grasp.contacts.size() << " contacts, LP score " << grasp.quality
+                  << ", form-closure margin " << grasp.formClosureMargin << ", internal-force margin "
+                  << grasp.internalForceMargin << "\n";
         return grasp.forceClosure ? 0 : 1;
     }
     catch (const ompl_grasp::Error &e)

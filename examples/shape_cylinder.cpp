@@ -1,8 +1,10 @@
-// Shape example: grasp a cylinder (scenes/shape_cylinder.yaml) with BiGraspRRT and print the grasp it ends in.
+// Shape example: grasp a cylinder (scenes/shape_cylinder.yaml) with a stock OMPL planner (RRTConnect): the
+// GraspGoalRegion the problem sets as goal samples grasps on demand, so any GoalSampleableRegion planner works.
 // Usage: example_shape_cylinder [SOURCE_DIR]   (exit 0: grasp found, 1: none, 2: bad input)
 #include <iostream>
 #include <memory>
 
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -11,32 +13,30 @@
 int main(int argc, char **argv)
 {
     const std::string root = argc > 1 ? argv[1] : OMPL_GRASP_DATA_DIR;
-    ompl::RNG::setSeed(1);  // before anything random is created: same seed, same grasp
+    ompl::RNG::setSeed(1);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     try
     {
         ompl_grasp::GraspProblem::Config cfg;
         cfg.robot = root + "/robots/wam7_bh280.urdf";
-        cfg.scene = root + "/scenes/shape_cylinder.yaml";  // target, base pose and start come from the scene
+        cfg.scene = root + "/scenes/shape_cylinder.yaml";
         ompl_grasp::GraspProblem problem(cfg);
 
         auto &ss = problem.simpleSetup();
-        ss.setPlanner(std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation()));
+        ss.setPlanner(std::make_shared<ompl::geometric::RRTConnect>(problem.spaceInformation()));
         const bool solved = ss.solve(5.0) && ss.haveExactSolutionPath();
         const ompl_grasp::GraspResult grasp = problem.graspResult();
+        const ompl_grasp::GraspGoalStatistics stats = problem.goalRegion()->statistics();
         if (!solved || !grasp.valid)
         {
             std::cerr << "cylinder: no grasp found: " << grasp.reason << "\n";
             return 1;
         }
-        // A cylinder has no preferred axis: the approach rules take directions around it (Miller et al. 2003).
-        std::cout << "cylinder: grasp with " << grasp.contacts.size() << " contacts, epsilon quality "
-                  << grasp.quality << ", spread " << grasp.spread << " rad\n";
-        for (const ompl_grasp::Contact &c : grasp.contacts)
-            std::cout << "  contact at " << c.position.transpose() << " (m), inward normal " << c.normal.transpose()
-                      << "\n";
-        std::cout << "path: " << ss.getSolutionPath().getStateCount() << " states, planned in "
-                  << ss.getLastPlanComputationTime() << " s\n";
+        // Cylinder rules: side grasps toward the axis, and grasps onto either cap.
+        std::cout << "cylinder: grasp with " << grasp.contacts.size() << " contacts, quality " << grasp.quality
+                  << "\n  goal region tried " << stats.attempts << " approaches (" << stats.found << " grasps, "
+                  << stats.ikFailed << " IK failures, " << stats.graspRejected << " rejected), IK "
+                  << stats.timeIk << " s, scoring " << stats.timeScoring << " s\n";
         return grasp.forceClosure ? 0 : 1;
     }
     catch (const ompl_grasp::Error &e)

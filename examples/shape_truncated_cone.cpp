@@ -1,5 +1,6 @@
-// Shape example: grasp a truncated_cone (scenes/shape_truncated_cone.yaml) with BiGraspRRT and print the grasp it ends in.
-// Usage: example_shape_truncated_cone [SOURCE_DIR]   (exit 0: grasp found, 1: none, 2: bad input)
+// Shape example: grasp a truncated cone (scenes/shape_truncated_cone.yaml) with BiGraspRRT, twice: GraspProblem
+// clear() forgets the grasps and the solution, so the second query starts from scratch.
+// Usage: example_shape_truncated_cone [SOURCE_DIR]   (exit 0: grasps found, 1: none, 2: bad input)
 #include <iostream>
 #include <memory>
 
@@ -11,33 +12,33 @@
 int main(int argc, char **argv)
 {
     const std::string root = argc > 1 ? argv[1] : OMPL_GRASP_DATA_DIR;
-    ompl::RNG::setSeed(1);  // before anything random is created: same seed, same grasp
+    ompl::RNG::setSeed(1);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     try
     {
         ompl_grasp::GraspProblem::Config cfg;
         cfg.robot = root + "/robots/wam7_bh280.urdf";
-        cfg.scene = root + "/scenes/shape_truncated_cone.yaml";  // target, base pose and start come from the scene
+        cfg.scene = root + "/scenes/shape_truncated_cone.yaml";
         ompl_grasp::GraspProblem problem(cfg);
 
         auto &ss = problem.simpleSetup();
         ss.setPlanner(std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation()));
-        const bool solved = ss.solve(5.0) && ss.haveExactSolutionPath();
-        const ompl_grasp::GraspResult grasp = problem.graspResult();
-        if (!solved || !grasp.valid)
+        for (int query = 1; query <= 2; ++query)
         {
-            std::cerr << "truncated_cone: no grasp found: " << grasp.reason << "\n";
-            return 1;
+            const bool solved = ss.solve(5.0) && ss.haveExactSolutionPath();
+            const ompl_grasp::GraspResult grasp = problem.graspResult();
+            if (!solved || !grasp.valid || !grasp.forceClosure)
+            {
+                std::cerr << "truncated cone: query " << query << ": no grasp found: " << grasp.reason << "\n";
+                return 1;
+            }
+            // Frustum rules: side grasps against the slanted surface, and grasps onto either cap.
+            std::cout << "truncated cone, query " << query << ": " << grasp.contacts.size() << " contacts, quality "
+                      << grasp.quality << ", " << problem.goalRegion()->graspCount() << " grasp(s) stored, "
+                      << ss.getLastPlanComputationTime() << " s\n";
+            problem.clear();
         }
-        // A truncated_cone has no preferred axis: the approach rules take directions around it (Miller et al. 2003).
-        std::cout << "truncated_cone: grasp with " << grasp.contacts.size() << " contacts, epsilon quality "
-                  << grasp.quality << ", spread " << grasp.spread << " rad\n";
-        for (const ompl_grasp::Contact &c : grasp.contacts)
-            std::cout << "  contact at " << c.position.transpose() << " (m), inward normal " << c.normal.transpose()
-                      << "\n";
-        std::cout << "path: " << ss.getSolutionPath().getStateCount() << " states, planned in "
-                  << ss.getLastPlanComputationTime() << " s\n";
-        return grasp.forceClosure ? 0 : 1;
+        return 0;
     }
     catch (const ompl_grasp::Error &e)
     {

@@ -9,16 +9,14 @@
 #include <ompl/base/SpaceInformation.h>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/detail/Timing.h"
+#include "ompl_grasp/validity/detail/Broadphase.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"
 
 namespace ompl_grasp
 {
     namespace
     {
-        double since(std::chrono::steady_clock::time_point t0)
-        {
-            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        }
 
         const SceneObject &requireTarget(const CollisionScenePtr &scene, const std::string &target)
         {
@@ -39,16 +37,6 @@ namespace ompl_grasp
             return o;
         }
 
-        inline bool sphereOverlapsBox(const Eigen::Vector3d &c, double r, const fcl::AABB<double> &box)
-        {
-            double d2 = 0.0;
-            for (int i = 0; i < 3; ++i)
-            {
-                const double v = c[i] < box.min_[i] ? box.min_[i] - c[i] : (c[i] > box.max_[i] ? c[i] - box.max_[i] : 0.0);
-                d2 += v * v;
-            }
-            return d2 <= r * r;
-        }
     }  // namespace
 
     GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, std::uint_fast32_t seed)
@@ -149,7 +137,7 @@ namespace ompl_grasp
                     continue;
                 if (isTarget && hitsTarget)
                     continue;
-                if (!sphereOverlapsBox(X.translation(), rg[g].radius, o.aabb))
+                if (!detail::sphereOverlapsBox(X.translation(), rg[g].radius, o.aabb))
                     continue;
                 cd.result.clear();
                 fcl::collide(rg[g].geometry.get(), X, o.geometry.get(), o.X_WS, cd.request, cd.result);
@@ -238,7 +226,7 @@ namespace ompl_grasp
         IkResult ik;
         auto t0 = std::chrono::steady_clock::now();
         const bool ikOk = solveIk(model, td.robot, req, td.rng, ik);
-        local.timeIk += since(t0);
+        local.timeIk += detail::secondsSince(t0);
         if (!ikOk)
         {
             ++local.ikFailed;
@@ -259,7 +247,7 @@ namespace ompl_grasp
         GraspEvaluation ev;
         t0 = std::chrono::steady_clock::now();
         const bool accepted = checker_->evaluate(ik.q, cand.spread, ev);
-        local.timeScoring += since(t0);
+        local.timeScoring += detail::secondsSince(t0);
         if (!accepted)
         {
             si_->freeState(s);
@@ -275,7 +263,7 @@ namespace ompl_grasp
         IkResult pre;
         t0 = std::chrono::steady_clock::now();
         const bool preOk = solveIk(model, td.robot, preReq, td.rng, pre);
-        local.timeIk += since(t0);
+        local.timeIk += detail::secondsSince(t0);
         bool approachOk = preOk;
         if (preOk)
         {
@@ -335,7 +323,7 @@ namespace ompl_grasp
                 break;
             ok = attempt(td, grasp, local);
         }
-        local.timeTotal = since(t0);
+        local.timeTotal = detail::secondsSince(t0);
         if (out)
         {
             out->attempts += local.attempts;

@@ -8,16 +8,13 @@
 #include <ompl/tools/config/SelfConfig.h>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/detail/Timing.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"
 
 namespace ompl_grasp
 {
     namespace
     {
-        double since(std::chrono::steady_clock::time_point t0)
-        {
-            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        }
     }  // namespace
 
     BiGraspRRT::BiGraspRRT(const ompl::base::SpaceInformationPtr &si) : BiGraspRRT(si, "BiGraspRRT")
@@ -236,7 +233,7 @@ namespace ompl_grasp
             tStart_->add(m);
             parent = m;
         }
-        timing_.approach += since(t0);
+        timing_.approach += detail::secondsSince(t0);
         if (out.states.empty() || out.interrupted)
             return false;
         const ArmVector qg = out.states.back();
@@ -244,7 +241,7 @@ namespace ompl_grasp
         const auto t1 = std::chrono::steady_clock::now();
         GraspEvaluation ev;
         const bool accepted = region.graspChecker().evaluate(qg, spread, ev);
-        timing_.scoring += since(t1);
+        timing_.scoring += detail::secondsSince(t1);
         if (!accepted || ev.score < minQuality_ || static_cast<int>(ev.contacts.size()) < minContacts_)
             return false;
         // pre-grasp: the approach state about the stand-off distance before the grasp
@@ -421,7 +418,7 @@ namespace ompl_grasp
 
     void BiGraspRRT::finishTiming(std::chrono::steady_clock::time_point tStart, double totalBefore)
     {
-        timing_.total = totalBefore + since(tStart);
+        timing_.total = totalBefore + detail::secondsSince(tStart);
         timing_.rrt = timing_.total - timing_.approach - timing_.scoring - timing_.ik;
         publishTiming();
     }

@@ -18,6 +18,9 @@ ompl_grasp_add_test(test_validity
   validity/test_scene.cpp
   validity/test_hand.cpp
   validity/test_grasp_quality.cpp)
+# replaces the global operator new/delete: its own executable
+ompl_grasp_add_test(test_grasp_quality_alloc
+  validity/test_grasp_quality_alloc.cpp)
 ompl_grasp_add_test(test_goals
   goals/test_primitives.cpp
   goals/test_approach_rules.cpp
@@ -26,7 +29,37 @@ ompl_grasp_add_test(test_ompl_plugins
   ompl_plugins/test_time_parameterization.cpp
   ompl_plugins/test_planners.cpp)
 
+# the bundled URDF passes urdfdom's own checker
+find_program(CHECK_URDF check_urdf)
+if(CHECK_URDF)
+  add_test(NAME check_urdf_wam7_bh280 COMMAND ${CHECK_URDF} ${PROJECT_SOURCE_DIR}/robots/wam7_bh280.urdf)
+endif()
+
+# the self-contained HTML plan report (+ headless Chromium render check)
+add_subdirectory(html)
+
 # find_package(ompl_grasp) from the install tree and the build tree.
 add_test(NAME cmake_export
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(cmake_export PROPERTIES TIMEOUT 600)
+
+# ---- examples (cli helper) ----
+# Command-line tools, per-shape examples and the embedding example (targets from examples/).
+if(TARGET ompl_grasp_tools)
+  find_package(nlohmann_json 3 REQUIRED)
+  ompl_grasp_add_test(test_examples examples/test_plan_runner.cpp)
+  target_link_libraries(test_examples PRIVATE ompl_grasp_tools nlohmann_json::nlohmann_json)
+  add_test(NAME examples_plan_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_cli.sh $<TARGET_FILE:ompl_grasp_plan>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/examples_plan_cli)
+  add_test(NAME examples_benchmark_log
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_benchmark_log.sh $<TARGET_FILE:ompl_grasp_benchmark>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/examples_benchmark_log)
+  set_tests_properties(examples_plan_cli examples_benchmark_log PROPERTIES TIMEOUT 600)
+  foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone
+                  shape_truncated_cone embed_in_existing_app)
+    add_test(NAME example_${example} COMMAND example_${example} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(example_${example} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()
+# ---- end examples ----

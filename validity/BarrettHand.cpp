@@ -7,6 +7,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/validity/detail/Broadphase.h"
 
 namespace ompl_grasp
 {
@@ -29,16 +30,6 @@ namespace ompl_grasp
             return out;
         }
 
-        inline bool sphereOverlapsBox(const Eigen::Vector3d &c, double r, const fcl::AABB<double> &box)
-        {
-            double d2 = 0.0;
-            for (int i = 0; i < 3; ++i)
-            {
-                const double v = c[i] < box.min_[i] ? box.min_[i] - c[i] : (c[i] > box.max_[i] ? c[i] - box.max_[i] : 0.0);
-                d2 += v * v;
-            }
-            return d2 <= r * r;
-        }
     }  // namespace
 
     HandCloseData::HandCloseData(const CollisionScene &scene) : collision(scene)
@@ -136,7 +127,7 @@ namespace ompl_grasp
             const Eigen::Vector3d c = cd.X_WG[g].translation();
             for (int o : targetGeoms_)
             {
-                if (!sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
+                if (!detail::sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
                     continue;
                 cd.result.clear();
                 fcl::collide(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS, cd.request, cd.result);
@@ -145,7 +136,7 @@ namespace ompl_grasp
             }
             for (int o : obstacleGeoms_)
             {
-                if (!sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
+                if (!detail::sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
                     continue;
                 cd.result.clear();
                 fcl::collide(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS, cd.request, cd.result);
@@ -170,7 +161,7 @@ namespace ompl_grasp
         for (int g : geoms)
             for (int o : targetGeoms_)
             {
-                if (!sphereOverlapsBox(cd.X_WG[g].translation(), rg[g].radius + options.contactDistance, og[o].aabb))
+                if (!detail::sphereOverlapsBox(cd.X_WG[g].translation(), rg[g].radius + options.contactDistance, og[o].aabb))
                     continue;
                 cd.distanceResult.clear();
                 const double d = fcl::distance(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS,

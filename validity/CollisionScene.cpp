@@ -10,21 +10,12 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/validity/detail/Broadphase.h"
 
 namespace ompl_grasp
 {
     namespace
     {
-        inline bool sphereOverlapsBox(const Eigen::Vector3d &c, double r, const fcl::AABB<double> &box)
-        {
-            double d2 = 0.0;
-            for (int i = 0; i < 3; ++i)
-            {
-                const double v = c[i] < box.min_[i] ? box.min_[i] - c[i] : (c[i] > box.max_[i] ? c[i] - box.max_[i] : 0.0);
-                d2 += v * v;
-            }
-            return d2 <= r * r;
-        }
 
         inline bool collidePair(const fcl::CollisionGeometry<double> *a, const Eigen::Isometry3d &Xa,
                                 const fcl::CollisionGeometry<double> *b, const Eigen::Isometry3d &Xb,
@@ -228,7 +219,7 @@ namespace ompl_grasp
                 const ObjectMode mode = scene.objectMode(og.object);
                 if (mode == ObjectMode::Ignored || (mode == ObjectMode::HandAllowed && rg.isHand))
                     continue;
-                if (!sphereOverlapsBox(c, rg.radius, og.aabb))
+                if (!detail::sphereOverlapsBox(c, rg.radius, og.aabb))
                     continue;
                 if (collidePair(rg.geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS, data))
                 {
@@ -285,7 +276,7 @@ namespace ompl_grasp
             const Eigen::Vector3d c = data.X_WG[g].translation();
             for (const ObjectGeometry &og : scene.objectGeometries())
             {
-                if (scene.objectMode(og.object) != ObjectMode::Obstacle || !sphereOverlapsBox(c, geoms[g].radius, og.aabb))
+                if (scene.objectMode(og.object) != ObjectMode::Obstacle || !detail::sphereOverlapsBox(c, geoms[g].radius, og.aabb))
                     continue;
                 if (collidePair(geoms[g].geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS, data))
                 {

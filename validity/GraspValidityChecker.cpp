@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/detail/Timing.h"
 
 namespace ompl_grasp
 {
@@ -25,10 +26,6 @@ namespace ompl_grasp
             return i;
         }
 
-        double since(std::chrono::steady_clock::time_point t0)
-        {
-            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        }
     }  // namespace
 
     GraspValidityChecker::GraspValidityChecker(CollisionScenePtr scene, const std::string &target,
@@ -72,7 +69,7 @@ namespace ompl_grasp
         HandCloseData &data = data_.local();
         const auto t0 = std::chrono::steady_clock::now();
         const bool closed = hand_.close(qArm, spread, options_.hand, data, data.result);
-        out.closeSeconds = since(t0);
+        out.closeSeconds = detail::secondsSince(t0);
         out.contacts = data.result.contacts;
         out.qHand = data.result.qHand;
         out.obstacleHit = data.result.obstacleHit;
@@ -119,7 +116,7 @@ namespace ompl_grasp
                 os << "no force closure (rank G " << fc.rankG << ", LP2 d* " << fc.formClosureMargin << ", LP3 d* "
                    << fc.internalForceMargin << ")";
                 out.reason = os.str();
-                out.scoreSeconds = since(t1);
+                out.scoreSeconds = detail::secondsSince(t1);
                 return false;
             }
             GraspContacts gc{out.contacts, center_, torqueScale_, fo.handJacobian};
@@ -128,10 +125,10 @@ namespace ompl_grasp
         catch (const Error &e)
         {
             out.reason = std::string("grasp analysis failed: ") + e.what();
-            out.scoreSeconds = since(t1);
+            out.scoreSeconds = detail::secondsSince(t1);
             return false;
         }
-        out.scoreSeconds = since(t1);
+        out.scoreSeconds = detail::secondsSince(t1);
         if (!(out.score > options_.minScore))
         {
             std::ostringstream os;

@@ -1,6 +1,7 @@
-/* ompl_grasp: the seed's force-closure test (rank of G, LP2, LP3) with COIN-OR Clp. */
+/* ompl_grasp: the seed's force-closure test (rank of G, LP2, LP3): fast exact path with Clp as reference/fallback. */
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include <ClpSimplex.hpp>
@@ -73,32 +74,81 @@ namespace ompl_grasp
             }
         }
 
-        /** Singular values of the 6 x m matrix \a g (column-major): Givens QR of G^T into a 6 x 6 R, then
-            Jacobi SVD of R (fixed size, allocation-free, backward stable). */
-        Eigen::Matrix<double, 6, 1> singularValues(const double *g, int m)
+        /** rank(G) of the 6 x m matrix \a g (column-major): the number of singular values above \a tolerance times
+            the largest. Householder QR of G^T (copied into \a scratch) gives a 6 x 6 triangular R with the singular
+            values of G. Full rank is then certified cheaply when 1 / |R^-1|_F > tolerance |R|_F (the left side is a
+            lower bound of sigma_min, |R|_F an upper bound of sigma_max); otherwise (rank-deficient or nearly so) the
+            singular values come from a Jacobi SVD of R. Allocation-free once \a scratch has grown. */
+        int graspRank(const double *g, int m, double tolerance, std::vector<double> &scratch)
         {
-            Eigen::Matrix<double, 6, 6> r = Eigen::Matrix<double, 6, 6>::Zero();
-            for (int j = 0; j < m; ++j)
+            if (m < 6)
             {
-                double row[6];
-                std::copy(g + 6 * j, g + 6 * j + 6, row);
+                // fewer columns than rows: the SVD of G padded with zero columns to 6 x 6
+                Eigen::Matrix<double, 6, 6> r = Eigen::Matrix<double, 6, 6>::Zero();
+                for (int j = 0; j < m; ++j)
+                    for (int k = 0; k < 6; ++k)
+                        r(k, j) = g[6 * j + k];
+                const Eigen::Matrix<double, 6, 1> sigma = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(r).singularValues();
+                int rank = 0;
                 for (int k = 0; k < 6; ++k)
-                {
-                    if (row[k] == 0.0)
-                        continue;
-                    const double h = std::hypot(r(k, k), row[k]);
-                    const double c = r(k, k) / h;
-                    const double s = row[k] / h;
-                    for (int l = k; l < 6; ++l)
-                    {
-                        const double a = r(k, l);
-                        r(k, l) = c * a + s * row[l];
-                        row[l] = -s * a + c * row[l];
-                    }
-                }
+                    rank += sigma(k) > tolerance * sigma(0) ? 1 : 0;
+                return rank;
             }
-            Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(r);
-            return svd.singularValues();
+            // a = G^T, row-major m x 6 (exactly the layout of g)
+            if (scratch.size() < 6 * static_cast<std::size_t>(m))
+                scratch.resize(6 * static_cast<std::size_t>(m));
+            double *a = scratch.data();
+            std::copy(g, g + 6 * static_cast<std::ptrdiff_t>(m), a);
+            Eigen::Matrix<double, 6, 6> r = Eigen::Matrix<double, 6, 6>::Zero();
+            for (int k = 0; k < 6; ++k)
+            {
+                double norm2 = 0.0;
+                for (int j = k; j < m; ++j)
+                    norm2 += a[6 * j + k] * a[6 * j + k];
+                const double alpha = std::sqrt(norm2);
+                if (alpha == 0.0)
+                    continue;  // column already zero: R(k, k) = 0 and no reflection
+                const double x0 = a[6 * k + k];
+                const double sign = x0 >= 0.0 ? 1.0 : -1.0;
+                a[6 * k + k] = x0 + sign * alpha;  // reflector v in rows k..m-1 of column k
+                const double beta = 1.0 / (alpha * (alpha + std::abs(x0)));
+                for (int c = k + 1; c < 6; ++c)
+                {
+                    double s = 0.0;
+                    for (int j = k; j < m; ++j)
+                        s += a[6 * j + k] * a[6 * j + c];
+                    s *= beta;
+                    for (int j = k; j < m; ++j)
+                        a[6 * j + c] -= s * a[6 * j + k];
+                }
+                r(k, k) = -sign * alpha;
+                for (int c = k + 1; c < 6; ++c)
+                    r(k, c) = a[6 * k + c];
+            }
+            // full-rank certificate: X = R^-1 by back substitution
+            bool invertible = true;
+            for (int k = 0; k < 6; ++k)
+                invertible = invertible && r(k, k) != 0.0;
+            if (invertible)
+            {
+                Eigen::Matrix<double, 6, 6> x = Eigen::Matrix<double, 6, 6>::Zero();
+                for (int c = 0; c < 6; ++c)
+                    for (int i = c; i >= 0; --i)
+                    {
+                        double s = i == c ? 1.0 : 0.0;
+                        for (int l = i + 1; l <= c; ++l)
+                            s -= r(i, l) * x(l, c);
+                        x(i, c) = s / r(i, i);
+                    }
+                const double inverseNorm = x.norm();
+                if (std::isfinite(inverseNorm) && 1.0 / inverseNorm > tolerance * r.norm())
+                    return 6;
+            }
+            const Eigen::Matrix<double, 6, 1> sigma = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(r).singularValues();
+            int rank = 0;
+            for (int k = 0; k < 6; ++k)
+                rank += sigma(k) > tolerance * sigma(0) ? 1 : 0;
+            return rank;
         }
 
         /** Column-ordered LP assembled in the workspace arrays. */
@@ -170,6 +220,7 @@ namespace ompl_grasp
                                     ws_.rowLower.data(), ws_.rowUpper.data());
                     clp.setLogLevel(0);
                     clp.scaling(0);
+                    if (std::getenv("HLP_TIGHT")) { clp.setPrimalTolerance(1e-11); clp.setDualTolerance(1e-11); }
                     clp.setPersistenceFlag(1);
                     clp.setMaximumIterations(iterationLimit);
                     // keep Clp's work arrays and factorization areas between solves (persistence 1 and
@@ -244,54 +295,20 @@ namespace ompl_grasp
         }
     }  // namespace
 
-    ForceClosureResult checkForceClosure(const std::vector<Contact> &contacts, const ForceClosureOptions &options)
+    namespace
     {
-        return checkForceClosure(contacts, options, detail::threadWorkspace());
-    }
-
-    ForceClosureResult checkForceClosure(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
-                                         GraspQualityWorkspace &workspace)
-    {
-        GraspQualityWorkspace::Impl &ws = workspace.impl();
-        detail::prepareContacts(contacts, kFn, ws.frames);
-        validateOptions(options, contacts.size());
-
-        ForceClosureResult result;
-        const int nc = static_cast<int>(ws.frames.size());
-        if (nc == 0)
-            return result;
-        const bool soft = options.model == ContactModel::SoftFinger;
-        const int per = soft ? 4 : 3;
-        const int m = per * nc;
-
-        double torqueScale = options.torqueScale;
-        if (torqueScale == 0.0)
+        /** LP2 with Clp (variables lambda (free), d >= 0; rows G lambda = 0, F lambda - d >= 0, e lambda <= n_c). */
+        double solveLp2Clp(GraspQualityWorkspace::Impl &ws, const std::vector<Contact> &contacts,
+                           const ForceClosureOptions &options, int per, int faces, double torqueScale)
         {
-            for (const detail::ContactFrameData &f : ws.frames)
-                torqueScale = std::max(torqueScale, (f.p - options.center).norm());
-            if (!(torqueScale > 1e-9))
-                torqueScale = 1.0;
-        }
-
-        // Step 1: rank(G)
-        ws.gLp.resize(6 * static_cast<std::size_t>(m));
-        detail::writeGraspMatrixLp(ws.frames, options.center, torqueScale, soft, ws.gLp.data());
-        const Eigen::Matrix<double, 6, 1> sigma = singularValues(ws.gLp.data(), m);
-        const double threshold = options.rankTolerance * sigma(0);
-        for (int k = 0; k < 6; ++k)
-            result.rankG += sigma(k) > threshold ? 1 : 0;
-        if (result.rankG < 6)
-            return result;
-
-        const double inf = COIN_DBL_MAX;
-
-        // Step 2: LP2 (variables lambda (free), d >= 0; rows G lambda = 0, F lambda - d >= 0, e lambda <= n_c)
-        const int faces = soft ? 2 * options.pyramidSides : options.pyramidSides;
-        ws.faceRows.resize(static_cast<std::size_t>(faces) * per * nc);
-        for (int i = 0; i < nc; ++i)
-            writeFaceRows(ws.frames[i], options.pyramidSides, soft, options.torsionalFriction,
-                          ws.faceRows.data() + static_cast<std::size_t>(faces) * per * i);
-        {
+            const double inf = COIN_DBL_MAX;
+            const int nc = static_cast<int>(ws.frames.size());
+            const int m = per * nc;
+            const bool soft = per == 4;
+            ws.faceRows.resize(static_cast<std::size_t>(faces) * per * nc);
+            for (int i = 0; i < nc; ++i)
+                writeFaceRows(ws.frames[i], options.pyramidSides, soft, options.torsionalFriction,
+                              ws.faceRows.data() + static_cast<std::size_t>(faces) * per * i);
             LpBuilder lp(ws);
             const int eRow = 6 + faces * nc;
             for (int j = 0; j < m; ++j)
@@ -315,20 +332,17 @@ namespace ompl_grasp
             for (int f = 0; f < faces * nc; ++f)
                 lp.addRow(0.0, inf);
             lp.addRow(-inf, static_cast<double>(nc));
-            result.formClosureMargin = lp.solve("LP2", options.lpIterationLimit, contacts, options, torqueScale);
-        }
-        result.frictionalFormClosure = result.formClosureMargin > options.marginTolerance;
-        if (!result.frictionalFormClosure || options.handJacobian == nullptr)
-        {
-            result.forceClosure = result.frictionalFormClosure;
-            return result;
+            return lp.solve("LP2", options.lpIterationLimit, contacts, options, torqueScale);
         }
 
-        // Step 3: LP3 (rows G lambda = 0, J^T lambda = 0, f_n,i - d >= 0, e lambda <= n_c). The LP variables
-        // carry m_n / L, so the torsion rows of J are multiplied by L.
-        const Eigen::MatrixXd &jac = *options.handJacobian;
-        const int nq = static_cast<int>(jac.cols());
+        /** LP3 with Clp (rows G lambda = 0, J^T lambda = 0, f_n,i - d >= 0, e lambda <= n_c); ws.jacobianLp holds
+            J in LP variables. */
+        double solveLp3Clp(GraspQualityWorkspace::Impl &ws, const std::vector<Contact> &contacts,
+                           const ForceClosureOptions &options, int per, int nq, double torqueScale)
         {
+            const double inf = COIN_DBL_MAX;
+            const int nc = static_cast<int>(ws.frames.size());
+            const int m = per * nc;
             LpBuilder lp(ws);
             const int normalRow = 6 + nq;
             const int eRow = normalRow + nc;
@@ -336,12 +350,11 @@ namespace ompl_grasp
             {
                 const int i = j / per;
                 const int comp = j % per;
-                const double scale = comp == 3 ? torqueScale : 1.0;
                 lp.beginColumn(-inf, inf, 0.0);
                 for (int r = 0; r < 6; ++r)
                     lp.add(r, ws.gLp[6 * j + r]);
                 for (int q = 0; q < nq; ++q)
-                    lp.add(6 + q, jac(j, q) * scale);
+                    lp.add(6 + q, ws.jacobianLp[static_cast<std::size_t>(q) * m + j]);
                 if (comp == 0)
                 {
                     lp.add(normalRow + i, 1.0);
@@ -356,9 +369,180 @@ namespace ompl_grasp
             for (int i = 0; i < nc; ++i)
                 lp.addRow(0.0, inf);
             lp.addRow(-inf, static_cast<double>(nc));
-            result.internalForceMargin = lp.solve("LP3", options.lpIterationLimit, contacts, options, torqueScale);
+            return lp.solve("LP3", options.lpIterationLimit, contacts, options, torqueScale);
         }
-        result.forceClosure = !(result.internalForceMargin > options.marginTolerance);
-        return result;
+
+        /** Book-keeping of one fast solve: true (and \a margin set) when it succeeded, else one more fallback. */
+        bool record(GraspQualityWorkspace::Impl &ws, const detail::MarginLpResult &r, double &margin)
+        {
+            if (r.status != detail::MarginLpStatus::Solved)
+            {
+                ++ws.lpFallbacks;
+                ws.lastLpTrouble = r.trouble;
+                return false;
+            }
+            ++ws.fastLpSolves;
+            ws.fastLpPivots += static_cast<std::size_t>(r.iterations);
+            margin = r.margin;
+            return true;
+        }
+
+        ForceClosureResult run(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
+                               GraspQualityWorkspace &workspace, bool fast)
+        {
+            GraspQualityWorkspace::Impl &ws = workspace.impl();
+            detail::prepareContacts(contacts, kFn, ws.frames);
+            validateOptions(options, contacts.size());
+
+            ForceClosureResult result;
+            const int nc = static_cast<int>(ws.frames.size());
+            if (nc == 0)
+                return result;
+            const bool soft = options.model == ContactModel::SoftFinger;
+            const int per = soft ? 4 : 3;
+            const int m = per * nc;
+
+            double torqueScale = options.torqueScale;
+            if (torqueScale == 0.0)
+            {
+                for (const detail::ContactFrameData &f : ws.frames)
+                    torqueScale = std::max(torqueScale, (f.p - options.center).norm());
+                if (!(torqueScale > 1e-9))
+                    torqueScale = 1.0;
+            }
+
+            // Step 1: rank(G)
+            ws.gLp.resize(6 * static_cast<std::size_t>(m));
+            detail::writeGraspMatrixLp(ws.frames, options.center, torqueScale, soft, ws.gLp.data());
+            result.rankG = graspRank(ws.gLp.data(), m, options.rankTolerance, ws.rankScratch);
+            if (result.rankG < 6)
+                return result;
+
+            // Step 2: LP2
+            const int faces = soft ? 2 * options.pyramidSides : options.pyramidSides;
+            bool solved = false;
+            if (fast)
+            {
+                const int sides = options.pyramidSides;
+                const int gens = soft ? sides + 2 : sides;
+                const double bv = options.torsionalFriction;
+                ws.pyramidTrig.resize(2 * static_cast<std::size_t>(sides));
+                for (int k = 0; k < sides; ++k)
+                {
+                    const double angle = 2.0 * M_PI * k / sides;
+                    ws.pyramidTrig[2 * k] = std::cos(angle);
+                    ws.pyramidTrig[2 * k + 1] = std::sin(angle);
+                }
+                ws.generatorRows.resize(static_cast<std::size_t>(gens) * per * nc);
+                ws.axisMargins.resize(static_cast<std::size_t>(nc));
+                const double halfAngle = std::cos(M_PI / sides);
+                for (int i = 0; i < nc; ++i)
+                {
+                    const double mu = ws.frames[i].mu;
+                    double *out = ws.generatorRows.data() + static_cast<std::size_t>(gens) * per * i;
+                    for (int k = 0; k < sides; ++k, out += per)
+                    {
+                        out[0] = 1.0;
+                        out[1] = mu * ws.pyramidTrig[2 * k];
+                        out[2] = mu * ws.pyramidTrig[2 * k + 1];
+                        if (soft)
+                            out[3] = 0.0;
+                    }
+                    if (soft)
+                        for (int sign = 1; sign >= -1; sign -= 2, out += per)
+                        {
+                            out[0] = 1.0;
+                            out[1] = out[2] = 0.0;
+                            out[3] = sign * bv;
+                        }
+                    // the common first component of the unit face normals (writeFaceRows())
+                    const double r = mu * halfAngle;
+                    ws.axisMargins[i] =
+                        soft ? r * bv * (1.0 / std::sqrt(r * r * bv * bv + bv * bv + r * r)) : r * (1.0 / std::sqrt(r * r + 1.0));
+                }
+                detail::FormClosureLp lp;
+                lp.contacts = nc;
+                lp.perContact = per;
+                lp.g = ws.gLp.data();
+                lp.generators = ws.generatorRows.data();
+                lp.generatorsPerContact = gens;
+                lp.axisMargin = ws.axisMargins.data();
+                lp.iterationLimit = options.lpIterationLimit;
+                solved = record(ws, detail::solveFormClosureLp(lp, ws.fastLp), result.formClosureMargin);
+            }
+            if (!solved)
+                result.formClosureMargin = solveLp2Clp(ws, contacts, options, per, faces, torqueScale);
+            result.frictionalFormClosure = result.formClosureMargin > options.marginTolerance;
+            if (!result.frictionalFormClosure || options.handJacobian == nullptr)
+            {
+                result.forceClosure = result.frictionalFormClosure;
+                return result;
+            }
+
+            // Step 3: LP3. The LP variables carry m_n / L, so the torsion rows of J are multiplied by L.
+            const Eigen::MatrixXd &jac = *options.handJacobian;
+            const int nq = static_cast<int>(jac.cols());
+            ws.jacobianLp.resize(static_cast<std::size_t>(m) * nq);
+            for (int q = 0; q < nq; ++q)
+                for (int j = 0; j < m; ++j)
+                    ws.jacobianLp[static_cast<std::size_t>(q) * m + j] = jac(j, q) * (j % per == 3 ? torqueScale : 1.0);
+            solved = false;
+            if (fast)
+            {
+                // F = e_1 per contact: the rows f_n,i - d >= 0
+                ws.faceRows.assign(static_cast<std::size_t>(per) * nc, 0.0);
+                for (int i = 0; i < nc; ++i)
+                    ws.faceRows[static_cast<std::size_t>(per) * i] = 1.0;
+                detail::MarginLp lp;
+                lp.contacts = nc;
+                lp.perContact = per;
+                lp.g = ws.gLp.data();
+                lp.extra = ws.jacobianLp.data();
+                lp.extraColumns = nq;
+                lp.faceRows = ws.faceRows.data();
+                lp.faces = 1;
+                lp.iterationLimit = options.lpIterationLimit;
+                solved = record(ws, detail::solveMarginLp(lp, ws.fastLp), result.internalForceMargin);
+            }
+            if (!solved)
+                result.internalForceMargin = solveLp3Clp(ws, contacts, options, per, nq, torqueScale);
+            result.forceClosure = !(result.internalForceMargin > options.marginTolerance);
+            return result;
+        }
+    }  // namespace
+
+    namespace detail
+    {
+        std::size_t forceClosureFallbackCount(GraspQualityWorkspace &workspace)
+        {
+            return workspace.impl().lpFallbacks;
+        }
+
+        std::size_t forceClosureFastSolveCount(GraspQualityWorkspace &workspace)
+        {
+            return workspace.impl().fastLpSolves;
+        }
+    }  // namespace detail
+
+    ForceClosureResult checkForceClosure(const std::vector<Contact> &contacts, const ForceClosureOptions &options)
+    {
+        return run(contacts, options, detail::threadWorkspace(), true);
+    }
+
+    ForceClosureResult checkForceClosure(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
+                                         GraspQualityWorkspace &workspace)
+    {
+        return run(contacts, options, workspace, true);
+    }
+
+    ForceClosureResult checkForceClosureClp(const std::vector<Contact> &contacts, const ForceClosureOptions &options)
+    {
+        return run(contacts, options, detail::threadWorkspace(), false);
+    }
+
+    ForceClosureResult checkForceClosureClp(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
+                                            GraspQualityWorkspace &workspace)
+    {
+        return run(contacts, options, workspace, false);
     }
 }  // namespace ompl_grasp

@@ -550,7 +550,7 @@ html, body { margin: 0; height: 100%; overflow: hidden; font: 13px/1.35 sans-ser
 h1 { font-size: 17px; margin: 2px 0 8px; }
 h2 { font-size: 14px; margin: 14px 0 4px; border-bottom: 1px solid #dde; }
 table { border-collapse: collapse; width: 100%; }
-th { text-align: left; font-weight: normal; color: #555; padding: 1px 6px 1px 0; white-space: nowrap; vertical-align: top; }
+th { width: 45%; text-align: left; font-weight: normal; color: #555; padding: 1px 6px 1px 0; white-space: nowrap; vertical-align: top; }
 td { padding: 1px 0; word-break: break-all; }
 .result { font-weight: bold; padding: 4px 8px; border-radius: 4px; }
 .result.ok { background: #d8f0d8; color: #1d6b1d; }
@@ -769,6 +769,13 @@ window.onerror = function (message) {
     toggle('show-tree', treeObject);
     toggle('show-grasp', graspGroup);
     toggle('show-objects', objectGroup);
+    // "#t=1.5" in the address shows that time (s from the start), paused
+    var hashTime = /(?:^#|&)t=([0-9.eE+-]+)/.exec(window.location.hash);
+    if (hashTime && isFinite(parseFloat(hashTime[1]))) {
+        t = Math.min(Math.max(0, parseFloat(hashTime[1])), duration);
+        playing = false;
+        slider.value = t;
+    }
     showPlaying();
 
     // after the first frame: report for automatic checks (distinct colours of the canvas)

@@ -32,7 +32,8 @@ namespace ompl_grasp
               bar of its breakdown (RRT, approach, scoring, IK, other), grasp quality and scorer, contact
               count, path length (rad), execution duration vs its lower bound (s), physics result if run.
 
-            Numbers in the panel use 4 significant digits ("%.4g"); a non-finite value shows as "n/a".
+            Opening the page with "#t=<seconds>" appended to its address shows that time of the trajectory,
+            paused. Numbers in the panel use 4 significant digits ("%.4g"); a non-finite value shows as "n/a".
             After its first frame the page sets the attribute data-status="ok" on <body> (or
             "error: <message>" for any JavaScript error) and data-render to the number of distinct colours
             it read back from the canvas, for automatic checks.

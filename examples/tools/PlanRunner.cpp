@@ -136,37 +136,73 @@ namespace ompl_grasp
 
             struct LiftContext
             {
+                LiftContext(const RobotModel &m, double tol) : model(m), data(m), tolerance(tol)
+                {
+                }
                 const RobotModel &model;
                 RobotData data;
-                ompl::RNG rng;
-                Eigen::Isometry3d X_WG0;  ///< grasp frame at the grasp state
+                Eigen::Isometry3d X_WG0 = Eigen::Isometry3d::Identity();  ///< grasp frame at the grasp state
                 double tolerance;
+                double orientationTolerance = 1e-3;  ///< rad, of each IK waypoint
+                double orientationWeight = 1.0;      ///< weight of the orientation rows in the IK
+                double angleWeight = 1.0 / 20.0;     ///< m per rad in the deviation test
                 bool failed = false;
                 std::string reason;
             };
 
+            /** IK for the grasp frame \a height m above the grasp pose, from \a seed (no random restarts, so the
+                arm stays on the seed's IK branch): damped least squares with the orientation rows weighted by
+                c.orientationWeight (1: keep the orientation; small: let the hand tilt where keeping it would run
+                into a joint limit). Converged when within 1e-4 m and c.orientationTolerance. */
             bool liftIk(LiftContext &c, double height, const ArmVector &seed, ArmVector &q)
             {
-                IkRequest req;
-                req.X_WF = c.X_WG0;
-                req.X_WF.translation().z() += height;
-                req.seed = &seed;
-                req.positionTolerance = 1e-4;
-                req.orientationTolerance = 1e-3;
-                req.maxIterations = 200;
-                req.maxAttempts = 1;  // stay on the seed's branch (no random restart)
-                req.maxStep = 0.1;
-                IkResult res;
-                if (!solveIk(c.model, c.data, req, c.rng, res))
+                Eigen::Isometry3d target = c.X_WG0;
+                target.translation().z() += height;
+                const ArmVector &lo = c.model.armLower(), &hi = c.model.armUpper();
+                q = seed;
+                Jacobian6 J;
+                Eigen::Matrix<double, 6, 1> e;
+                const double w = c.orientationWeight;
+                for (int it = 0; it < 300; ++it)
                 {
-                    std::ostringstream os;
-                    os << "lift IK failed at " << height << " m (error " << res.positionError * 1000 << " mm, "
-                       << res.orientationError << " rad)";
-                    c.reason = os.str();
-                    return false;
+                    armForwardKinematics(c.model, c.data, q);
+                    e = poseError(framePose(c.data, c.model.graspFrame()), target);
+                    if (e.head<3>().norm() <= 1e-4 && e.tail<3>().norm() <= c.orientationTolerance)
+                        return true;
+                    computeFrameJacobian(c.model, c.data, c.model.graspFrame(), J);
+                    J.bottomRows<3>() *= w;
+                    e.tail<3>() *= w;
+                    // a joint at its limit that the step would push further out is taken out of the Jacobian
+                    // (else the clamp undoes the step every iteration and the IK stalls)
+                    ArmVector dq;
+                    for (int pass = 0; pass < kArmDof; ++pass)
+                    {
+                        const Eigen::Matrix<double, 6, 6> A =
+                            J * J.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity();
+                        dq = J.transpose() * A.ldlt().solve(e);
+                        bool locked = false;
+                        for (int j = 0; j < kArmDof; ++j)
+                            if ((q[j] <= lo[j] + 1e-9 && dq[j] < 0.0) || (q[j] >= hi[j] - 1e-9 && dq[j] > 0.0))
+                                if (J.col(j).squaredNorm() > 0.0)
+                                {
+                                    J.col(j).setZero();
+                                    locked = true;
+                                }
+                        if (!locked)
+                            break;
+                    }
+                    const double m = dq.cwiseAbs().maxCoeff();
+                    if (m > 0.05)
+                        dq *= 0.05 / m;
+                    q = (q + dq).cwiseMax(lo).cwiseMin(hi);
                 }
-                q = res.q;
-                return true;
+                armForwardKinematics(c.model, c.data, q);
+                e = poseError(framePose(c.data, c.model.graspFrame()), target);
+                std::ostringstream os;
+                os << "lift IK failed at " << height << " m (error " << e.head<3>().norm() * 1000 << " mm, "
+                   << e.tail<3>().norm() << " rad)";
+                c.reason = os.str();
+                return false;
             }
 
             /** Largest deviation of the grasp frame from the vertical lift line along the straight joint-space
@@ -183,32 +219,78 @@ namespace ompl_grasp
                     const Eigen::Vector3d d = X.translation() - c.X_WG0.translation();
                     const double lateral = std::hypot(d.x(), d.y());
                     const double angle = Eigen::AngleAxisd(X.linear() * c.X_WG0.linear().transpose()).angle();
-                    worst = std::max(worst, std::max(lateral, angle / 20.0));
+                    worst = std::max(worst, std::max(lateral, angle * c.angleWeight));
                 }
                 return worst;
             }
 
-            /** Append the waypoints after qa up to qb (heights ha, hb), splitting where the line strays. */
-            void refineLift(LiftContext &c, const ArmVector &qa, double ha, const ArmVector &qb, double hb, int depth,
-                            std::vector<ArmVector> &out)
+            /** Lift waypoints from the grasp state: IK by continuation (kLiftSteps equal height steps, each
+                seeded from the previous solution, so the arm stays on one IK branch), then a greedy pass that keeps
+                only the waypoints needed for every straight joint-space segment to stay within the tolerance of
+                the vertical line. Appends after out.back() (the grasp state). */
+            void solveLift(LiftContext &c, double height, std::vector<ArmVector> &out)
             {
-                if (c.failed)
-                    return;
-                if (depth <= 0 || liftDeviation(c, qa, qb) <= c.tolerance)
+                constexpr int kLiftSteps = 10;
+                std::vector<ArmVector> chain{out.back()};
+                for (int k = 1; k <= kLiftSteps; ++k)
                 {
-                    out.push_back(qb);
-                    return;
+                    ArmVector q;
+                    if (!liftIk(c, height * k / kLiftSteps, chain.back(), q))
+                    {
+                        c.failed = true;
+                        return;
+                    }
+                    chain.push_back(q);
                 }
-                const double hm = 0.5 * (ha + hb);
-                const ArmVector seed = 0.5 * (qa + qb);
-                ArmVector qm;
-                if (!liftIk(c, hm, seed, qm))
+                std::size_t i = 0;
+                while (i + 1 < chain.size())
                 {
-                    c.failed = true;
-                    return;
+                    std::size_t next = i + 1;
+                    for (std::size_t j = chain.size() - 1; j > i + 1; --j)
+                        if (liftDeviation(c, chain[i], chain[j]) <= c.tolerance)
+                        {
+                            next = j;
+                            break;
+                        }
+                    out.push_back(chain[next]);
+                    i = next;
                 }
-                refineLift(c, qa, ha, qm, hm, depth - 1, out);
-                refineLift(c, qm, hm, qb, hb, depth - 1, out);
+            }
+
+            /** Turn the hand linearly in time from \a from to \a to over [0, T] (the transfer phase): pieces and
+                samples in that interval get the interpolated hand. */
+            void blendHand(Trajectory &t, double T, const Eigen::VectorXd &from, const Eigen::VectorXd &to)
+            {
+                auto at = [&](double time) -> Eigen::VectorXd {
+                    const double s = std::min(1.0, std::max(0.0, time / T));
+                    return from + (to - from) * s;
+                };
+                for (TrajectoryPiece &p : t.pieces)
+                    if (p.t0 < T)
+                    {
+                        p.hand0 = at(p.t0);
+                        p.hand1 = at(p.t1);
+                    }
+                for (TrajectoryPoint &p : t.points)
+                    if (p.t < T)
+                        p.hand = at(p.t);
+            }
+
+            /** The blended transfer is collision-free: the exact trajectory checked every 4 ms (at most 0.01 rad
+                of arm motion at 2.5 rad/s) with the hand where it is at that time. */
+            bool transferValid(const CollisionScene &scene, const RobotModel &model, const Trajectory &t, double T)
+            {
+                CollisionData cd(scene);
+                const double h = 0.004;
+                const int n = std::max(1, static_cast<int>(std::ceil(T / h)));
+                for (int k = 0; k <= n; ++k)
+                {
+                    const double time = T * k / n;
+                    const ArmVector q = t.sample(time);
+                    if (!model.withinArmLimits(q) || inCollision(scene, cd, q, t.sampleHand(time)))
+                        return false;
+                }
+                return true;
             }
 
             std::string fixed(double v, int digits)
@@ -283,7 +365,8 @@ namespace ompl_grasp
                 }
                 catch (const std::exception &e)
                 {
-                    throwError(planner.getName(), ": parameter ", kv.first, "=", kv.second, ": ", e.what());
+                    throwError(planner.getName(), ": invalid value '", kv.second, "' for parameter '", kv.first,
+                               "': ", e.what());
                 }
                 if (!ok)
                     throwError(planner.getName(), ": invalid value '", kv.second, "' for parameter '", kv.first, "'");
@@ -377,18 +460,40 @@ namespace ompl_grasp
             }
 
             // lift: IK waypoints seeded from the grasp state, straight joint segments
-            LiftContext lc{model, RobotData(model), ompl::RNG(), Eigen::Isometry3d::Identity(), options.liftTolerance};
+            LiftContext lc(model, options.liftTolerance);
             armForwardKinematics(model, lc.data, qGrasp);
             lc.X_WG0 = framePose(lc.data, model.graspFrame());
             ex.lift.push_back(qGrasp);
             ex.liftOk = true;
             if (options.liftHeight > 0.0)
             {
-                ArmVector qTop;
-                if (!liftIk(lc, options.liftHeight, qGrasp, qTop))
-                    lc.failed = true;
-                else
-                    refineLift(lc, qGrasp, 0.0, qTop, options.liftHeight, 4, ex.lift);
+                solveLift(lc, options.liftHeight, ex.lift);
+                if (lc.failed)
+                {
+                    // keeping the orientation runs into a joint limit on this IK branch: let the hand tilt
+                    const std::string strict = lc.reason;
+                    lc.failed = false;
+                    lc.orientationTolerance = 0.35;
+                    lc.orientationWeight = 0.05;
+                    lc.angleWeight = 1.0 / 200.0;
+                    ex.lift.resize(1);
+                    solveLift(lc, options.liftHeight, ex.lift);
+                    if (!lc.failed)
+                    {
+                        double tilt = 0.0;
+                        for (const ArmVector &q : ex.lift)
+                        {
+                            armForwardKinematics(model, lc.data, q);
+                            const Eigen::Matrix3d R =
+                                framePose(lc.data, model.graspFrame()).linear() * lc.X_WG0.linear().transpose();
+                            tilt = std::max(tilt, Eigen::AngleAxisd(R).angle());
+                        }
+                        std::ostringstream os;
+                        os << "orientation-keeping " << strict << "; lifted with the hand tilting up to " << tilt
+                           << " rad; ";
+                        ex.reason += os.str();
+                    }
+                }
                 if (lc.failed)
                 {
                     ex.liftOk = false;
@@ -426,18 +531,40 @@ namespace ompl_grasp
             TrajectoryLimits limits;
             limits.maxVelocity = model.armVelocity();
             limits.maxAcceleration = wamDefaultAcceleration();
-            TrajectoryBuilder builder(limits, options.dt);
             const Eigen::VectorXd &travelHand = problem.validityChecker()->handConfiguration();
-            builder.addArmPath(prefix, travelHand, "transfer");
-            builder.addHandMotion(travelHand, grasp.preshape, options.spreadSpeed, "preshape");
-            builder.addArmPath({prefix.back(), qGrasp}, grasp.preshape, "approach");
             const double closeTravel = (grasp.handJoints - grasp.preshape).cwiseAbs().maxCoeff();
             const double closeTime = closeDuration(model, grasp.preshape, grasp.handJoints, options.handSpeed);
-            const double closeSpeed = closeTime > 0.0 ? closeTravel / closeTime : options.handSpeed;
-            builder.addHandMotion(grasp.preshape, grasp.handJoints, closeSpeed > 0.0 ? closeSpeed : options.handSpeed,
-                                  "close");
-            builder.addArmPath(ex.lift, grasp.handJoints, "lift");
-            ex.trajectory = builder.build();
+            const double closeSpeed = closeTime > 0.0 && closeTravel > 0.0 ? closeTravel / closeTime : options.handSpeed;
+            const double spreadTime = (grasp.preshape - travelHand).cwiseAbs().maxCoeff() / options.spreadSpeed;
+            auto build = [&](bool overlap) {
+                TrajectoryBuilder builder(limits, options.dt);
+                // overlap: the arm path is built with the preshape; the hand is blended in below
+                builder.addArmPath(prefix, overlap ? grasp.preshape : travelHand, "transfer");
+                builder.addHandMotion(overlap ? grasp.preshape : travelHand, grasp.preshape, options.spreadSpeed,
+                                      "preshape");
+                builder.addArmPath({prefix.back(), qGrasp}, grasp.preshape, "approach");
+                builder.addHandMotion(grasp.preshape, grasp.handJoints, closeSpeed, "close");
+                builder.addArmPath(ex.lift, grasp.handJoints, "lift");
+                return builder.build();
+            };
+            bool overlapped = false;
+            if (options.overlapPreshape && spreadTime > 0.0)
+            {
+                Trajectory t = build(true);
+                const TrajectoryPhase *transfer = t.findPhase("transfer");
+                const double T = transfer ? transfer->end - transfer->start : 0.0;
+                if (T >= spreadTime)
+                {
+                    blendHand(t, T, travelHand, grasp.preshape);
+                    if (transferValid(*problem.collisionScene(), model, t, T))
+                    {
+                        ex.trajectory = std::move(t);
+                        overlapped = true;
+                    }
+                }
+            }
+            if (!overlapped)
+                ex.trajectory = build(false);
             for (const TrajectoryPhase &p : ex.trajectory.phases)
                 if (p.armMotion && (p.name == "transfer" || p.name == "approach"))
                 {
@@ -500,7 +627,8 @@ namespace ompl_grasp
             if (ss.solve(timeLimit) && ss.haveExactSolutionPath())
             {
                 const auto &path = ss.getSolutionPath();
-                found = problem.goalRegion()->graspForState(ArmStateSpace::toArm(path.getStates().back()), grasp);
+                found = problem.goalRegion()->graspForState(
+                    ArmStateSpace::toArm(path.getState(path.getStateCount() - 1)), grasp);
             }
             problem.clear();
             ss.getProblemDefinition()->clearSolutionPaths();
@@ -514,9 +642,9 @@ namespace ompl_grasp
             specs_.recognizedGoal = ompl::base::GOAL_ANY;
             inner_ = std::make_shared<ompl::geometric::RRTConnect>(si);
             auto *rrt = static_cast<ompl::geometric::RRTConnect *>(inner_.get());
-            declareParam<double>(
-                "range", this, [rrt](double r) { rrt->setRange(r); }, [rrt] { return rrt->getRange(); },
-                "0.:1.:10000.");
+            params_.declareParam<double>(
+                "range", [rrt](double r) { rrt->setRange(r); }, [rrt] { return rrt->getRange(); });
+            params_["range"].setRangeSuggestion("0.:1.:10000.");
         }
 
         void OraclePlanner::setup()
@@ -549,8 +677,11 @@ namespace ompl_grasp
             innerPdef_->clearSolutionPaths();
             const ompl::base::PlannerStatus status = inner_->solve(ptc);
             if (!innerPdef_->hasExactSolution())
-                return status == ompl::base::PlannerStatus::EXACT_SOLUTION ? ompl::base::PlannerStatus::TIMEOUT
-                                                                             : status;
+            {
+                if (status == ompl::base::PlannerStatus::EXACT_SOLUTION)
+                    return ompl::base::PlannerStatus(ompl::base::PlannerStatus::TIMEOUT);
+                return status;
+            }
             auto path = std::make_shared<ompl::geometric::PathGeometric>(
                 *innerPdef_->getSolutionPath()->as<ompl::geometric::PathGeometric>());
             ompl::base::State *g = si_->allocState();
@@ -616,20 +747,29 @@ namespace ompl_grasp
             if (!r.success)
             {
                 std::ostringstream os;
-                const std::string failure = problem.goalRegion()->failureReason();
+                // failureReason() explains an exhausted or unreachable target; it has nothing to say when the
+                // region was never sampled (GraspRRT finds its grasps with approach trajectories)
+                const std::string failure = after.attempts > 0 ? problem.goalRegion()->failureReason() : "";
+                const long found = static_cast<long>(problem.goalRegion()->graspCount());
                 if (!failure.empty())
                     os << failure;
-                else if (problem.goalRegion()->graspCount() > 0)
-                    os << "found " << problem.goalRegion()->graspCount()
-                       << " grasp(s) but no collision-free path to one within " << options.timeLimit << " s";
+                else if (found > 0)
+                    os << "found " << found << " grasp(s) but no collision-free path to one within "
+                       << options.timeLimit << " s";
                 else
-                    os << "no grasp found within " << options.timeLimit << " s";
-                if (!r.grasp.reason.empty() && r.grasp.reason != failure && ss.haveExactSolutionPath())
+                {
+                    os << "no grasp of " << r.target << " found within " << options.timeLimit << " s";
+                    if (after.attempts > 0)
+                        os << " (goal sampling: " << after.attempts << " candidates, " << after.noCandidate
+                           << " without a feasible approach, " << after.handBlocked << " hand blocked, "
+                           << after.ikFailed << " IK failed, " << after.armInCollision << " arm in collision, "
+                           << after.graspRejected << " grasps rejected, " << after.preGraspFailed
+                           << " pre-grasp failed)";
+                    else if (b.graspAttempts > 0)
+                        os << " (" << b.graspAttempts << " approach trajectories scored, none accepted)";
+                }
+                if (ss.haveExactSolutionPath() && !r.grasp.reason.empty())
                     os << " (" << r.grasp.reason << ")";
-                os << "; goal sampling: " << after.attempts << " candidates, " << after.noCandidate
-                   << " without a feasible approach, " << after.handBlocked << " hand blocked, " << after.ikFailed
-                   << " IK failed, " << after.armInCollision << " arm in collision, " << after.graspRejected
-                   << " grasps rejected, " << after.preGraspFailed << " pre-grasp failed";
                 r.reason = os.str();
             }
             else

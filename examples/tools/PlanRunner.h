@@ -82,10 +82,15 @@ namespace ompl_grasp
                 the finger speed; Barrett publishes only the closing time). */
             double spreadSpeed = kBarrettHandCloseSpeed;
             bool simplify = true;                       ///< shortcut the path before the pre-grasp
-            /** \brief The lift is a straight joint-space line between IK waypoints; a segment whose grasp frame
-                strays more than this from the vertical line (m, or 20x this in rad of orientation) is split at
-                its midpoint (IK), at most 4 times deep. */
-            double liftTolerance = 2e-3;
+            /** \brief Turn the spread to the grasp's preshape during the transfer (linearly over its whole
+                duration, if that is at least the turn's time at spreadSpeed), checked for collisions along the
+                exact trajectory every 4 ms; otherwise (or if that check fails) the turn is a separate "preshape"
+                phase at the pre-grasp. */
+            bool overlapPreshape = true;
+            /** \brief The lift is solved by IK in 10 equal height steps (each seeded from the previous one); of
+                these waypoints only those are kept that are needed for every straight joint-space segment to keep
+                the grasp frame within this distance of the vertical line (m, or 20x this in rad of orientation). */
+            double liftTolerance = 5e-3;
         };
 
         /** \brief The executable motion of a solution. */
@@ -107,14 +112,18 @@ namespace ompl_grasp
 
         /** \brief Turn the current solution of \a problem into an executable trajectory:
             GraspProblem::executionPath() (start ... pre-grasp, grasp), the part before the pre-grasp shortcut
-            (PathSimplifier reduceVertices / shortcutPath, then a greedy farthest-visible pass; every motion
-            re-checked, else the unsimplified part is kept), then a TrajectoryBuilder at the URDF velocity limits
-            and wamDefaultAcceleration(): "transfer" (to the pre-grasp, hand open at spread 0), "preshape" (the
-            spread turns to the grasp's preshape), "approach" (straight stand-off to the grasp state), "close"
+            (PathSimplifier reduceVertices / shortcutPath / collapseCloseVertices, then a greedy farthest-visible
+            pass; every motion re-checked, else the unsimplified part is kept; the approach segment is never
+            changed), then a TrajectoryBuilder at the URDF velocity limits and wamDefaultAcceleration(), phases
+            "transfer" (to the pre-grasp; the spread turns from the travel hand to the grasp's preshape during it
+            when ExecutionOptions::overlapPreshape allows), "preshape" (the spread turn at the pre-grasp, zero
+            length when done during the transfer), "approach" (straight stand-off to the grasp state), "close"
             (hand from the preshape to \a grasp.handJoints; duration from the finger motor: per finger proximal
-            travel plus the distal's travel after breakaway, at handSpeed), "lift" (liftHeight up, IK waypoints
-            seeded from the grasp state). Randomness (simplifier, IK) from ompl::RNG. Never throws for a
-            failed lift (liftOk false, reason says why); throws ompl_grasp::Error only for invalid options. */
+            travel plus the distal's travel after breakaway, at handSpeed), "lift" (liftHeight up along world z,
+            IK waypoints from the grasp state, checked against the other objects with the closed hand).
+            Randomness (simplifier) from ompl::RNG. A failed lift is not an error: liftOk is false and reason
+            says why (after an IK failure the lift phase is empty; a colliding lift is kept but flagged). Throws
+            ompl_grasp::Error only for invalid options. */
         Execution computeExecution(const GraspProblem &problem, const GraspResult &grasp,
                                    const ExecutionOptions &options = {});
 

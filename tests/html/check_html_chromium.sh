@@ -203,8 +203,8 @@ if len(colours) < 16:
 if differ < 0.5 * total:
     print('FAIL: the canvas area barely differs from a blank page (no WebGL clear colour?)')
     ok = False
-if non_background < 0.03:
-    print('FAIL: less than 3% of the canvas shows something other than the background')
+if non_background < 0.08:
+    print('FAIL: less than 8% of the canvas shows something other than the background (only the grid?)')
     ok = False
 sys.exit(0 if ok else 1)
 PY

@@ -70,7 +70,7 @@ namespace ompl_grasp_test
         r.trajectory.dt = dt;
         r.links = {{"base", shape(ShapeType::Cylinder, {0.3, 0.08}), {}},
                    {"upper_arm", shape(ShapeType::Capsule, {0.35, 0.045}), {}},
-                   {"forearm", shape(ShapeType::Capsule, {0.3, 0.04}), {}},
+                   {"forearm", shape(ShapeType::Capsule, {0.27, 0.04}), {}},
                    {"bh_palm", shape(ShapeType::Box, {0.08, 0.08, 0.04}), {}},
                    {"bh_finger_1", shape(ShapeType::Capsule, {0.06, 0.01}), {}},
                    {"bh_finger_2", shape(ShapeType::Capsule, {0.06, 0.01}), {}},
@@ -85,11 +85,11 @@ namespace ompl_grasp_test
             r.trajectory.points.push_back(point);
             const double s = samples > 1 ? static_cast<double>(k) / static_cast<double>(samples - 1) : 1.0;
             const double yaw = -1.2 + (yawGoal + 1.2) * s;
-            const double shoulder = 0.3 + 0.75 * s;  // from the vertical
-            const double elbow = 0.2 + 1.0 * s;
+            const double shoulder = 0.1 + 0.35 * s;  // from the vertical; ends with the fingers at the can
+            const double elbow = 0.3 + 1.415 * s;
             const Eigen::Vector3d dir(std::cos(yaw), std::sin(yaw), 0.0);
             const Eigen::Vector3d shoulderPos(0.0, 0.0, 0.3);
-            const double l1 = 0.45, l2 = 0.42;
+            const double l1 = 0.45, l2 = 0.37;
             const Eigen::Vector3d a1 = std::sin(shoulder) * dir + std::cos(shoulder) * Eigen::Vector3d::UnitZ();
             const Eigen::Vector3d elbowPos = shoulderPos + l1 * a1;
             const Eigen::Vector3d a2 =

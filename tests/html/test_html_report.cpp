@@ -190,7 +190,7 @@ TEST(HtmlReport, EmbedsSceneRobotGraspAndTree)
     ASSERT_EQ(t.size(), 26u);
     EXPECT_DOUBLE_EQ(t.front(), 0.0);
     EXPECT_NEAR(t.back(), 0.98, 1e-12);
-    for (std::size_t i = 1; i < t.size(); ++i)
+    for (std::size_t i = 1; i + 1 < t.size(); ++i)  // the last step (to the final sample) may be shorter
         EXPECT_GE(t[i] - t[i - 1], 1.0 / 30.0 - 1e-9) << i;
     // 7 links x 7 values per frame, integers in 1e-4 units; the first link's first pose is (0, 0, 0.15)
     const std::vector<double> poses = jsonArrayAfter(html, "\"pose\":[");

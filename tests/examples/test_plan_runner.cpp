@@ -1,0 +1,406 @@
+// Tests of the command-line tools' shared code (examples/tools): planner allocation and parameters, the
+// execution trajectory (simplified path, preshape, approach, close, lift), link tracks, the Oracle planner and
+// the JSON form.
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <ompl/util/Console.h>
+
+#include "tools/JsonWriter.h"
+#include "tools/PlanRunner.h"
+#include "../test_common.h"
+
+using namespace ompl_grasp;
+using namespace ompl_grasp::tools;
+
+namespace
+{
+    GraspProblem::Config tableConfig(const std::string &scene = "motion_bench_maker/table")
+    {
+        GraspProblem::Config cfg;
+        cfg.robot = ompl_grasp_test::robotUrdf();
+        cfg.scene = ompl_grasp_test::sourcePath("scenes/" + scene + ".yaml");
+        return cfg;
+    }
+
+    PlanOptions tableOptions(const std::string &planner = "BiGraspRRT")
+    {
+        PlanOptions o;
+        o.robot = ompl_grasp_test::robotUrdf();
+        o.scene = ompl_grasp_test::sourcePath("scenes/motion_bench_maker/table.yaml");
+        o.planner = planner;
+        o.timeLimit = 10.0;
+        return o;
+    }
+
+    /** Solve with BiGraspRRT; the problem keeps the solution. */
+    GraspResult solve(GraspProblem &problem)
+    {
+        auto &ss = problem.simpleSetup();
+        ss.setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+        EXPECT_TRUE(ss.solve(10.0));
+        return problem.graspResult();
+    }
+
+    class Quiet : public ::testing::Test
+    {
+    protected:
+        void SetUp() override
+        {
+            ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+        }
+    };
+}  // namespace
+
+using PlannerFactory = Quiet;
+using Execution_ = Quiet;
+using PlanRunnerTest = Quiet;
+
+TEST_F(PlannerFactory, EveryNameMakesThatPlanner)
+{
+    GraspProblem problem(tableConfig());
+    for (const std::string &name : plannerNames())
+    {
+        auto p = makePlanner(name, problem.spaceInformation());
+        ASSERT_TRUE(p);
+        EXPECT_EQ(p->getName(), name);
+        EXPECT_EQ(isGraspPlanner(name), name == "GraspRRT" || name == "BiGraspRRT");
+    }
+    EXPECT_ERROR_MATCHES(makePlanner("RRTStar", problem.spaceInformation()),
+                         "unknown planner 'RRTStar' \\(known: GraspRRT, BiGraspRRT, RRTConnect");
+}
+
+TEST_F(PlannerFactory, KeyValueParsing)
+{
+    EXPECT_EQ(parseKeyValue("range=0.5", "--param"), std::make_pair(std::string("range"), std::string("0.5")));
+    EXPECT_EQ(parseKeyValue(" range = 0.5 ", "--param"), std::make_pair(std::string("range"), std::string("0.5")));
+    EXPECT_EQ(parseKeyValue("a=b=c", "--param").second, "b=c");
+    EXPECT_ERROR_MATCHES(parseKeyValue("range", "--param"), "--param: expected key=value, got 'range'");
+    EXPECT_ERROR_MATCHES(parseKeyValue("=1", "--param"), "expected key=value");
+    EXPECT_ERROR_MATCHES(parseKeyValue("range=", "--param"), "expected key=value");
+}
+
+TEST_F(PlannerFactory, ParametersAreSetOrRejectedWithAMessage)
+{
+    GraspProblem problem(tableConfig());
+    auto p = makePlanner("BiGraspRRT", problem.spaceInformation());
+    setPlannerParams(*p, {{"range", "0.75"}, {"scorer", "harada"}, {"new_goal_probability", "0.2"}});
+    auto *b = dynamic_cast<BiGraspRRT *>(p.get());
+    ASSERT_NE(b, nullptr);
+    EXPECT_DOUBLE_EQ(b->getRange(), 0.75);
+    EXPECT_EQ(b->getScorer(), "harada");
+    EXPECT_DOUBLE_EQ(b->getNewGoalProbability(), 0.2);
+    EXPECT_ERROR_MATCHES(setPlannerParams(*p, {{"bogus", "1"}}),
+                         "BiGraspRRT: unknown parameter 'bogus' \\(known: .*new_goal_probability.*\\)");
+    EXPECT_ERROR_MATCHES(setPlannerParams(*p, {{"range", "abc"}}), "invalid value 'abc' for parameter 'range'");
+    EXPECT_ERROR_MATCHES(setPlannerParams(*p, {{"grasp_probability", "2"}}), "grasp_probability");
+    EXPECT_ERROR_MATCHES(setPlannerParams(*p, {{"scorer", "best"}}), "scorer");
+    auto rrt = makePlanner("RRTConnect", problem.spaceInformation());
+    EXPECT_ERROR_MATCHES(setPlannerParams(*rrt, {{"scorer", "lp"}}), "RRTConnect: unknown parameter 'scorer'");
+}
+
+TEST_F(PlannerFactory, BadScorerAndTimeLimitAreErrors)
+{
+    PlanOptions o = tableOptions();
+    o.scorer = "best";
+    EXPECT_THROW(makeProblemConfig(o), Error);
+    o = tableOptions();
+    o.timeLimit = 0.0;
+    EXPECT_ERROR_MATCHES(runPlan(o), "time limit");
+    o.timeLimit = std::nan("");
+    EXPECT_ERROR_MATCHES(runPlan(o), "time limit");
+    o = tableOptions();
+    o.target = "NoSuchObject";
+    EXPECT_ERROR_MATCHES(runPlan(o), "unknown object id 'NoSuchObject'");
+}
+
+TEST_F(Execution_, TrajectoryPhasesDurationsAndBound)
+{
+    GraspProblem problem(tableConfig());
+    const GraspResult grasp = solve(problem);
+    ASSERT_TRUE(grasp.valid) << grasp.reason;
+    const Execution ex = computeExecution(problem, grasp);
+    ASSERT_TRUE(ex.ok) << ex.reason;
+    EXPECT_TRUE(ex.approachVerified);
+    EXPECT_TRUE(ex.liftOk) << ex.reason;
+    const Trajectory &t = ex.trajectory;
+
+    // phases in order, contiguous, covering the trajectory
+    const std::vector<std::string> names{"transfer", "preshape", "approach", "close", "lift"};
+    ASSERT_EQ(t.phases.size(), names.size());
+    for (std::size_t i = 0; i < names.size(); ++i)
+    {
+        EXPECT_EQ(t.phases[i].name, names[i]);
+        if (i > 0)
+        {
+            EXPECT_DOUBLE_EQ(t.phases[i].start, t.phases[i - 1].end);
+        }
+    }
+    EXPECT_NEAR(t.phases.back().end, t.duration, 1e-12);
+
+    // path: start ... pre-grasp, grasp; the simplified part stays valid
+    ASSERT_GE(ex.path.size(), 3u);
+    EXPECT_LE(ex.path.size(), ex.rawStates);
+    EXPECT_LT((ex.path.front() - problem.startState()).norm(), 1e-12);
+    EXPECT_LT((ex.path[ex.path.size() - 2] - grasp.preGraspState).norm(), 1e-12);
+    EXPECT_LT((ex.path.back() - grasp.graspState).norm(), 1e-12);
+    auto si = problem.spaceInformation();
+    ompl::base::State *a = si->allocState(), *b = si->allocState();
+    for (std::size_t i = 0; i + 2 < ex.path.size(); ++i)
+    {
+        ArmStateSpace::copyFromArm(ex.path[i], a);
+        ArmStateSpace::copyFromArm(ex.path[i + 1], b);
+        EXPECT_TRUE(si->checkMotion(a, b)) << "segment " << i;
+    }
+    si->freeState(a);
+    si->freeState(b);
+
+    // the velocity-limited lower bound is the sum over segments of max_j |dq_j| / v_j
+    const ArmVector &v = problem.robotModel()->armVelocity();
+    double bound = 0.0;
+    for (std::size_t i = 0; i + 1 < ex.path.size(); ++i)
+        bound += (ex.path[i + 1] - ex.path[i]).cwiseAbs().cwiseQuotient(v).maxCoeff();
+    EXPECT_NEAR(ex.lowerBound, bound, 1e-9);
+    EXPECT_GE(ex.armMotionDuration, ex.lowerBound - 1e-12);
+    EXPECT_LE(ex.armMotionDuration, 1.3 * ex.lowerBound);  // issue 6 goal on the bundled table scene
+    EXPECT_NEAR(ex.armMotionDuration, (t.phases[0].end - t.phases[0].start) + (t.phases[2].end - t.phases[2].start),
+                1e-12);
+
+    // joint velocities within the URDF limits at every sample
+    for (const TrajectoryPoint &p : t.points)
+        for (int j = 0; j < kArmDof; ++j)
+            EXPECT_LE(std::abs(p.qd[j]), v[j] * (1.0 + 1e-9)) << "t = " << p.t << " joint " << j;
+
+    // hand: travel configuration at the start, preshape during the approach, closed at the end
+    EXPECT_LT((t.points.front().hand - problem.validityChecker()->handConfiguration()).norm(), 1e-12);
+    EXPECT_LT((t.sampleHand(0.5 * (t.phases[2].start + t.phases[2].end)) - grasp.preshape).norm(), 1e-12);
+    EXPECT_LT((t.points.back().hand - grasp.handJoints).norm(), 1e-12);
+}
+
+TEST_F(Execution_, TransferAndApproachAreCollisionFreeWithTheMovingHand)
+{
+    GraspProblem problem(tableConfig());
+    const GraspResult grasp = solve(problem);
+    ASSERT_TRUE(grasp.valid) << grasp.reason;
+    const Execution ex = computeExecution(problem, grasp);
+    ASSERT_TRUE(ex.ok);
+    const Trajectory &t = ex.trajectory;
+    CollisionData cd(*problem.collisionScene());
+    const double end = t.findPhase("approach")->end;
+    for (double time = 0.0; time < end - 0.02; time += 0.003)  // the last mm before contact excluded
+    {
+        CollisionReport report;
+        EXPECT_FALSE(inCollision(*problem.collisionScene(), cd, t.sample(time), t.sampleHand(time), &report))
+            << "t = " << time << ": " << report.describe(*problem.collisionScene());
+    }
+}
+
+TEST_F(Execution_, LiftRaisesTheGraspFrameVertically)
+{
+    GraspProblem problem(tableConfig());
+    const GraspResult grasp = solve(problem);
+    ASSERT_TRUE(grasp.valid) << grasp.reason;
+    ExecutionOptions opt;
+    const Execution ex = computeExecution(problem, grasp, opt);
+    ASSERT_TRUE(ex.liftOk) << ex.reason;
+    const RobotModel &model = *problem.robotModel();
+    RobotData data(model);
+    armForwardKinematics(model, data, grasp.graspState);
+    const Eigen::Isometry3d X0 = framePose(data, model.graspFrame());
+    const TrajectoryPhase *lift = ex.trajectory.findPhase("lift");
+    ASSERT_NE(lift, nullptr);
+    EXPECT_GT(lift->end, lift->start);
+    for (double time = lift->start; time <= lift->end + 1e-9; time += 0.01)
+    {
+        armForwardKinematics(model, data, ex.trajectory.sample(time));
+        const Eigen::Isometry3d &X = framePose(data, model.graspFrame());
+        const Eigen::Vector3d d = X.translation() - X0.translation();
+        EXPECT_LE(std::hypot(d.x(), d.y()), opt.liftTolerance + 1e-3) << "t = " << time;
+        EXPECT_GE(d.z(), -1e-3);
+        EXPECT_LE(d.z(), opt.liftHeight + 1e-3);
+    }
+    armForwardKinematics(model, data, ex.lift.back());
+    const Eigen::Isometry3d &X1 = framePose(data, model.graspFrame());
+    EXPECT_NEAR(X1.translation().z() - X0.translation().z(), opt.liftHeight, 1e-3);
+    EXPECT_LT(Eigen::AngleAxisd(X1.linear() * X0.linear().transpose()).angle(), 1e-2);
+
+    // no lift asked: the phase has no motion
+    opt.liftHeight = 0.0;
+    const Execution flat = computeExecution(problem, grasp, opt);
+    ASSERT_TRUE(flat.ok);
+    EXPECT_EQ(flat.lift.size(), 1u);
+    EXPECT_DOUBLE_EQ(flat.trajectory.findPhase("lift")->end, flat.trajectory.findPhase("lift")->start);
+}
+
+TEST_F(Execution_, InvalidOptionsAndMissingGraspAreReported)
+{
+    GraspProblem problem(tableConfig());
+    GraspResult none;
+    none.reason = "nothing planned";
+    const Execution ex = computeExecution(problem, none);
+    EXPECT_FALSE(ex.ok);
+    EXPECT_NE(ex.reason.find("nothing planned"), std::string::npos);
+    ExecutionOptions bad;
+    bad.liftHeight = -0.1;
+    EXPECT_ERROR_MATCHES(computeExecution(problem, none, bad), "liftHeight");
+    bad = ExecutionOptions();
+    bad.handSpeed = 0.0;
+    EXPECT_ERROR_MATCHES(computeExecution(problem, none, bad), "handSpeed");
+    bad = ExecutionOptions();
+    bad.spreadSpeed = std::nan("");
+    EXPECT_ERROR_MATCHES(computeExecution(problem, none, bad), "spreadSpeed");
+    bad = ExecutionOptions();
+    bad.liftTolerance = -1.0;
+    EXPECT_ERROR_MATCHES(computeExecution(problem, none, bad), "liftTolerance");
+}
+
+TEST_F(Execution_, WithoutOverlapThePreshapeIsASeparatePhase)
+{
+    GraspProblem problem(tableConfig());
+    const GraspResult grasp = solve(problem);
+    ASSERT_TRUE(grasp.valid) << grasp.reason;
+    ExecutionOptions opt;
+    opt.overlapPreshape = false;
+    const Execution ex = computeExecution(problem, grasp, opt);
+    ASSERT_TRUE(ex.ok);
+    const TrajectoryPhase *pre = ex.trajectory.findPhase("preshape");
+    const double travel = (grasp.preshape - problem.validityChecker()->handConfiguration()).cwiseAbs().maxCoeff();
+    EXPECT_NEAR(pre->end - pre->start, travel / opt.spreadSpeed, 1e-9);
+    // the transfer keeps the travel hand
+    EXPECT_LT((ex.trajectory.sampleHand(0.5 * ex.trajectory.findPhase("transfer")->end) -
+               problem.validityChecker()->handConfiguration())
+                  .norm(),
+              1e-12);
+}
+
+TEST_F(PlanRunnerTest, RunPlanFillsTheRecord)
+{
+    const PlanRecord r = runPlan(tableOptions());
+    ASSERT_TRUE(r.success) << r.reason;
+    EXPECT_TRUE(r.reason.empty());
+    EXPECT_EQ(r.target, "Can1");
+    EXPECT_EQ(r.planner, "BiGraspRRT");
+    EXPECT_EQ(r.scorer, "epsilon");
+    EXPECT_GT(r.planTime, 0.0);
+    EXPECT_LE(r.timeRrt + r.timeApproach + r.timeScoring + r.timeIk, r.planTime + 1e-6);
+    EXPECT_TRUE(r.grasp.valid);
+    EXPECT_GE(r.grasp.contacts.size(), 3u);
+    EXPECT_EQ(r.armJointNames.size(), static_cast<std::size_t>(kArmDof));
+    EXPECT_EQ(r.handJointNames.size(), static_cast<std::size_t>(r.grasp.handJoints.size()));
+    EXPECT_GT(r.executionDuration, r.armMotionDuration);
+    EXPECT_GT(r.executionLowerBound, 0.0);
+    EXPECT_FALSE(r.treePoints.empty());
+    EXPECT_FALSE(r.objects.empty());
+    for (const Contact &c : r.grasp.contacts)
+        EXPECT_EQ(contactLinkName(r, c).rfind("bh_", 0), 0u) << contactLinkName(r, c);
+
+    // link tracks: one pose per sample for every robot collision primitive, matching FK at the start
+    GraspProblem problem(tableConfig());
+    ASSERT_EQ(r.links.size(), problem.collisionScene()->robotGeometries().size());
+    RobotData data(*problem.robotModel());
+    forwardKinematics(*problem.robotModel(), data, r.trajectory.points.front().q, r.trajectory.points.front().hand);
+    for (std::size_t g = 0; g < r.links.size(); ++g)
+    {
+        ASSERT_EQ(r.links[g].X_WS.size(), r.trajectory.points.size());
+        const RobotGeometry &geom = problem.collisionScene()->robotGeometries()[g];
+        EXPECT_TRUE(r.links[g].X_WS.front().isApprox(data.X_WL[geom.link] * geom.X_LS, 1e-12));
+        EXPECT_EQ(r.links[g].link, problem.robotModel()->links()[geom.link].name);
+    }
+
+    const std::string summary = summaryText(r);
+    EXPECT_NE(summary.find("success: yes"), std::string::npos);
+    EXPECT_NE(summary.find("lower bound"), std::string::npos);
+}
+
+TEST_F(PlanRunnerTest, StockPlannerBreakdownComesFromTheGoalRegion)
+{
+    PlanOptions o = tableOptions("RRTConnect");
+    o.scorer = "lp";
+    const PlanRecord r = runPlan(o);
+    ASSERT_TRUE(r.success) << r.reason;
+    EXPECT_EQ(r.scorer, "lp");
+    EXPECT_GT(r.graspAttempts, 0);
+    EXPECT_GT(r.timeIk, 0.0);
+    EXPECT_GT(r.timeScoring, 0.0);
+    EXPECT_NEAR(r.timeRrt + r.timeApproach + r.timeScoring + r.timeIk, r.planTime, 1e-6);
+}
+
+TEST_F(PlanRunnerTest, UnreachableTargetFailsWithAReason)
+{
+    PlanOptions o = tableOptions("BiGraspRRT");
+    o.basePose = BasePose{-2.5, 0.0, 0.5, 0.0};  // 3 m from the can
+    o.timeLimit = 60.0;                           // the goal region gives up long before
+    const PlanRecord r = runPlan(o);
+    EXPECT_FALSE(r.success);
+    EXPECT_NE(r.reason.find("Can1"), std::string::npos) << r.reason;
+    EXPECT_NE(r.reason.find("closest IK error"), std::string::npos) << r.reason;
+    EXPECT_TRUE(r.trajectory.points.empty());
+    EXPECT_NE(summaryText(r).find("success: no"), std::string::npos);
+}
+
+TEST_F(PlanRunnerTest, OracleSolvesToTheKnownGrasp)
+{
+    GraspProblem problem(tableConfig());
+    Grasp grasp;
+    ASSERT_TRUE(findReachableGrasp(problem, 10.0, grasp));
+    EXPECT_EQ(problem.goalRegion()->graspCount(), 0u);
+    EXPECT_FALSE(problem.simpleSetup().haveSolutionPath());
+    auto &ss = problem.simpleSetup();
+    auto oracle = std::make_shared<OraclePlanner>(problem.spaceInformation(), grasp, problem.goalRegion());
+    EXPECT_EQ(oracle->getName(), "Oracle");
+    setPlannerParams(*oracle, {{"range", "1.5"}});
+    ss.setPlanner(oracle);
+    ASSERT_EQ(ss.solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    const auto &path = ss.getSolutionPath();
+    EXPECT_LT((ArmStateSpace::toArm(path.getState(path.getStateCount() - 1)) - grasp.q).norm(), 1e-12);
+    EXPECT_LT((ArmStateSpace::toArm(path.getState(path.getStateCount() - 2)) - grasp.preGrasp).norm(), 1e-12);
+    const GraspResult r = problem.graspResult();
+    EXPECT_TRUE(r.valid) << r.reason;
+    const Execution ex = computeExecution(problem, r);
+    EXPECT_TRUE(ex.ok && ex.approachVerified);
+    // clear() and again
+    problem.goalRegion()->clear();
+    ss.clear();
+    EXPECT_EQ(ss.solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+}
+
+TEST_F(PlanRunnerTest, JsonCarriesTheDocumentedFields)
+{
+    PlanOptions o = tableOptions();
+    o.params = {{"range", "2.0"}};
+    const PlanRecord r = runPlan(o);
+    ASSERT_TRUE(r.success) << r.reason;
+    const nlohmann::json j = nlohmann::json::parse(planRecordToJson(r));
+    for (const char *key : {"schema", "robot", "scene", "target", "planner", "seed", "params", "success", "reason",
+                            "plan_time", "breakdown", "grasp_quality", "scorer", "pre_grasp_state", "grasp_state",
+                            "hand_joints", "preshape", "contacts", "path", "execution_duration",
+                            "execution_lower_bound", "arm_motion_duration", "phases", "lift"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["planner"], "BiGraspRRT");
+    EXPECT_EQ(j["params"]["range"], "2.0");
+    EXPECT_EQ(j["path"].size(), r.path.size());
+    EXPECT_EQ(j["path"][0].size(), static_cast<std::size_t>(kArmDof));
+    EXPECT_EQ(j["grasp_state"].size(), static_cast<std::size_t>(kArmDof));
+    EXPECT_EQ(j["hand_joints"].size(), r.handJointNames.size());
+    EXPECT_DOUBLE_EQ(j["hand_joints"][r.handJointNames[1]].get<double>(), r.grasp.handJoints[1]);
+    EXPECT_EQ(j["contacts"].size(), r.grasp.contacts.size());
+    EXPECT_EQ(j["contacts"][0]["position"].size(), 3u);
+    EXPECT_EQ(j["contacts"][0]["normal"].size(), 3u);
+    EXPECT_TRUE(j["contacts"][0]["link"].is_string());
+    for (const char *key : {"rrt", "approach", "scoring", "ik"})
+        EXPECT_TRUE(j["breakdown"][key].is_number()) << key;
+    EXPECT_DOUBLE_EQ(j["execution_duration"].get<double>(), r.executionDuration);
+    EXPECT_DOUBLE_EQ(j["plan_time"].get<double>(), r.planTime);
+
+    // failures: grasp fields are null, the reason is there
+    PlanRecord failed;
+    failed.reason = "no grasp";
+    const nlohmann::json f = nlohmann::json::parse(planRecordToJson(failed));
+    EXPECT_FALSE(f["success"].get<bool>());
+    EXPECT_TRUE(f["grasp_state"].is_null());
+    EXPECT_TRUE(f["execution_duration"].is_null());
+    EXPECT_EQ(f["reason"], "no grasp");
+
+    EXPECT_ERROR_MATCHES(writeJsonFile(r, "/nonexistent-dir/x.json"), "/nonexistent-dir/x.json: cannot open");
+}
