@@ -35,7 +35,10 @@ namespace ompl_grasp
     HandCloseData::HandCloseData(const CollisionScene &scene) : collision(scene)
     {
         collision.distanceRequest.enable_nearest_points = true;
-        collision.distanceRequest.enable_signed_distance = true;
+        // No signed distance: for touching/penetrating pairs FCL 0.7 would run libccd's EPA, whose
+        // assertions abort on some ellipsoid/convex configurations. Closing leaves stopped links just
+        // outside the target (bisection), so plain GJK distances suffice.
+        collision.distanceRequest.enable_signed_distance = false;
         result.contacts.reserve(16);
     }
 
@@ -174,7 +177,9 @@ namespace ompl_grasp
                     center = og[o].X_WS.translation();
                 }
             }
-        if (!(best < options.contactDistance))
+        // best <= 0: touching or penetrating; without signed distance FCL gives no nearest points then, so
+        // such a (rare, tolerance-level) link is not reported as a contact.
+        if (!(best < options.contactDistance) || !(best > 0.0) || !pObj.allFinite() || !pLink.allFinite())
             return false;
         Contact c;
         c.position = pObj;
