@@ -17,7 +17,8 @@ ompl_grasp_add_test(test_validity
   validity/test_collision.cpp
   validity/test_scene.cpp
   validity/test_hand.cpp
-  validity/test_grasp_quality.cpp)
+  validity/test_grasp_quality.cpp
+  validity/test_grasp_quality_fastlp.cpp)
 # replaces the global operator new/delete: its own executable
 ompl_grasp_add_test(test_grasp_quality_alloc
   validity/test_grasp_quality_alloc.cpp)

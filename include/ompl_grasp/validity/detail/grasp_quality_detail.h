@@ -215,7 +215,7 @@ namespace ompl_grasp
             static constexpr double kDual = 1e-11;
             /** \brief Acceptance of the final certificate: dual residuals |B^T y|, |sum y - 1| and the duality gap
                 (relative to 1 + |d*|) at most this, dual multipliers >= -kCertificate. */
-            static constexpr double kCertificate = 1e-12;
+            static constexpr double kCertificate = 1e-10;
             /** \brief Consecutive degenerate pivots (zero step) after which Bland's rule is used for the rest of the
                 solve (guarantees termination). */
             static constexpr int kDegenerateStreak = 20;
@@ -276,8 +276,6 @@ namespace ompl_grasp
         std::vector<double> values;
         std::vector<double> colLower, colUpper, objective, rowLower, rowUpper;
         std::unique_ptr<ClpSimplex, void (*)(ClpSimplex *)> clp;
-        int clpRows = 0;     // largest LP the current Clp model was created for
-        int clpColumns = 0;
 
         // epsilon
         std::vector<detail::Vector6d> wrenches;
