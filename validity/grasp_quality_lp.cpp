@@ -197,16 +197,16 @@ namespace ompl_grasp
                 ws_.colStart.push_back(static_cast<int>(ws_.rowIndex.size()));
                 const int cols = static_cast<int>(ws_.colLower.size());
                 const int rows = static_cast<int>(ws_.rowLower.size());
-                // Clp's persistent arrays (setPersistenceFlag) cannot grow safely (ClpSimplex::createRim asserts
-                // when a later model is larger): a larger LP gets a fresh model sized for it
-                if (!ws_.clp || rows > ws_.clpRows || cols > ws_.clpColumns)
+                // No persistent arrays (setPersistenceFlag / startFinishOptions): Clp 1.17 can shrink them inside
+                // primal() (when it switches to its dual simplex, ClpSimplexDual::statusOfProblemInDual) and a
+                // later, larger model then overruns them in ClpSimplex::createRim (found by valgrind on random
+                // grasps). So each solve re-creates Clp's work arrays; the model object itself is reused.
+                if (!ws_.clp)
                 {
                     ws_.clp.reset(new ClpSimplex);
                     // Dantzig pricing: about 10% fewer instructions than steepest edge on these small LPs
                     ClpPrimalColumnDantzig pricing;
                     ws_.clp->setPrimalColumnPivotAlgorithm(pricing);
-                    ws_.clpRows = rows;
-                    ws_.clpColumns = cols;
                 }
                 ClpSimplex &clp = *ws_.clp;
                 int status = -1;
@@ -220,12 +220,8 @@ namespace ompl_grasp
                                     ws_.rowLower.data(), ws_.rowUpper.data());
                     clp.setLogLevel(0);
                     clp.scaling(0);
-                    if (std::getenv("HLP_TIGHT")) { clp.setPrimalTolerance(1e-11); clp.setDualTolerance(1e-11); }
-                    clp.setPersistenceFlag(1);
                     clp.setMaximumIterations(iterationLimit);
-                    // keep Clp's work arrays and factorization areas between solves (persistence 1 and
-                    // startFinishOptions 1): otherwise every solve re-allocates about 1 MB
-                    clp.primal(0, 1);
+                    clp.primal(0);
                     status = clp.status();
                     secondary = clp.secondaryStatus();
                 }
@@ -235,8 +231,7 @@ namespace ompl_grasp
                 }
                 if (status != 0)
                 {
-                    // a stopped or failed Clp model keeps inconsistent persistent arrays (its createRim()
-                    // asserts on the next solve): start the next solve from a fresh model
+                    // start the next solve from a fresh model (nothing of a stopped or failed solve is kept)
                     ws_.clp.reset();
                     std::ostringstream os;
                     os.precision(17);
