@@ -90,6 +90,24 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp-config-v
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp-config.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp-config-version.cmake DESTINATION ${OMPL_GRASP_CMAKE_DIR})
 
+option(OMPL_GRASP_WITH_MUJOCO "Build ompl_grasp_physics (MuJoCo lift-and-shake validation)" ON)
+if(OMPL_GRASP_WITH_MUJOCO)
+  find_package(mujoco QUIET)
+  if(NOT mujoco_FOUND)
+    message(STATUS "MuJoCo not found: ompl_grasp_physics disabled")
+    set(OMPL_GRASP_WITH_MUJOCO OFF CACHE BOOL "" FORCE)
+  endif()
+endif()
+if(OMPL_GRASP_WITH_MUJOCO)
+  add_library(ompl_grasp_physics SHARED validity/PhysicsValidation.cpp)
+  add_library(ompl_grasp::ompl_grasp_physics ALIAS ompl_grasp_physics)
+  set_target_properties(ompl_grasp_physics PROPERTIES VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME ompl_grasp_physics)
+  target_compile_options(ompl_grasp_physics PRIVATE -Wall -Wextra)
+  target_link_libraries(ompl_grasp_physics PUBLIC ompl_grasp PRIVATE mujoco::mujoco)
+  install(TARGETS ompl_grasp_physics EXPORT ompl_graspTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
+
 set(OMPL_GRASP_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(OMPL_GRASP_BUILD_EXAMPLES)

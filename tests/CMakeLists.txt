@@ -64,3 +64,8 @@ if(TARGET ompl_grasp_tools)
   endforeach()
 endif()
 # ---- end examples ----
+
+if(OMPL_GRASP_WITH_MUJOCO)
+  ompl_grasp_add_test(test_physics validity/test_physics.cpp)
+  target_link_libraries(test_physics PRIVATE ompl_grasp::ompl_grasp_physics)
+endif()

@@ -1,0 +1,135 @@
+/* ompl_grasp: lift-and-shake validation of a planned grasp in the MuJoCo physics simulator. */
+#ifndef OMPL_GRASP_VALIDITY_PHYSICS_VALIDATION_H
+#define OMPL_GRASP_VALIDITY_PHYSICS_VALIDATION_H
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "ompl_grasp/state_spaces/RobotModel.h"
+#include "ompl_grasp/validity/Scene.h"
+
+namespace ompl_grasp
+{
+    /** \brief Physical parameters and the script of validateGraspPhysics(). Defaults are plausible values for the
+        WAM + BH8-280 lifting a 0.3 kg can; every field is checked (Error naming the field when NaN or out of range).
+        Units: kg, m, s, rad, N m. */
+    struct PhysicsOptions
+    {
+        /** \brief Mass of the target (kg), uniform density over its primitives (> 0). */
+        double objectMass = 0.3;
+        /** \brief Coulomb friction coefficient of every contact (the planner's mu, HandCloseOptions::mu) (> 0). */
+        double friction = 0.5;
+        /** \brief Torsional (soft-finger) friction coefficient (m): |m_n| <= torsionalFriction f_n (MuJoCo condim 4);
+            0.005 m is MuJoCo's default and matches the planner's b_v L = 0.1 x ~0.05 m (>= 0; 0 = point contacts,
+            condim 3). */
+        double torsionalFriction = 0.005;
+        /** \brief Height the grasp frame is lifted along world +z after the close (m, > 0). */
+        double liftHeight = 0.1;
+        /** \brief Shake amplitude (m) about the lifted pose along shakeAxis, in [0, liftHeight]. */
+        double shakeAmplitude = 0.05;
+        /** \brief Shake frequency (Hz, > 0). */
+        double shakeFrequency = 1.0;
+        /** \brief Shake duration (s, >= 0); the amplitude ramps up smoothly over the first quarter period. */
+        double shakeDuration = 2.0;
+        /** \brief World direction of the shake (normalised; default world z; must not be zero). */
+        Eigen::Vector3d shakeAxis = Eigen::Vector3d::UnitZ();
+        /** \brief Pass threshold (m): largest allowed displacement, in the grasp frame, of the object's origin and
+            of its six extreme points (centre +- half extent along its own axes) from where they were after the
+            close (> 0). */
+        double maxDrift = 0.02;
+        /** \brief Simulation time step (s), in (0, 0.005]. */
+        double timestep = 0.002;
+        /** \brief Stall torque (N m) of a finger's proximal joint (torque-limited position control). 1.5 N m gives
+            ~12 N at a fingertip 0.12 m from the knuckle, below the BH8-280's ~15 N maximum; the distal joint gets
+            half of it after breakaway (~15 N at its 0.05 m tip) (> 0). */
+        double fingerTorque = 1.5;
+        /** \brief Torque limit (N m) of the position-held spread joints, and of proximal joints locked by
+            lockProximalOnBreakaway (non-backdrivable worm drives) (> 0). */
+        double spreadTorque = 5.0;
+        /** \brief TorqueSwitch variant. false (default, the torque-limited close of issue 7): a stalled proximal
+            keeps pushing with fingerTorque while its distal closes on. true: it is locked where it stalled (worm
+            drive), keeping its stall preload and resisting up to spreadTorque; this loses grip when the object
+            shifts after the stall (measured: lower pass rates, see bench/physics_rate --lock). */
+        bool lockProximalOnBreakaway = false;
+        /** \brief Total mass of the hand links (kg), distributed over them by collision volume (> 0). */
+        double handMass = 1.2;
+        /** \brief Speed of the pre-grasp -> grasp approach (m/s of the grasp frame; > 0); at least 0.3 s. */
+        double approachSpeed = 0.1;
+        /** \brief Commanded closing speed of the finger joints (rad/s, > 0). */
+        double closeSpeed = 1.5;
+        /** \brief Time the object settles on its support before the approach (s, >= 0). */
+        double settleTime = 0.2;
+        /** \brief Time the closed hand holds still before the reference pose is taken (s, >= 0). */
+        double holdTime = 0.5;
+        /** \brief Duration of the smooth (quintic) lift (s, > 0). */
+        double liftDuration = 1.0;
+        /** \brief MuJoCo impratio: stiffness of the frictional relative to the normal contact constraints of the
+            elliptic cones (>= 1). It reduces the creep of MuJoCo's soft friction without changing mu. */
+        double impratio = 10.0;
+        /** \brief Time constant (s) of the contact constraints (MuJoCo solref[0]; >= 2 timestep). */
+        double contactTimeConstant = 0.01;
+    };
+
+    /** \brief Outcome of validateGraspPhysics(). */
+    struct PhysicsResult
+    {
+        bool pass = false;    ///< lifted, never touched a support again and drift <= maxDrift
+        bool lifted = false;  ///< the object left its support during the lift and rose by >= liftHeight / 2
+        double drift = 0.0;   ///< m, largest drift in the grasp frame during lift and shake (PhysicsOptions::maxDrift)
+        std::string reason;   ///< why it failed ("" on pass)
+        double simulatedTime = 0.0;  ///< s of simulated time (shorter when the run stopped at a failure)
+        int handContacts = 0;        ///< hand bodies touching the object at the end of the close
+        /** \brief Hand vector at the end of the close and hold (model order), for comparison with the planned closed
+            hand; empty when the run ended before (IK failure of the lift or shake, instability). */
+        Eigen::VectorXd closedHand;
+    };
+
+    /** \brief Validate a planned grasp by lifting and shaking the object in MuJoCo.
+
+        Model (our own MJCF, generated from \a model's link tree rather than through MuJoCo's URDF compiler, because
+        the URDF has no inertials, MuJoCo ignores \<mimic\> and the BarrettHand's breakaway needs a controller
+        anyway): one body per link, hinge joints for the movable joints, the links' collision primitives as geoms
+        (cones and truncated cones as convex meshes), the robot placed at model.basePose(). Arm links get masses
+        from their volume, the hand links share options.handMass; robot self-contacts are off. Scene objects are
+        static geoms, except \a target, a free body of options.objectMass; every contact has friction
+        options.friction (elliptic cone) and torsional friction options.torsionalFriction (condim 4); gravity is on.
+
+        Script: the arm is kinematically driven (its joint positions and velocities are set every step from the
+        trajectory, with computed-torque feed-forward so the contact solver sees the planned motion):
+        settle at \a preGrasp with the hand at \a preshape; quintic joint-space approach to \a grasp; close; hold;
+        lift the grasp frame by liftHeight along world z; shake +-shakeAmplitude at shakeFrequency along shakeAxis
+        for shakeDuration. Lift and shake poses come from solveIk waypoints (2 mm apart, each seeded by its
+        neighbour). Close: each finger's proximal joint is driven toward its closing limit (the direction from
+        \a preshape to \a closedHand) at closeSpeed by a position servo clamped to fingerTorque, its distal joint
+        follows the URDF mimic coupling (1/3) until the proximal stalls (torque saturated and slower than 0.2 rad/s,
+        or at its limit), then closes on its own with half the torque (TorqueSwitch breakaway approximated; the
+        stalled proximal keeps pushing unless lockProximalOnBreakaway);
+        the other hand joints (spread) are held at \a preshape. \a closedHand (the planner's prediction) is
+        only checked for size/NaN/limits: the simulated hand closes by itself (see PhysicsResult::closedHand).
+
+        Pass when the object rises with the hand (lifted), never touches a static object again after it left its
+        support, and its drift in the grasp frame (relative to its pose after the close) stays <= maxDrift. A target
+        that starts sunk into its support (scenes may allow that) is first raised out of it. Expected outcomes (the
+        straight lift or the shake out of the arm's reach, the object not picked up, dropped or unstable simulation)
+        give pass = false with a reason, never an exception; the run stops early once the object is lost.
+        Deterministic; thread-safe (own MuJoCo model and data per call; model compilation is serialised). Costs
+        0.05-0.4 s of CPU (about 3,300 steps of 2 ms).
+
+        \throws ompl_grasp::Error for bad input: preshape / closedHand not of size model.handDof(), NaN or
+        out-of-limit arm or hand values, an unknown \a target (the message lists the known ids), a target without
+        primitives, invalid shapes, bad options (the message names the field), or a model MuJoCo rejects. */
+    PhysicsResult validateGraspPhysics(const RobotModel &model, const std::vector<SceneObject> &objects,
+                                       const std::string &target, const ArmVector &preGrasp, const ArmVector &grasp,
+                                       const Eigen::VectorXd &preshape, const Eigen::VectorXd &closedHand,
+                                       const PhysicsOptions &options = {});
+
+    /** \brief The MJCF text validateGraspPhysics() simulates (for inspection in MuJoCo's viewer or debugging).
+        Robot bodies are named "link:<link>", joints "joint:<joint>", finger actuators "act:<joint>", the target's
+        body "object:<target>"; all poses at joint value 0. Throws Error like validateGraspPhysics(). */
+    std::string physicsModelXml(const RobotModel &model, const std::vector<SceneObject> &objects,
+                                const std::string &target, const PhysicsOptions &options = {});
+}  // namespace ompl_grasp
+
+#endif
