@@ -4,7 +4,7 @@
    towards the centre, mu in [0.3, 1], drawn from ompl::RNG with a fixed seed), so that warm caches of one set do
    not flatter the figures. Goals (one core): checkForceClosure <= 20 us, epsilonQuality (fast) <= 50 us.
    checkForceClosure (fast exact LP path) and checkForceClosureClp (the Clp reference path) run side by side on the
-   same sets; "fallbacks" counts the LPs the fast path handed to Clp. */
+   same sets; "fallbacks" counts the LPs the fast path handed to Clp, "pivots/LP" its mean pivots per LP. */
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -46,6 +46,16 @@ namespace
         return sets;
     }
 
+    /** "fallbacks": LPs the fast path handed to Clp; "pivots/LP": mean simplex pivots of the fast solves. */
+    void reportLpCounters(benchmark::State &state, GraspQualityWorkspace &ws)
+    {
+        state.counters["fallbacks"] = static_cast<double>(ws.forceClosureFallbackCount());
+        const GraspQualityWorkspace::Impl &impl = ws.impl();
+        if (impl.fastLpSolves > 0)
+            state.counters["pivots/LP"] =
+                static_cast<double>(impl.fastLpPivots) / static_cast<double>(impl.fastLpSolves);
+    }
+
     using ForceClosureFunction = ForceClosureResult (*)(const std::vector<Contact> &, const ForceClosureOptions &,
                                                         GraspQualityWorkspace &);
 
@@ -61,7 +71,7 @@ namespace
             const ForceClosureResult r = check(sets[i++ % sets.size()], options, ws);
             benchmark::DoNotOptimize(r.formClosureMargin);
         }
-        state.counters["fallbacks"] = static_cast<double>(detail::forceClosureFallbackCount(ws));
+        reportLpCounters(state, ws);
     }
 
     void handJacobian(benchmark::State &state, ForceClosureFunction check)
@@ -81,7 +91,7 @@ namespace
             const ForceClosureResult r = check(sets[i++ % sets.size()], options, ws);
             benchmark::DoNotOptimize(r.internalForceMargin);
         }
-        state.counters["fallbacks"] = static_cast<double>(detail::forceClosureFallbackCount(ws));
+        reportLpCounters(state, ws);
     }
 
     ForceClosureResult fastPath(const std::vector<Contact> &cs, const ForceClosureOptions &o, GraspQualityWorkspace &ws)

@@ -72,6 +72,19 @@ namespace ompl_grasp
     {
         createGraspScorer(name);  // validates
         scorer_ = name;
+        acceptanceSet_ = true;
+    }
+
+    void BiGraspRRT::syncAcceptance(GraspGoalRegion &region)
+    {
+        if (acceptanceSet_)
+        {
+            region.setAcceptance(scorer_, minQuality_, minContacts_);
+            return;
+        }
+        scorer_ = region.options().scorer;
+        minQuality_ = region.options().grasp.minScore;
+        minContacts_ = region.options().grasp.minContacts;
     }
 
     void BiGraspRRT::setup()
@@ -311,7 +324,7 @@ namespace ompl_grasp
         }
         auto *region = dynamic_cast<GraspGoalRegion *>(goal);
         if (region)
-            region->setAcceptance(scorer_, minQuality_, minContacts_);
+            syncAcceptance(*region);
         const GraspPlannerTiming before = timing_;
 
         addStartStates();

@@ -90,7 +90,7 @@ namespace ompl_grasp
     GraspResult GraspProblem::graspResultFor(const ArmVector &graspState) const
     {
         GraspResult r;
-        r.scorer = config_.goal.scorer;
+        r.scorer = goal_->options().scorer;
         Grasp g;
         if (!goal_->graspForState(graspState, g))
         {
@@ -120,7 +120,7 @@ namespace ompl_grasp
         if (!ss_->haveExactSolutionPath())
         {
             GraspResult r;
-            r.scorer = config_.goal.scorer;
+            r.scorer = goal_->options().scorer;
             r.reason = goal_->graspCount() ? "no exact solution path" : goal_->failureReason();
             if (r.reason.empty())
                 r.reason = "no exact solution path";

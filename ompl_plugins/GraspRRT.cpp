@@ -31,7 +31,7 @@ namespace ompl_grasp
             OMPL_ERROR("%s: the goal must be an ompl_grasp::GraspGoalRegion", getName().c_str());
             return ompl::base::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
         }
-        region->setAcceptance(scorer_, minQuality_, minContacts_);
+        syncAcceptance(*region);
         const double totalBefore = timing_.total;
         addStartStates();
         if (tStart_->size() == 0)

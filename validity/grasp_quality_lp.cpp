@@ -1,7 +1,6 @@
 /* ompl_grasp: the seed's force-closure test (rank of G, LP2, LP3): fast exact path with Clp as reference/fallback. */
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 
 #include <ClpSimplex.hpp>
@@ -74,6 +73,18 @@ namespace ompl_grasp
             }
         }
 
+        using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+        /** Number of singular values of \a r above \a tolerance times the largest (Jacobi SVD). */
+        int rankFromSvd(const Matrix6d &r, double tolerance)
+        {
+            const Eigen::Matrix<double, 6, 1> sigma = Eigen::JacobiSVD<Matrix6d>(r).singularValues();
+            int rank = 0;
+            for (int k = 0; k < 6; ++k)
+                rank += sigma(k) > tolerance * sigma(0) ? 1 : 0;
+            return rank;
+        }
+
         /** rank(G) of the 6 x m matrix \a g (column-major): the number of singular values above \a tolerance times
             the largest. Householder QR of G^T (copied into \a scratch) gives a 6 x 6 triangular R with the singular
             values of G. Full rank is then certified cheaply when 1 / |R^-1|_F > tolerance |R|_F (the left side is a
@@ -84,44 +95,41 @@ namespace ompl_grasp
             if (m < 6)
             {
                 // fewer columns than rows: the SVD of G padded with zero columns to 6 x 6
-                Eigen::Matrix<double, 6, 6> r = Eigen::Matrix<double, 6, 6>::Zero();
+                Matrix6d r = Matrix6d::Zero();
                 for (int j = 0; j < m; ++j)
                     for (int k = 0; k < 6; ++k)
                         r(k, j) = g[6 * j + k];
-                const Eigen::Matrix<double, 6, 1> sigma = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(r).singularValues();
-                int rank = 0;
-                for (int k = 0; k < 6; ++k)
-                    rank += sigma(k) > tolerance * sigma(0) ? 1 : 0;
-                return rank;
+                return rankFromSvd(r, tolerance);
             }
             // a = G^T, row-major m x 6 (exactly the layout of g)
             if (scratch.size() < 6 * static_cast<std::size_t>(m))
                 scratch.resize(6 * static_cast<std::size_t>(m));
             double *a = scratch.data();
             std::copy(g, g + 6 * static_cast<std::ptrdiff_t>(m), a);
-            Eigen::Matrix<double, 6, 6> r = Eigen::Matrix<double, 6, 6>::Zero();
+            Matrix6d r = Matrix6d::Zero();
             for (int k = 0; k < 6; ++k)
             {
                 double norm2 = 0.0;
                 for (int j = k; j < m; ++j)
                     norm2 += a[6 * j + k] * a[6 * j + k];
                 const double alpha = std::sqrt(norm2);
-                if (alpha == 0.0)
-                    continue;  // column already zero: R(k, k) = 0 and no reflection
-                const double x0 = a[6 * k + k];
-                const double sign = x0 >= 0.0 ? 1.0 : -1.0;
-                a[6 * k + k] = x0 + sign * alpha;  // reflector v in rows k..m-1 of column k
-                const double beta = 1.0 / (alpha * (alpha + std::abs(x0)));
-                for (int c = k + 1; c < 6; ++c)
+                if (alpha > 0.0)  // else the column is already zero below row k: R(k, k) = 0, no reflection
                 {
-                    double s = 0.0;
-                    for (int j = k; j < m; ++j)
-                        s += a[6 * j + k] * a[6 * j + c];
-                    s *= beta;
-                    for (int j = k; j < m; ++j)
-                        a[6 * j + c] -= s * a[6 * j + k];
+                    const double x0 = a[6 * k + k];
+                    const double sign = x0 >= 0.0 ? 1.0 : -1.0;
+                    a[6 * k + k] = x0 + sign * alpha;  // reflector v in rows k..m-1 of column k
+                    const double beta = 1.0 / (alpha * (alpha + std::abs(x0)));
+                    for (int c = k + 1; c < 6; ++c)
+                    {
+                        double s = 0.0;
+                        for (int j = k; j < m; ++j)
+                            s += a[6 * j + k] * a[6 * j + c];
+                        s *= beta;
+                        for (int j = k; j < m; ++j)
+                            a[6 * j + c] -= s * a[6 * j + k];
+                    }
+                    r(k, k) = -sign * alpha;
                 }
-                r(k, k) = -sign * alpha;
                 for (int c = k + 1; c < 6; ++c)
                     r(k, c) = a[6 * k + c];
             }
@@ -131,7 +139,7 @@ namespace ompl_grasp
                 invertible = invertible && r(k, k) != 0.0;
             if (invertible)
             {
-                Eigen::Matrix<double, 6, 6> x = Eigen::Matrix<double, 6, 6>::Zero();
+                Matrix6d x = Matrix6d::Zero();
                 for (int c = 0; c < 6; ++c)
                     for (int i = c; i >= 0; --i)
                     {
@@ -144,11 +152,7 @@ namespace ompl_grasp
                 if (std::isfinite(inverseNorm) && 1.0 / inverseNorm > tolerance * r.norm())
                     return 6;
             }
-            const Eigen::Matrix<double, 6, 1> sigma = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(r).singularValues();
-            int rank = 0;
-            for (int k = 0; k < 6; ++k)
-                rank += sigma(k) > tolerance * sigma(0) ? 1 : 0;
-            return rank;
+            return rankFromSvd(r, tolerance);
         }
 
         /** Column-ordered LP assembled in the workspace arrays. */
@@ -382,6 +386,52 @@ namespace ompl_grasp
             return true;
         }
 
+        /** The fast LP2's data: per contact the cone generators s_ik (n_g pyramid edges, then for soft fingers the
+            2 torsional generators; rows of 3 or 4 LP variables) and the axis margin a_i, the common first component
+            of the unit face normals of writeFaceRows(). Returns the generators per contact. */
+        int writeGenerators(GraspQualityWorkspace::Impl &ws, const ForceClosureOptions &options, bool soft)
+        {
+            const int sides = options.pyramidSides;
+            const int per = soft ? 4 : 3;
+            const int gens = soft ? sides + 2 : sides;
+            const int nc = static_cast<int>(ws.frames.size());
+            const double bv = options.torsionalFriction;
+            ws.pyramidTrig.resize(2 * static_cast<std::size_t>(sides));
+            for (int k = 0; k < sides; ++k)
+            {
+                const double angle = 2.0 * M_PI * k / sides;
+                ws.pyramidTrig[2 * k] = std::cos(angle);
+                ws.pyramidTrig[2 * k + 1] = std::sin(angle);
+            }
+            ws.generatorRows.resize(static_cast<std::size_t>(gens) * per * nc);
+            ws.axisMargins.resize(static_cast<std::size_t>(nc));
+            const double halfAngle = std::cos(M_PI / sides);
+            for (int i = 0; i < nc; ++i)
+            {
+                const double mu = ws.frames[i].mu;
+                double *out = ws.generatorRows.data() + static_cast<std::size_t>(gens) * per * i;
+                for (int k = 0; k < sides; ++k, out += per)
+                {
+                    out[0] = 1.0;
+                    out[1] = mu * ws.pyramidTrig[2 * k];
+                    out[2] = mu * ws.pyramidTrig[2 * k + 1];
+                    if (soft)
+                        out[3] = 0.0;
+                }
+                if (soft)
+                    for (int sign = 1; sign >= -1; sign -= 2, out += per)
+                    {
+                        out[0] = 1.0;
+                        out[1] = out[2] = 0.0;
+                        out[3] = sign * bv;
+                    }
+                const double r = mu * halfAngle;
+                ws.axisMargins[i] = soft ? r * bv * (1.0 / std::sqrt(r * r * bv * bv + bv * bv + r * r))
+                                         : r * (1.0 / std::sqrt(r * r + 1.0));
+            }
+            return gens;
+        }
+
         ForceClosureResult run(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
                                GraspQualityWorkspace &workspace, bool fast)
         {
@@ -418,43 +468,7 @@ namespace ompl_grasp
             bool solved = false;
             if (fast)
             {
-                const int sides = options.pyramidSides;
-                const int gens = soft ? sides + 2 : sides;
-                const double bv = options.torsionalFriction;
-                ws.pyramidTrig.resize(2 * static_cast<std::size_t>(sides));
-                for (int k = 0; k < sides; ++k)
-                {
-                    const double angle = 2.0 * M_PI * k / sides;
-                    ws.pyramidTrig[2 * k] = std::cos(angle);
-                    ws.pyramidTrig[2 * k + 1] = std::sin(angle);
-                }
-                ws.generatorRows.resize(static_cast<std::size_t>(gens) * per * nc);
-                ws.axisMargins.resize(static_cast<std::size_t>(nc));
-                const double halfAngle = std::cos(M_PI / sides);
-                for (int i = 0; i < nc; ++i)
-                {
-                    const double mu = ws.frames[i].mu;
-                    double *out = ws.generatorRows.data() + static_cast<std::size_t>(gens) * per * i;
-                    for (int k = 0; k < sides; ++k, out += per)
-                    {
-                        out[0] = 1.0;
-                        out[1] = mu * ws.pyramidTrig[2 * k];
-                        out[2] = mu * ws.pyramidTrig[2 * k + 1];
-                        if (soft)
-                            out[3] = 0.0;
-                    }
-                    if (soft)
-                        for (int sign = 1; sign >= -1; sign -= 2, out += per)
-                        {
-                            out[0] = 1.0;
-                            out[1] = out[2] = 0.0;
-                            out[3] = sign * bv;
-                        }
-                    // the common first component of the unit face normals (writeFaceRows())
-                    const double r = mu * halfAngle;
-                    ws.axisMargins[i] =
-                        soft ? r * bv * (1.0 / std::sqrt(r * r * bv * bv + bv * bv + r * r)) : r * (1.0 / std::sqrt(r * r + 1.0));
-                }
+                const int gens = writeGenerators(ws, options, soft);
                 detail::FormClosureLp lp;
                 lp.contacts = nc;
                 lp.perContact = per;
@@ -506,18 +520,15 @@ namespace ompl_grasp
         }
     }  // namespace
 
-    namespace detail
+    std::size_t GraspQualityWorkspace::forceClosureFallbackCount() const
     {
-        std::size_t forceClosureFallbackCount(GraspQualityWorkspace &workspace)
-        {
-            return workspace.impl().lpFallbacks;
-        }
+        return impl_->lpFallbacks;
+    }
 
-        std::size_t forceClosureFastSolveCount(GraspQualityWorkspace &workspace)
-        {
-            return workspace.impl().fastLpSolves;
-        }
-    }  // namespace detail
+    std::size_t GraspQualityWorkspace::forceClosureFastSolveCount() const
+    {
+        return impl_->fastLpSolves;
+    }
 
     ForceClosureResult checkForceClosure(const std::vector<Contact> &contacts, const ForceClosureOptions &options)
     {

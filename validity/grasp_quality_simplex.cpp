@@ -571,7 +571,6 @@ namespace ompl_grasp
             double *b = grow(s.lpB, static_cast<std::size_t>(rows));
             double *c = grow(s.lpC, static_cast<std::size_t>(vars));
             double *x = grow(s.lpX, static_cast<std::size_t>(vars));
-            double *scale = grow(s.rowScale, static_cast<std::size_t>(rows));
             double wd[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
             double cd = 0.0;
             for (int i = 0; i < nc; ++i)
@@ -600,7 +599,6 @@ namespace ompl_grasp
                         A[row + static_cast<std::ptrdiff_t>(r) * rows] = -w[r] * sigma;
                     A[row + static_cast<std::ptrdiff_t>(6) * rows] = -sigma;
                     b[row] = 0.0;
-                    scale[row] = sigma;
                 }
             }
             const int dRow = nc * gens;
@@ -618,8 +616,6 @@ namespace ompl_grasp
             A[vRow + static_cast<std::ptrdiff_t>(6) * rows] = -1.0;
             b[dRow] = -sigmaD;
             b[vRow] = 0.0;
-            scale[dRow] = sigmaD;
-            scale[vRow] = 1.0;
             std::fill(c, c + vars, 0.0);
             c[6] = -1.0;
             std::fill(x, x + vars, 0.0);
@@ -627,8 +623,8 @@ namespace ompl_grasp
             double violation = 0.0;
             if (!solveInequalityLp(vars, rows, lp.iterationLimit, s, result, violation))
                 return trouble(result, result.trouble);
-            // primal d from the multiplier of the d row (alpha_ik = n_c y_ik scale_ik, d = n_c y_d scale_d); the
-            // certificate bounds its distance from the dual value n_c v
+            // the primal LP2 solution from the multipliers and the row scales sigma (alpha_ik = n_c sigma_ik y_ik,
+            // d = n_c sigma_d y_d); the certificate bounds d's distance from the dual value n_c v
             return solved(result, nc * s.lpY[dRow] * sigmaD);
         }
     }  // namespace detail

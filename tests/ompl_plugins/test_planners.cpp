@@ -206,6 +206,27 @@ TEST(Planners, ParametersBySetParam)
     EXPECT_EQ(problem.goalRegion()->options().scorer, "harada");
 }
 
+TEST(Planners, ConfigScorerKeptWhenParamNotSet)
+{
+    // The planner's acceptance parameters are only imposed when set; otherwise the region's own scorer
+    // (GraspProblem::Config::goal) stays, and the planner and the result report it.
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    for (const char *scorer : {"lp", "harada"})
+    {
+        auto cfg = config("shape_cylinder");
+        cfg.goal.scorer = scorer;
+        cfg.goal.grasp.minContacts = 4;
+        GraspProblem problem(cfg);
+        auto p = makePlanner<BiGraspRRT>(problem);
+        ompl::RNG::setSeed(3);
+        EXPECT_TRUE(problem.simpleSetup().solve(5.0));
+        EXPECT_EQ(problem.goalRegion()->options().scorer, scorer);
+        EXPECT_EQ(p->getScorer(), scorer);
+        EXPECT_EQ(p->getMinContacts(), 4);
+        EXPECT_EQ(problem.graspResult().scorer, scorer);
+    }
+}
+
 TEST(Planners, UnsupportedGoal)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "ompl_grasp/validity/detail/grasp_quality_detail.h"
 #include "ompl_grasp/validity/grasp_quality.h"
 
 namespace
@@ -109,5 +110,65 @@ TEST(GraspQualityAllocation, ThreadLocalOverloadsAllocateNothingAfterWarmUp)
     for (const auto &cs : sets)
         sum += epsilonQuality(cs, Eigen::Vector3d::Zero(), 0.05) + haradaQuality(cs, Eigen::Vector3d::Zero(), 0.05);
     EXPECT_EQ(allocations.load() - before, 0);
+    EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(GraspQualityAllocation, ForceClosureFastPathAllocatesNothingAfterWarmUp)
+{
+    // Both contact models, LP2 alone and LP2 + LP3 (locked joints J = 0 and a random J), 5 and 4 contacts. The
+    // Jacobians are built before counting; the warm-up uses the largest sizes.
+    const auto sets = randomSets(100, 5);
+    std::vector<std::vector<Contact>> smaller;
+    for (const auto &cs : sets)
+        smaller.emplace_back(cs.begin(), cs.begin() + 4);
+    ompl::RNG rng(5);
+    std::vector<Eigen::MatrixXd> jacobians;
+    for (int per : {3, 4})
+        for (int count : {5, 4})
+        {
+            jacobians.push_back(Eigen::MatrixXd::Zero(per * count, 1));
+            Eigen::MatrixXd random(per * count, 3);
+            for (Eigen::Index r = 0; r < random.rows(); ++r)
+                for (Eigen::Index c = 0; c < random.cols(); ++c)
+                    random(r, c) = rng.gaussian01();
+            jacobians.push_back(random);
+        }
+    auto options = [&](int variant, bool small) {
+        ForceClosureOptions o;
+        const bool soft = variant % 2 == 1;
+        o.model = soft ? ContactModel::SoftFinger : ContactModel::PointWithFriction;
+        const int which = variant / 2;  // 0: no J, 1: J = 0, 2: random J
+        if (which > 0)
+            o.handJacobian = &jacobians[4 * (soft ? 1 : 0) + 2 * (small ? 1 : 0) + (which - 1)];
+        return o;
+    };
+    GraspQualityWorkspace ws;
+    double sum = 0.0;
+    int closure = 0;
+    for (int variant = 0; variant < 6; ++variant)  // warm-up with the largest size
+        for (const auto &cs : sets)
+            sum += checkForceClosure(cs, options(variant, false), ws).formClosureMargin;
+    const long before = allocations.load();
+    for (int round = 0; round < 2; ++round)
+        for (int variant = 0; variant < 6; ++variant)
+            for (std::size_t i = 0; i < sets.size(); ++i)
+            {
+                const ForceClosureResult a = checkForceClosure(sets[i], options(variant, false), ws);
+                const ForceClosureResult b = checkForceClosure(smaller[i], options(variant, true), ws);
+                sum += a.formClosureMargin + a.internalForceMargin + b.formClosureMargin + b.internalForceMargin;
+                closure += a.forceClosure ? 1 : 0;
+            }
+    EXPECT_EQ(allocations.load() - before, 0);
+    EXPECT_EQ(ws.forceClosureFallbackCount(), 0u);  // Clp (which allocates) never ran
+    EXPECT_GT(closure, 100);
+    EXPECT_TRUE(std::isfinite(sum));
+
+    // the thread_local overload too
+    for (const auto &cs : sets)
+        sum += checkForceClosure(cs).formClosureMargin;
+    const long threadBefore = allocations.load();
+    for (const auto &cs : sets)
+        sum += checkForceClosure(cs).formClosureMargin;
+    EXPECT_EQ(allocations.load() - threadBefore, 0);
     EXPECT_TRUE(std::isfinite(sum));
 }

@@ -113,6 +113,43 @@ namespace
         (clp.forceClosure ? stats.closure : stats.noClosure)++;
     }
 
+    /** G in LP variables (torsion column (0; n), i.e. physical G times L there) with torque scale \a L. */
+    Eigen::MatrixXd lpGraspMatrix(const std::vector<Contact> &cs, const ForceClosureOptions &o, double L)
+    {
+        Eigen::MatrixXd g = graspMatrix(cs, o.center, o.model, L);
+        if (o.model == ContactModel::SoftFinger)
+            for (Eigen::Index j = 3; j < g.cols(); j += 4)
+                g.col(j) *= L;
+        return g;
+    }
+
+    /** The unit inward face normals of grasp_quality.h (ForceClosureOptions), per contact faces x (3|4), row-major. */
+    std::vector<double> faceRows(const std::vector<Contact> &cs, const ForceClosureOptions &o)
+    {
+        const bool soft = o.model == ContactModel::SoftFinger;
+        const double b = o.torsionalFriction;
+        std::vector<double> rows;
+        for (const Contact &c : cs)
+        {
+            const double r = c.mu * std::cos(M_PI / o.pyramidSides);
+            for (int k = 0; k < o.pyramidSides; ++k)
+            {
+                const double phi = (2.0 * k + 1.0) * M_PI / o.pyramidSides;
+                if (!soft)
+                {
+                    const double inv = 1.0 / std::sqrt(r * r + 1.0);
+                    rows.insert(rows.end(), {r * inv, -std::cos(phi) * inv, -std::sin(phi) * inv});
+                    continue;
+                }
+                const double inv = 1.0 / std::sqrt(r * r * b * b + b * b + r * r);
+                for (int sign = 1; sign >= -1; sign -= 2)
+                    rows.insert(rows.end(), {r * b * inv, -b * std::cos(phi) * inv, -b * std::sin(phi) * inv,
+                                             -sign * r * inv});
+            }
+        }
+        return rows;
+    }
+
     Eigen::MatrixXd nullSpace(const Eigen::MatrixXd &a)
     {
         Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
@@ -136,9 +173,9 @@ TEST(ForceClosureFastLp, MatchesClpOnRandomSets)
     }
     EXPECT_GT(stats.closure, 200);
     EXPECT_GT(stats.noClosure, 200);
-    EXPECT_EQ(detail::forceClosureFallbackCount(fastWs), 0u);  // every LP really went through the fast path
-    EXPECT_GT(detail::forceClosureFastSolveCount(fastWs), 500u);
-    EXPECT_EQ(detail::forceClosureFastSolveCount(clpWs), 0u);  // and the reference never did
+    EXPECT_EQ(fastWs.forceClosureFallbackCount(), 0u);  // every LP really went through the fast path
+    EXPECT_GT(fastWs.forceClosureFastSolveCount(), 500u);
+    EXPECT_EQ(clpWs.forceClosureFastSolveCount(), 0u);  // and the reference never did
     RecordProperty("agreement", stats.text());
 }
 
@@ -195,7 +232,7 @@ TEST(ForceClosureFastLp, MatchesClpWithHandJacobians)
     }
     EXPECT_GT(lp3Closure, 50);
     EXPECT_GT(lp3NoClosure, 50);
-    EXPECT_EQ(detail::forceClosureFallbackCount(fastWs), 0u);
+    EXPECT_EQ(fastWs.forceClosureFallbackCount(), 0u);
     RecordProperty("agreement", stats.text() + ", LP3 ran " + std::to_string(lp3Closure + lp3NoClosure) +
                                     " times (" + std::to_string(lp3Closure) + " closure)");
 }
@@ -230,7 +267,7 @@ TEST(ForceClosureFastLp, SymmetricDegenerateGraspsNeedNoFallback)
             for (const std::vector<Contact> *cs : sets)
                 expectAgreement(*cs, o, fastWs, clpWs, stats, "sides " + std::to_string(sides));
         }
-    EXPECT_EQ(detail::forceClosureFallbackCount(fastWs), 0u);
+    EXPECT_EQ(fastWs.forceClosureFallbackCount(), 0u);
     RecordProperty("agreement", stats.text());
 }
 
@@ -250,7 +287,7 @@ TEST(ForceClosureFastLp, ClpPathPassesTheTextbookCases)
     GraspQualityWorkspace ws;
     const ForceClosureResult f = checkForceClosure(tetra, point, ws);
     EXPECT_NEAR(f.formClosureMargin, r / std::sqrt(1 + r * r), 1e-12);
-    EXPECT_EQ(detail::forceClosureFallbackCount(ws), 0u);
+    EXPECT_EQ(ws.forceClosureFallbackCount(), 0u);
 }
 
 TEST(ForceClosureFastLp, IterationCapFallsBackToClp)
@@ -272,33 +309,141 @@ TEST(ForceClosureFastLp, IterationCapFallsBackToClp)
     {
         EXPECT_NE(std::string(e.what()).find("Clp did not solve LP2"), std::string::npos) << e.what();
     }
-    EXPECT_EQ(detail::forceClosureFallbackCount(ws), 1u);
+    EXPECT_EQ(ws.forceClosureFallbackCount(), 1u);
     // a generous limit: both paths solve, no further fallback
     o.lpIterationLimit = 10000;
     const ForceClosureResult fast = checkForceClosure(cs, o, ws);
     EXPECT_NEAR(fast.formClosureMargin, checkForceClosureClp(cs, o).formClosureMargin, 1e-9);
-    EXPECT_EQ(detail::forceClosureFallbackCount(ws), 1u);
+    EXPECT_EQ(ws.forceClosureFallbackCount(), 1u);
 }
 
-TEST(ForceClosureFastLp, SolverReportsTroubleInsteadOfWrongAnswers)
+TEST(ForceClosureFastLp, FaceFormCrossCheck)
 {
-    // detail::solveMarginLp on its own: rank-deficient G is refused (the caller checks rank(G) = 6 first), and a
-    // tiny iteration limit is reported as trouble.
+    // LP2 solved a third way: the face form (null-space reduction of G lambda = 0, the cone faces as rows) by
+    // detail::solveMarginLp agrees with the generator form that checkForceClosure() uses and with Clp.
+    ompl::RNG rng(99);
     detail::FastLpScratch scratch;
-    const std::vector<Contact> cs = {sphereContact({1, 0, 0}, 0.5), sphereContact({-1, 0, 0}, 0.5),
-                                     sphereContact({0, 1, 0}, 0.5)};
-    const Eigen::MatrixXd g = graspMatrix(cs, Eigen::Vector3d::Zero(), ContactModel::PointWithFriction, 0.05);
-    const double r = 0.5 * std::cos(M_PI / 4);
-    std::vector<double> faces;
-    for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 4; ++k)
+    GraspQualityWorkspace ws;
+    int compared = 0;
+    int positive = 0;
+    for (int i = 0; i < 300; ++i)
+    {
+        const int count = 3 + i % 6;
+        const auto cs = randomContacts(rng, count);
+        ForceClosureOptions o = randomOptions(rng, i);
+        o.torqueScale = 0.05;
+        const ForceClosureResult fast = checkForceClosure(cs, o, ws);
+        if (fast.rankG < 6)
+            continue;
+        const Eigen::MatrixXd g = lpGraspMatrix(cs, o, o.torqueScale);
+        const std::vector<double> faces = faceRows(cs, o);
+        detail::MarginLp lp;
+        lp.contacts = count;
+        lp.perContact = o.model == ContactModel::SoftFinger ? 4 : 3;
+        lp.g = g.data();
+        lp.faceRows = faces.data();
+        lp.faces = o.model == ContactModel::SoftFinger ? 2 * o.pyramidSides : o.pyramidSides;
+        lp.iterationLimit = 10000;
+        double widest = o.model == ContactModel::SoftFinger ? o.torsionalFriction : 0.0;
+        for (const Contact &c : cs)
+            widest = std::max(widest, c.mu);
+        lp.coneBound = std::sqrt(1.0 + widest * widest);
+        const detail::MarginLpResult face = detail::solveMarginLp(lp, scratch);
+        ASSERT_EQ(face.status, detail::MarginLpStatus::Solved) << "set " << i << ": " << face.trouble;
+        EXPECT_NEAR(face.margin, fast.formClosureMargin, 1e-9 * std::max(1.0, face.margin)) << "set " << i;
+        EXPECT_NEAR(face.margin, checkForceClosureClp(cs, o).formClosureMargin, 1e-9 * std::max(1.0, face.margin))
+            << "set " << i;
+        ++compared;
+        positive += face.margin > 1e-9 ? 1 : 0;
+    }
+    EXPECT_GT(compared, 250);
+    EXPECT_GT(positive, 80);
+    EXPECT_EQ(ws.forceClosureFallbackCount(), 0u);
+}
+
+TEST(ForceClosureFastLp, RankMatchesJacobiSvdOfG)
+{
+    // Step 1 on random and degenerate sets (coincident and collinear points, 2 contacts, contacts at the centre)
+    // with several rank tolerances: rankG is the number of singular values of G (LP variables) above the tolerance
+    // times the largest. Sets within 1% of the threshold are skipped (either answer is right there).
+    ompl::RNG rng(31);
+    int checked = 0;
+    int deficient = 0;
+    for (int i = 0; i < 400; ++i)
+    {
+        const int count = 1 + i % 6;
+        auto cs = randomContacts(rng, count);
+        const int kind = i % 5;
+        if (kind == 1)
+            for (Contact &c : cs)
+                c.position = cs[0].position;  // one point: torques only from torsion
+        else if (kind == 2)
+            for (std::size_t k = 1; k < cs.size(); ++k)
+                cs[k].position = cs[0].position * (1.0 - 0.3 * static_cast<double>(k));  // collinear with 0
+        else if (kind == 3)
+            for (Contact &c : cs)
+                c.position.setZero();
+        ForceClosureOptions o = randomOptions(rng, i);
+        o.torqueScale = 0.05;
+        const double tolerances[] = {1e-9, 0.0, 1e-3, 0.1};
+        o.rankTolerance = tolerances[i % 4];
+        const Eigen::MatrixXd g = lpGraspMatrix(cs, o, o.torqueScale);
+        const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(g).singularValues();
+        const double threshold = o.rankTolerance * sigma(0);
+        bool borderline = false;
+        int expected = 0;
+        for (Eigen::Index k = 0; k < sigma.size(); ++k)
         {
-            const double phi = (2 * k + 1) * M_PI / 4;
-            const double inv = 1.0 / std::sqrt(r * r + 1);
-            faces.insert(faces.end(), {r * inv, -std::cos(phi) * inv, -std::sin(phi) * inv});
+            borderline = borderline || (sigma(k) > 0.99 * threshold && sigma(k) < 1.01 * threshold) ||
+                         (o.rankTolerance == 0.0 && sigma(k) < 1e-12 * sigma(0));
+            expected += sigma(k) > threshold ? 1 : 0;
         }
+        if (borderline)
+            continue;
+        EXPECT_EQ(checkForceClosure(cs, o).rankG, expected) << "set " << i << " kind " << kind;
+        ++checked;
+        deficient += expected < 6 ? 1 : 0;
+    }
+    EXPECT_GT(checked, 300);
+    EXPECT_GT(deficient, 100);
+}
+
+TEST(ForceClosureFastLp, FrictionlessContactGivesExactZero)
+{
+    // One frictionless contact makes LP2's d* exactly 0 (its linearised cone has an empty interior); the fast path
+    // returns 0 without solving, Clp a value within its tolerance.
+    std::vector<Contact> cs = {sphereContact({1, 1, 1}, 0.5), sphereContact({1, -1, -1}, 0.5),
+                               sphereContact({-1, 1, -1}, 0.5), sphereContact({-1, -1, 1}, 0.0)};
+    for (ContactModel model : {ContactModel::PointWithFriction, ContactModel::SoftFinger})
+    {
+        ForceClosureOptions o;
+        o.model = model;
+        const ForceClosureResult fast = checkForceClosure(cs, o);
+        EXPECT_EQ(fast.rankG, 6);
+        EXPECT_EQ(fast.formClosureMargin, 0.0);
+        EXPECT_FALSE(fast.forceClosure);
+        EXPECT_LT(checkForceClosureClp(cs, o).formClosureMargin, 1e-9);
+    }
+}
+
+TEST(ForceClosureFastLp, SolversReportTroubleInsteadOfWrongAnswers)
+{
+    // The fast solvers on their own: certified answers on a textbook grasp, and trouble (never a wrong margin) for a
+    // tiny iteration limit and for a rank-deficient G (the caller checks rank(G) = 6 first).
+    detail::FastLpScratch scratch;
+    const std::vector<Contact> cs = {sphereContact({1, 1, 1}, 0.5), sphereContact({1, -1, -1}, 0.5),
+                                     sphereContact({-1, 1, -1}, 0.5), sphereContact({-1, -1, 1}, 0.5)};
+    ForceClosureOptions o;
+    o.model = ContactModel::PointWithFriction;
+    o.pyramidSides = 4;
+    o.torqueScale = 0.05;
+    const Eigen::MatrixXd g = lpGraspMatrix(cs, o, o.torqueScale);
+    const double r = 0.5 * std::cos(M_PI / 4);
+    const double axis = r / std::sqrt(r * r + 1);  // equal unit normal forces are in equilibrium: d* = axis margin
+
+    const std::vector<double> faces = faceRows(cs, o);
     detail::MarginLp lp;
-    lp.contacts = 3;
+    lp.contacts = 4;
     lp.perContact = 3;
     lp.g = g.data();
     lp.faceRows = faces.data();
@@ -307,20 +452,36 @@ TEST(ForceClosureFastLp, SolverReportsTroubleInsteadOfWrongAnswers)
     lp.coneBound = std::sqrt(1.25);
     detail::MarginLpResult res = detail::solveMarginLp(lp, scratch);
     ASSERT_EQ(res.status, detail::MarginLpStatus::Solved) << res.trouble;
-    EXPECT_EQ(res.nullity, 3);
-    EXPECT_NEAR(res.margin, checkForceClosureClp(cs, [] {
-                                ForceClosureOptions o;
-                                o.model = ContactModel::PointWithFriction;
-                                o.pyramidSides = 4;
-                                o.torqueScale = 0.05;
-                                return o;
-                            }())
-                                .formClosureMargin,
-                1e-9);
+    EXPECT_EQ(res.nullity, 6);
+    EXPECT_NEAR(res.margin, axis, 1e-12);
+
+    std::vector<double> generators;
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 4; ++k)
+            generators.insert(generators.end(),
+                              {1.0, 0.5 * std::cos(0.5 * M_PI * k), 0.5 * std::sin(0.5 * M_PI * k)});
+    const std::vector<double> margins(4, axis);
+    detail::FormClosureLp gen;
+    gen.contacts = 4;
+    gen.perContact = 3;
+    gen.g = g.data();
+    gen.generators = generators.data();
+    gen.generatorsPerContact = 4;
+    gen.axisMargin = margins.data();
+    gen.iterationLimit = 10000;
+    res = detail::solveFormClosureLp(gen, scratch);
+    ASSERT_EQ(res.status, detail::MarginLpStatus::Solved) << res.trouble;
+    EXPECT_NEAR(res.margin, axis, 1e-12);
+
     lp.iterationLimit = 0;
     res = detail::solveMarginLp(lp, scratch);
     EXPECT_EQ(res.status, detail::MarginLpStatus::Trouble);
     EXPECT_STREQ(res.trouble, "iteration cap reached");
+    gen.iterationLimit = 0;
+    res = detail::solveFormClosureLp(gen, scratch);
+    EXPECT_EQ(res.status, detail::MarginLpStatus::Trouble);
+    EXPECT_STREQ(res.trouble, "iteration cap reached");
+
     Eigen::MatrixXd flat = g;
     flat.row(5) = flat.row(4);  // rank 5
     lp.g = flat.data();

@@ -106,9 +106,13 @@ namespace ompl_grasp
         {
             return approach_.maxSteps;
         }
+        /** \brief Acceptance threshold on the scorer value. Setting min_quality, min_contacts or scorer
+            makes the planner impose its three acceptance values on the GraspGoalRegion in solve(); while
+            none was set, the planner adopts the region's own (GraspGoalOptions) and reports them. */
         void setMinQuality(double q)
         {
             minQuality_ = q;
+            acceptanceSet_ = true;
         }
         double getMinQuality() const
         {
@@ -117,6 +121,7 @@ namespace ompl_grasp
         void setMinContacts(int n)
         {
             minContacts_ = n;
+            acceptanceSet_ = true;
         }
         int getMinContacts() const
         {
@@ -157,6 +162,8 @@ namespace ompl_grasp
                          Grasp &grasp);
         void buildSolution(Motion *startSide, Motion *goalSide, GraspGoalRegion *region);
         void freeMemory();
+        /** Impose the planner's acceptance parameters on the region if any was set, else adopt the region's. */
+        void syncAcceptance(GraspGoalRegion &region);
         double distance(const Motion *a, const Motion *b) const
         {
             return si_->distance(a->state, b->state);
@@ -175,6 +182,7 @@ namespace ompl_grasp
         double minQuality_ = 0.0;
         int minContacts_ = 3;
         std::string scorer_ = "epsilon";
+        bool acceptanceSet_ = false;  ///< a min_quality / min_contacts / scorer parameter was set
         detail::ApproachSettings approach_;
         ompl::RNG rng_;
         std::unique_ptr<RobotData> robotData_;

@@ -103,8 +103,8 @@ namespace ompl_grasp
     /** \brief Scratch memory for the functions below (per thread; not thread-safe itself).
 
         The overloads without a workspace use one thread_local instance. After a warm-up call with the
-        largest problem size, epsilonQuality() and haradaQuality() allocate nothing; checkForceClosure()
-        allocates nothing itself, but Clp allocates inside loadProblem()/primal(). */
+        largest problem size, epsilonQuality(), haradaQuality() and checkForceClosure() allocate nothing
+        (checkForceClosure()'s rare Clp fallback and checkForceClosureClp() allocate inside Clp). */
     class GraspQualityWorkspace
     {
     public:
@@ -116,6 +116,11 @@ namespace ompl_grasp
         /** \brief How often the fast epsilon path handed a problem to the qhull path (numerical trouble in
             its hull update or more than 65535 cone edges); 0 in all of this project's tests. */
         std::size_t epsilonFallbackCount() const;
+        /** \brief How many LPs (LP2 and LP3 count separately) checkForceClosure() handed from its fast simplex
+            to Clp because of numerical trouble; 0 in all of this project's tests. */
+        std::size_t forceClosureFallbackCount() const;
+        /** \brief How many LPs the fast simplex of checkForceClosure() solved itself. */
+        std::size_t forceClosureFastSolveCount() const;
 
         struct Impl;
         /** \brief Internal state (for the implementation files). */
@@ -143,7 +148,12 @@ namespace ompl_grasp
     Eigen::MatrixXd graspMatrix(const std::vector<Contact> &contacts, const Eigen::Vector3d &center,
                                 ContactModel model, double torqueScale);
 
-    /** \brief The seed's three-step force-closure test (Prattichizzo & Trinkle's LP2/LP3), solved with Clp.
+    /** \brief The seed's three-step force-closure test (Prattichizzo & Trinkle's LP2/LP3).
+
+        The LPs are solved by an exact dense simplex sized for grasps (validity/grasp_quality_simplex.cpp, a few
+        microseconds, no allocation after warm-up); when it meets numerical trouble it hands the LP to COIN-OR
+        Clp (counted by GraspQualityWorkspace::forceClosureFallbackCount()). checkForceClosureClp() solves every
+        LP with Clp (the reference; agreement is tested on random contact sets).
 
         1. rank(G) (SVD of G in LP variables, relative tolerance options.rankTolerance); rank < 6: stop.
         2. LP2: maximise d s.t. G lambda = 0, F lambda - 1 d >= 0, d >= 0, e lambda <= n_c (e sums the normal
@@ -154,14 +164,24 @@ namespace ompl_grasp
         Fewer than 2 contacts (including none) give rankG < 6 and no closure; never throws for geometry.
         \throws ompl_grasp::Error for bad input (see Contact; pyramidSides < 3; torsionalFriction NaN, < 0,
         or 0 with SoftFinger; torqueScale NaN or < 0; non-finite center; tolerances NaN or < 0;
-        lpIterationLimit < 0; handJacobian with the wrong row count or non-finite entries) and when Clp does
-        not reach an optimum (the message carries every contact, mu and option at 17 digits). */
+        lpIterationLimit < 0; handJacobian with the wrong row count or non-finite entries) and when neither
+        solver reaches an optimum (the message carries every contact, mu and option at 17 digits). */
     ForceClosureResult checkForceClosure(const std::vector<Contact> &contacts,
                                          const ForceClosureOptions &options = {});
 
     /** \brief checkForceClosure() with explicit scratch memory. */
     ForceClosureResult checkForceClosure(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
                                          GraspQualityWorkspace &workspace);
+
+    /** \brief Reference path of checkForceClosure(): the same three steps with every LP solved by COIN-OR Clp
+        (primal simplex, Dantzig pricing, no scaling). Same results (d* to about 1e-9 relative), same exceptions;
+        about 20-40x slower, and Clp allocates inside every solve. */
+    ForceClosureResult checkForceClosureClp(const std::vector<Contact> &contacts,
+                                            const ForceClosureOptions &options = {});
+
+    /** \brief checkForceClosureClp() with explicit scratch memory. */
+    ForceClosureResult checkForceClosureClp(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
+                                            GraspQualityWorkspace &workspace);
 
     /** \brief Ferrari-Canny L1 epsilon quality with GraspIt's conventions (fast exact path).
 

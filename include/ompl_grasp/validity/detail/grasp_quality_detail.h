@@ -115,81 +115,70 @@ namespace ompl_grasp
 
         // ---- fast exact path of checkForceClosure() (validity/grasp_quality_simplex.cpp) ----
 
-        /** \brief The force-closure LPs in the form the fast path solves (LP2: faces = the cone faces F_i;
-            LP3: faces = 1, faceRows = e_1 per contact, extra = the scaled columns of J):
+        /** \brief A force-closure LP in face form, solved by solveMarginLp():
 
-            maximise d s.t. G lambda = 0, C^T lambda = 0, F_i lambda_i - d >= 0 (every face of every contact),
+            maximise d s.t. G lambda = 0, C^T lambda = 0, F_i lambda_i - d >= 0 (every face row of every contact),
             d >= 0, e lambda <= n_c (e sums component 0 of every contact), lambda free.
 
-            G must have rank 6 (checked by the caller); the columns of C may be dependent (J^T with any rank). */
+            LP3 is this form with one face row e_1 per contact and C = J in LP variables; LP2 is this form with the
+            cone faces F_i and no C (checkForceClosure() solves LP2 as a FormClosureLp instead; the tests use this
+            form as an independent cross-check). G must have rank 6 (checked by the caller); the columns of C may
+            be dependent (J^T with any rank). */
         struct MarginLp
         {
-            int contacts = 0;                 ///< n_c (>= 1)
-            int perContact = 0;               ///< LP variables per contact (3 or 4); m = perContact * contacts
-            const double *g = nullptr;        ///< G, 6 x m column-major
-            const double *extra = nullptr;    ///< C, m x extraColumns column-major (may be null if 0 columns)
-            int extraColumns = 0;             ///< columns of C (>= 0)
-            const double *faceRows = nullptr; ///< per contact faces x perContact, row-major, contact-major
-            int faces = 0;                    ///< rows of F_i (>= 1)
-            int iterationLimit = 0;           ///< pivot cap (the fast path also applies its own cap, see below)
+            int contacts = 0;                  ///< n_c (>= 1)
+            int perContact = 0;                ///< LP variables per contact (3 or 4); m = perContact * contacts
+            const double *g = nullptr;         ///< G in LP variables, 6 x m column-major
+            const double *extra = nullptr;     ///< C, m x extraColumns column-major (may be null if 0 columns)
+            int extraColumns = 0;              ///< columns of C (>= 0)
+            const double *faceRows = nullptr;  ///< per contact faces x perContact, row-major, contact-major
+            int faces = 0;                     ///< rows of F_i (>= 1)
+            int iterationLimit = 0;            ///< pivot cap (the fast path also applies its own cap, see below)
             /** \brief An upper bound of |lambda_i| / f_n,i over the cones F_i lambda_i >= 0 (sqrt(1 + max(mu_i,
                 b_v)^2) for the LP2 pyramids), or 0 when F does not bound lambda (LP3). Used only for an exact
                 early exit: no lambda in N(G) with e lambda = n_c and |lambda| <= coneBound n_c means d* = 0. */
             double coneBound = 0.0;
         };
 
-        /** \brief LP2 in generator form for the fast path: with a_i = the common first component of contact i's
-            unit face normals (F_i e_1 = a_i 1, a_i = the cone's axis margin), F_i lambda_i >= d 1 holds exactly when
-            lambda_i - (d / a_i) e_1 lies in cone_i = cone{s_ik}, so LP2 is
+        /** \brief LP2 in generator form, solved by solveFormClosureLp(). With a_i the common first component of
+            contact i's unit face normals (F_i e_1 = a_i 1; a_i is the distance of the cone axis from the faces),
+            F_i lambda_i >= d 1 holds exactly when lambda_i - (d / a_i) e_1 lies in cone_i = cone{s_ik}, so LP2 is
 
-            maximise d s.t. sum_ik alpha_ik G_i s_ik + d sum_i G_i e_1 / a_i = 0,
-                            sum_ik alpha_ik + d sum_i 1 / a_i <= n_c, alpha >= 0, d >= 0,
+            maximise d s.t. sum_ik alpha_ik G_i s_ik + d w_d = 0, sum_ik alpha_ik + d c_d <= n_c, alpha, d >= 0
 
-            whose dual (7 variables: a wrench u and a scalar v) is what the fast path solves:
-            minimise n_c v s.t. (G_i s_ik) . u + v >= 0, (sum_i G_i e_1 / a_i) . u + v sum_i 1 / a_i >= 1, v >= 0. */
+            (w_d = sum_i G_i e_1 / a_i, c_d = sum_i 1 / a_i), whose dual has only 7 variables (a wrench u and v):
+            minimise n_c v s.t. (G_i s_ik) . u + v >= 0, w_d . u + c_d v >= 1, v >= 0. */
         struct FormClosureLp
         {
-            int contacts = 0;                  ///< n_c (>= 1)
-            int perContact = 0;                ///< LP variables per contact (3 or 4)
-            const double *g = nullptr;         ///< G in LP variables, 6 x m column-major
+            int contacts = 0;                    ///< n_c (>= 1)
+            int perContact = 0;                  ///< LP variables per contact (3 or 4)
+            const double *g = nullptr;           ///< G in LP variables, 6 x m column-major
             const double *generators = nullptr;  ///< per contact generatorsPerContact x perContact, row-major
-            int generatorsPerContact = 0;      ///< n_g (+ 2 torsional generators for soft fingers)
-            const double *axisMargin = nullptr;  ///< a_i per contact (N per N of normal force)
-            int iterationLimit = 0;            ///< pivot cap (the fast path also applies its own cap)
+            int generatorsPerContact = 0;        ///< n_g (+ 2 torsional generators for soft fingers)
+            const double *axisMargin = nullptr;  ///< a_i per contact (dimensionless, N per N of normal force)
+            int iterationLimit = 0;              ///< pivot cap (the fast path also applies its own cap)
         };
 
-        /** \brief LP3 for the fast path: maximise d s.t. G lambda = 0, C^T lambda = 0, f_n,i - d >= 0, d >= 0,
-            e lambda <= n_c (C = J in LP variables, any rank). */
-        struct InternalForceLp
-        {
-            int contacts = 0;               ///< n_c (>= 1)
-            int perContact = 0;             ///< LP variables per contact (3 or 4)
-            const double *g = nullptr;      ///< G in LP variables, 6 x m column-major (rank 6)
-            const double *extra = nullptr;  ///< C, m x extraColumns column-major
-            int extraColumns = 0;           ///< columns of C (>= 0)
-            int iterationLimit = 0;         ///< pivot cap
-        };
-
-        /** \brief Outcome of solveMarginLp(). */
+        /** \brief Outcome of the fast LP solvers. */
         enum class MarginLpStatus
         {
-            Solved,  ///< margin holds d* (>= 0), certified by a primal point and a dual certificate
+            Solved,  ///< margin holds d* (>= 0), certified by a primal point, dual multipliers and the gap
             Trouble  ///< numerical trouble (see MarginLpResult::trouble): use the reference (Clp) path
         };
 
-        /** \brief Result of solveMarginLp(). */
+        /** \brief Result of the fast LP solvers. */
         struct MarginLpResult
         {
             MarginLpStatus status = MarginLpStatus::Trouble;
-            double margin = 0.0;     ///< d* (N), max(0, LP value), valid when Solved
-            int iterations = 0;      ///< simplex pivots (including the pivots that bring the free variables in)
-            int nullity = 0;         ///< dim N([G; C^T]) found by the rank-revealing QR
-            bool bland = false;      ///< the anti-cycling rule (Bland) was switched on
+            double margin = 0.0;       ///< d* (N), >= 0, valid when Solved
+            int iterations = 0;        ///< simplex pivots (including the pivots that bring the free variables in)
+            int nullity = 0;           ///< solveMarginLp(): dim N([G; C^T]) found by the rank-revealing QR
+            bool bland = false;        ///< the anti-cycling rule (Bland) was switched on
             const char *trouble = "";  ///< reason when status == Trouble (static string)
         };
 
-        /** \brief Tolerances of the fast LP path (the values are relative to O(1) data: the face rows are unit
-            vectors, the null-space basis is orthonormal, the margins are below 1 N). */
+        /** \brief Tolerances of the fast LP path. They are absolute: the data are O(1) (unit face rows, orthonormal
+            null-space bases, constraint rows scaled to unit length, margins below 1 N). */
         struct FastLpTolerances
         {
             /** \brief A column of C whose component orthogonal to G's rows and the earlier columns of C (C's columns
@@ -197,24 +186,26 @@ namespace ompl_grasp
             static constexpr double kDependentColumn = 1e-9;
             /** \brief A forced column of G^T with a residual shorter than this times its norm: trouble. */
             static constexpr double kDegenerateG = 1e-12;
-            /** \brief LP3 only: |N^T e| at or below this (no internal force with a well-scaled normal sum): trouble. */
+            /** \brief solveMarginLp() without cone bound (LP3): |N^T e| at or below this (no internal force with a
+                well-scaled normal sum): trouble. */
             static constexpr double kMinNormalGain = 1e-9;
             /** \brief LP2: an axis margin a_i at or below this (mu_i = 0 or nearly) gives d* = 0 directly
-                (d* <= n_c min_i a_i). */
+                (d* <= n_c min_i a_i, so the error is at most n_c kMinAxisMargin). */
             static constexpr double kMinAxisMargin = 1e-12;
             /** \brief Tableau entries with |alpha| <= this never block a ratio test (and never become pivots). */
             static constexpr double kPivot = 1e-9;
             /** \brief A pivot smaller than this times its column's largest entry is weak: the next-best column
-                is tried instead (Dantzig mode), and the weakest acceptable pivot is the best of them. */
+                is tried instead (Dantzig mode), and the best of them is taken if all are weak. */
             static constexpr double kWeakPivot = 1e-3;
             /** \brief Pivots smaller than this (relative to the column's largest entry): trouble. */
             static constexpr double kRelativePivot = 1e-9;
-            /** \brief Harris ratio test: basic slacks may become as negative as -kPrimal (N). */
+            /** \brief Harris ratio test: basic slacks may become as negative as -kPrimal. */
             static constexpr double kPrimal = 1e-12;
             /** \brief Reduced costs within +-kDual count as zero (optimality test). */
             static constexpr double kDual = 1e-11;
-            /** \brief Acceptance of the final certificate: dual residuals |B^T y|, |sum y - 1| and the duality gap
-                (relative to 1 + |d*|) at most this, dual multipliers >= -kCertificate. */
+            /** \brief Acceptance of the final certificate, recomputed from the LP data: largest violation
+                max_j (A_j x - b_j), dual residual |A^T y - c| and multipliers y >= -kCertificate, duality gap at
+                most kCertificate (1 + |objective|). */
             static constexpr double kCertificate = 1e-10;
             /** \brief Consecutive degenerate pivots (zero step) after which Bland's rule is used for the rest of the
                 solve (guarantees termination). */
@@ -227,37 +218,34 @@ namespace ompl_grasp
         /** \brief Preallocated buffers of the fast LP path (grow on the largest problem, then never allocate). */
         struct FastLpScratch
         {
-            std::vector<double> qr;         // m x (6 + extra) Householder vectors (column-major)
-            std::vector<double> beta;       // Householder coefficients
-            std::vector<double> basis;      // m x p null-space basis (column-major)
-            std::vector<double> lambda0;    // m
-            std::vector<double> tableau;    // (rows + 1) x (p + 1), column-major
-            std::vector<double> work;       // max(m, rows, p) + 1
+            std::vector<double> qr;        // m x (6 + extra) Householder vectors (column-major)
+            std::vector<double> beta;      // Householder coefficients
+            std::vector<double> basis;     // m x p null-space basis (column-major)
+            std::vector<double> lambda0;   // m
+            std::vector<double> tableau;   // (rows + 1) x (p + 1), column-major
+            std::vector<double> work;      // max(m, rows, p) + 1
             std::vector<double> work2;
-            std::vector<int> basic;         // variable basic in each tableau row
-            std::vector<int> nonbasic;      // variable nonbasic in each tableau column
-            std::vector<int> rejected;      // per column: iteration in which a weak pivot rejected it
-            std::vector<double> lpA;        // inequality-form LP: rows x p constraint matrix (column-major)
-            std::vector<double> lpB;        // rows: right-hand sides
-            std::vector<double> lpC;        // p: objective (maximised)
-            std::vector<double> lpX;        // p: feasible start, then the solution
-            std::vector<double> lpY;        // rows: dual multipliers
-            std::vector<double> rowScale;   // rows: positive row scale factors
+            std::vector<int> basic;        // variable basic in each tableau row
+            std::vector<int> nonbasic;     // variable nonbasic in each tableau column
+            std::vector<int> rejected;     // per column: iteration in which a weak pivot rejected it
+            std::vector<double> lpA;       // inequality-form LP: rows x p constraint matrix (column-major)
+            std::vector<double> lpB;       // rows: right-hand sides
+            std::vector<double> lpC;       // p: objective (maximised)
+            std::vector<double> lpX;       // p: feasible start, then the solution
+            std::vector<double> lpY;       // rows: dual multipliers
         };
 
-        /** \brief The fast exact path: null-space reduction of the equalities (Householder QR of [G^T C], C with
-            column pivoting) to max d s.t. d <= a_j + b_j^T z, then a dense primal simplex (condensed tableau,
-            Harris ratio test, Dantzig pricing with free variables first, Bland's rule after
-            FastLpTolerances::kDegenerateStreak degenerate pivots) and an a-posteriori certificate (primal point,
-            dual multipliers, gap). Never throws; allocates nothing once \a scratch has grown. */
+        /** \brief Fast exact solver of a MarginLp: null-space reduction of the equalities (Householder QR of
+            [G^T C], C with column pivoting), normalisation e lambda = n_c, then max d s.t. d <= a_j + b_j^T z by the
+            dense primal simplex (condensed tableau, Harris ratio test, Dantzig pricing with free variables first,
+            Bland's rule after FastLpTolerances::kDegenerateStreak degenerate pivots) and an a-posteriori
+            certificate. Never throws; allocates nothing once \a scratch has grown. */
         MarginLpResult solveMarginLp(const MarginLp &lp, FastLpScratch &scratch);
 
-        /** \brief Fast LP2: the 7-variable dual of FormClosureLp by the dense primal simplex of solveMarginLp();
-            the margin is d = n_c v* (the primal d* recovered from the multipliers, certified by the gap). */
+        /** \brief Fast exact solver of a FormClosureLp: the 7-variable dual by the same dense primal simplex; the
+            margin is the primal d* = n_c y_d recovered from the multipliers (within the certified gap of n_c v*).
+            Never throws; allocates nothing once \a scratch has grown. */
         MarginLpResult solveFormClosureLp(const FormClosureLp &lp, FastLpScratch &scratch);
-
-        /** \brief Fast LP3: null-space reduction of the equalities, then the dense primal simplex. */
-        MarginLpResult solveInternalForceLp(const InternalForceLp &lp, FastLpScratch &scratch);
     }  // namespace detail
 
     /** \brief All scratch buffers of GraspQualityWorkspace. */
@@ -308,22 +296,7 @@ namespace ompl_grasp
     {
         /** \brief The thread_local workspace used by the overloads without one. */
         GraspQualityWorkspace &threadWorkspace();
-
-        /** \brief How many LPs (LP2 and LP3 count separately) checkForceClosure() handed from the fast path to
-            Clp because of numerical trouble, and how many the fast path solved, in \a workspace. */
-        std::size_t forceClosureFallbackCount(GraspQualityWorkspace &workspace);
-        std::size_t forceClosureFastSolveCount(GraspQualityWorkspace &workspace);
     }  // namespace detail
-
-    /** \brief Reference path of checkForceClosure(): the same three steps with every LP solved by COIN-OR Clp
-        (primal simplex, Dantzig pricing, no scaling). Same results (d* to about 1e-9 relative), same exceptions;
-        Clp allocates inside every solve. (Proposed for grasp_quality.h; declared here until it moves.) */
-    ForceClosureResult checkForceClosureClp(const std::vector<Contact> &contacts,
-                                            const ForceClosureOptions &options = {});
-
-    /** \brief checkForceClosureClp() with explicit scratch memory. */
-    ForceClosureResult checkForceClosureClp(const std::vector<Contact> &contacts, const ForceClosureOptions &options,
-                                            GraspQualityWorkspace &workspace);
 }  // namespace ompl_grasp
 
 #endif

@@ -1,0 +1,276 @@
+/* ompl_grasp: physics pass rate of BiGraspRRT grasps on the bundled per-shape scenes (a program, not a test).
+
+   For each scenes/shape_*.yaml and each scorer (epsilon, lp, harada) it plans --runs grasps with BiGraspRRT and
+   validates each returned grasp with validateGraspPhysics() (lift 0.1 m, shake +-0.05 m at 1 Hz for 2 s), then
+   prints a Markdown table of the pass rates and the failure reasons.
+
+   Usage: physics_rate [--runs N] [--time SECONDS] [--seed S] [--scenes a,b,...] [--scorers a,b,...]
+                       [--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N]
+                       [--lock] [--verbose]
+   --min-contacts N sets BiGraspRRT's min_contacts (default: the planner's 3); --lock sets
+   PhysicsOptions::lockProximalOnBreakaway = true.
+   OMPL's RNG is seeded once (--seed, default 1): the whole program is deterministic for given arguments, and runs
+   differ from each other because they continue the random stream. */
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/ompl_plugins/BiGraspRRT.h"
+#include "ompl_grasp/ompl_plugins/GraspProblem.h"
+#include "ompl_grasp/validity/PhysicsValidation.h"
+
+namespace
+{
+    double threadCpuSeconds()
+    {
+        timespec ts;
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    }
+
+    std::vector<std::string> splitList(const std::string &s)
+    {
+        std::vector<std::string> out;
+        std::stringstream ss(s);
+        std::string item;
+        while (std::getline(ss, item, ','))
+            if (!item.empty())
+                out.push_back(item);
+        return out;
+    }
+
+    /** The failure reason without numbers, for grouping ("the object drifted # m in the hand (limit # m)"). */
+    std::string reasonClass(const std::string &reason)
+    {
+        std::string out;
+        bool inNumber = false;
+        for (char c : reason)
+        {
+            const bool digit = (c >= '0' && c <= '9') || ((c == '.' || c == '-' || c == 'e') && inNumber);
+            if (digit)
+            {
+                if (!inNumber)
+                    out += '#';
+                inNumber = true;
+            }
+            else
+            {
+                inNumber = false;
+                out += c;
+            }
+        }
+        return out;
+    }
+
+    struct Cell
+    {
+        int planned = 0, notPlanned = 0, pass = 0;
+        double driftSum = 0.0, cpuSum = 0.0, simSum = 0.0;
+        std::map<std::string, int> reasons;
+    };
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    int runs = 20;
+    double planTime = 10.0;
+    unsigned long seed = 1;
+    bool verbose = false;
+    int minContacts = 0;  // 0: the planner's default
+    std::vector<std::string> scenes, scorers{"epsilon", "lp", "harada"};
+    ompl_grasp::PhysicsOptions options;
+    for (int i = 1; i < argc; ++i)
+    {
+        const std::string a = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc)
+            {
+                std::cerr << a << " needs a value\n";
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--runs")
+            runs = std::atoi(next().c_str());
+        else if (a == "--time")
+            planTime = std::atof(next().c_str());
+        else if (a == "--seed")
+            seed = std::strtoul(next().c_str(), nullptr, 10);
+        else if (a == "--scenes")
+            scenes = splitList(next());
+        else if (a == "--scorers")
+            scorers = splitList(next());
+        else if (a == "--mass")
+            options.objectMass = std::atof(next().c_str());
+        else if (a == "--friction")
+            options.friction = std::atof(next().c_str());
+        else if (a == "--torque")
+            options.fingerTorque = std::atof(next().c_str());
+        else if (a == "--min-contacts")
+            minContacts = std::atoi(next().c_str());
+        else if (a == "--lock")
+            options.lockProximalOnBreakaway = true;
+        else if (a == "--close-speed")
+            options.closeSpeed = std::atof(next().c_str());
+        else if (a == "--verbose")
+            verbose = true;
+        else
+        {
+            std::cerr << "usage: physics_rate [--runs N] [--time S] [--seed S] [--scenes a,b] [--scorers a,b] "
+                         "[--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N] [--lock] "
+                         "[--verbose]\n";
+            return 2;
+        }
+    }
+    const std::string root = OMPL_GRASP_SOURCE_DIR;
+    if (scenes.empty())
+    {
+        for (const auto &e : std::filesystem::directory_iterator(root + "/scenes"))
+        {
+            const std::string name = e.path().stem().string();
+            if (e.path().extension() == ".yaml" && name.rfind("shape_", 0) == 0)
+                scenes.push_back(name);
+        }
+        std::sort(scenes.begin(), scenes.end());
+    }
+
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(seed);
+    std::map<std::pair<std::string, std::string>, Cell> cells;
+    std::map<std::pair<long, std::size_t>, std::pair<int, int>> byGraspType;  // (spread deg, contacts) -> (n, pass)
+    std::cout << "# physics_rate: " << runs << " BiGraspRRT runs (" << planTime
+              << " s each) per scene and scorer, seed " << seed << ", min_contacts "
+              << (minContacts > 0 ? std::to_string(minContacts) : std::string("default")) << "; object "
+              << options.objectMass << " kg, mu " << options.friction << ", finger torque " << options.fingerTorque
+              << " N m" << (options.lockProximalOnBreakaway ? ", locked proximal" : "") << "\n";
+    for (const auto &scene : scenes)
+        for (const auto &scorer : scorers)
+        {
+            Cell &cell = cells[{scene, scorer}];
+            for (int run = 0; run < runs; ++run)
+            {
+                ompl_grasp::GraspProblem::Config cfg;
+                cfg.robot = root + "/robots/wam7_bh280.urdf";
+                cfg.scene = root + "/scenes/" + scene + ".yaml";
+                cfg.goal.scorer = scorer;
+                ompl_grasp::GraspProblem problem(cfg);
+                auto planner = std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation());
+                planner->setScorer(scorer);  // the planner applies its own scorer parameter in solve()
+                if (minContacts > 0)
+                    planner->setMinContacts(minContacts);
+                problem.simpleSetup().setPlanner(planner);
+                const auto status = problem.simpleSetup().solve(planTime);
+                const ompl_grasp::GraspResult g = problem.graspResult();
+                if (status != ompl::base::PlannerStatus::EXACT_SOLUTION || !g.valid)
+                {
+                    ++cell.notPlanned;
+                    if (verbose)
+                        std::cout << scene << " " << scorer << " run " << run << ": no grasp (" << g.reason << ")\n";
+                    continue;
+                }
+                ++cell.planned;
+                const double c0 = threadCpuSeconds();
+                const ompl_grasp::PhysicsResult r =
+                    ompl_grasp::validateGraspPhysics(*problem.robotModel(), problem.scene().objects,
+                                                     problem.config().target, g.preGraspState, g.graspState,
+                                                     g.preshape, g.handJoints, options);
+                const double cpu = threadCpuSeconds() - c0;
+                cell.cpuSum += cpu;
+                cell.simSum += r.simulatedTime;
+                cell.driftSum += r.drift;
+                auto &type = byGraspType[{std::lround(g.spread * 180.0 / M_PI), g.contacts.size()}];
+                ++type.first;
+                if (r.pass)
+                {
+                    ++cell.pass;
+                    ++type.second;
+                }
+                else
+                    ++cell.reasons[reasonClass(r.reason)];
+                if (verbose)
+                {
+                    std::cout << scene << " " << scorer << " run " << run << ": " << (r.pass ? "PASS" : "FAIL")
+                              << " drift " << std::setprecision(3) << r.drift << " m, spread " << g.spread
+                              << ", planned contacts " << g.contacts.size() << ", sim contacts " << r.handContacts
+                              << ", quality " << g.quality << ", cpu " << cpu << " s";
+                    if (!r.pass)
+                        std::cout << " -- " << r.reason;
+                    // full-precision replay line: scene, pre-grasp, grasp, preshape, closed hand
+                    std::ostringstream rep;
+                    rep << std::setprecision(17) << "\n   replay " << scene;
+                    for (int k = 0; k < ompl_grasp::kArmDof; ++k)
+                        rep << " " << g.preGraspState[k];
+                    for (int k = 0; k < ompl_grasp::kArmDof; ++k)
+                        rep << " " << g.graspState[k];
+                    for (int k = 0; k < g.preshape.size(); ++k)
+                        rep << " " << g.preshape[k];
+                    for (int k = 0; k < g.handJoints.size(); ++k)
+                        rep << " " << g.handJoints[k];
+                    std::cout << rep.str() << "\n";
+                    std::cout.flush();
+                }
+            }
+        }
+
+    std::cout << "\n| scene | scorer | grasps | pass | rate | mean drift (mm) | CPU s / validation | sim s |\n"
+              << "|---|---|---|---|---|---|---|---|\n";
+    int totalPlanned = 0, totalPass = 0;
+    double totalCpu = 0.0;
+    std::map<std::string, int> allReasons;
+    std::map<std::string, std::pair<int, int>> perScorer;
+    for (const auto &scene : scenes)
+        for (const auto &scorer : scorers)
+        {
+            const Cell &c = cells[{scene, scorer}];
+            totalPlanned += c.planned;
+            totalPass += c.pass;
+            totalCpu += c.cpuSum;
+            perScorer[scorer].first += c.planned;
+            perScorer[scorer].second += c.pass;
+            for (const auto &kv : c.reasons)
+                allReasons[scene + ": " + kv.first] += kv.second;
+            const double n = std::max(1, c.planned);
+            std::cout << "| " << scene << " | " << scorer << " | " << c.planned;
+            if (c.notPlanned)
+                std::cout << " (+" << c.notPlanned << " unsolved)";
+            std::cout << " | " << c.pass << " | " << std::fixed << std::setprecision(1)
+                      << (c.planned ? 100.0 * c.pass / c.planned : 0.0) << " % | " << std::setprecision(2)
+                      << 1e3 * c.driftSum / n << " | " << std::setprecision(3) << c.cpuSum / n << " | "
+                      << std::setprecision(2) << c.simSum / n << " |\n";
+            std::cout.unsetf(std::ios::floatfield);
+        }
+    std::cout << "\nper scorer:";
+    for (const auto &kv : perScorer)
+        std::cout << " " << kv.first << " " << kv.second.second << "/" << kv.second.first << " ("
+                  << std::setprecision(3) << (kv.second.first ? 100.0 * kv.second.second / kv.second.first : 0.0)
+                  << " %)";
+    std::cout << "\ntotal: " << totalPass << "/" << totalPlanned << " pass ("
+              << (totalPlanned ? 100.0 * totalPass / totalPlanned : 0.0) << " %), mean CPU per validation "
+              << (totalPlanned ? totalCpu / totalPlanned : 0.0) << " s\n";
+    std::cout << "\nby preshape and planned contact count:";
+    for (const auto &kv : byGraspType)
+        std::cout << "\n  spread " << kv.first.first << " deg, " << kv.first.second << " contacts: " << kv.second.second
+                  << "/" << kv.second.first << " pass";
+    std::cout << "\n";
+    if (!allReasons.empty())
+    {
+        std::cout << "\nfailures:\n";
+        for (const auto &kv : allReasons)
+            std::cout << "  " << kv.second << " x " << kv.first << "\n";
+    }
+    return 0;
+}
