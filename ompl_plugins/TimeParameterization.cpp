@@ -268,10 +268,17 @@ namespace ompl_grasp
         return v;
     }
 
+    ArmVector wamFastVelocity()
+    {
+        ArmVector v;
+        v << 1.571, 1.047, 2.094, 2.094, 4.189, 4.189, 1.047;
+        return v;
+    }
+
     ArmVector wamDefaultAcceleration()
     {
         ArmVector a;
-        a << 3.0, 3.0, 6.0, 6.0, 10.0, 10.0, 10.0;
+        a << 10.0, 6.0, 10.0, 10.0, 20.0, 20.0, 20.0;
         return a;
     }
 

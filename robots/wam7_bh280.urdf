@@ -9,7 +9,8 @@
     given (hand).
   - The arm chain reproduces the standard DH forward kinematics exactly, with the J1/J2 axes
     0.346 m above the mounting surface (tests/state_spaces compare both at random configurations).
-  - Velocity limits: the conservative published set (0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5) rad/s;
+  - Velocity limits: the faster published set (1.571, 1.047, 2.094, 2.094, 4.189, 4.189, 1.047) rad/s
+    (the other published set is the conservative (0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5));
     ompl_grasp time-parameterises paths with these values.
   - Hand: F1/F2 spread (bh_j11 / bh_j21, mirrored, bh_j21 mimics bh_j11), proximal joints
     bh_jk2 (0..2.44 rad), distal joints bh_jk3 (0..0.84 rad) coupled to the proximal
@@ -40,7 +41,7 @@
   <joint name="wam_j1" type="revolute">
     <parent link="wam_base"/><child link="wam_link1"/>
     <origin xyz="0 0 0.346" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2.6" upper="2.6" velocity="0.75" effort="60"/>
+    <limit lower="-2.6" upper="2.6" velocity="1.571" effort="60"/>
   </joint>
   <!-- shoulder housing: J2 axis is link1's y axis -->
   <link name="wam_link1">
@@ -51,7 +52,7 @@
   <joint name="wam_j2" type="revolute">
     <parent link="wam_link1"/><child link="wam_link2"/>
     <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2.0" upper="2.0" velocity="0.75" effort="60"/>
+    <limit lower="-2.0" upper="2.0" velocity="1.047" effort="60"/>
   </joint>
   <link name="wam_link2">
     <visual><origin xyz="0 0 0"/><geometry><sphere radius="0.08"/></geometry><material name="wam_grey"/></visual>
@@ -60,7 +61,7 @@
   <joint name="wam_j3" type="revolute">
     <parent link="wam_link2"/><child link="wam_link3"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-2.8" upper="2.8" velocity="2.0" effort="45"/>
+    <limit lower="-2.8" upper="2.8" velocity="2.094" effort="45"/>
   </joint>
   <!-- upper arm: along link3 z from the shoulder to the elbow (0.045, 0, 0.55) -->
   <link name="wam_link3">
@@ -71,7 +72,7 @@
   <joint name="wam_j4" type="revolute">
     <parent link="wam_link3"/><child link="wam_link4"/>
     <origin xyz="0.045 0 0.55" rpy="-1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-0.9" upper="3.1" velocity="2.0" effort="30"/>
+    <limit lower="-0.9" upper="3.1" velocity="2.094" effort="30"/>
   </joint>
   <!-- elbow housing (about the J4 axis) and forearm (along link4 -y to the wrist centre) -->
   <link name="wam_link4">
@@ -84,7 +85,7 @@
   <joint name="wam_j5" type="revolute">
     <parent link="wam_link4"/><child link="wam_link5"/>
     <origin xyz="-0.045 -0.3 0" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-4.76" upper="1.24" velocity="2.5" effort="10"/>
+    <limit lower="-4.76" upper="1.24" velocity="4.189" effort="10"/>
   </joint>
   <!-- wrist: spherical wrist centre at the origin of links 5, 6, 7 -->
   <link name="wam_link5">
@@ -95,14 +96,14 @@
   <joint name="wam_j6" type="revolute">
     <parent link="wam_link5"/><child link="wam_link6"/>
     <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-1.6" upper="1.6" velocity="2.5" effort="10"/>
+    <limit lower="-1.6" upper="1.6" velocity="4.189" effort="10"/>
   </joint>
   <link name="wam_link6"/>
 
   <joint name="wam_j7" type="revolute">
     <parent link="wam_link6"/><child link="wam_link7"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-3.0" upper="3.0" velocity="2.5" effort="5"/>
+    <limit lower="-3.0" upper="3.0" velocity="1.047" effort="5"/>
   </joint>
   <!-- wrist output to the flange, 0.06 m past the wrist centre -->
   <link name="wam_link7">

@@ -169,9 +169,9 @@ namespace
         const ArmVector reach = arm(0.9, 0.4, -0.6, 1.1, 0.7, -0.8, 1.4);
         const ArmVector side = arm(-1.2, 0.2, 0.8, 0.9, -1.0, 0.6, -0.4);
         std::vector<PathCase> cases;
-        cases.push_back({"single_j1_1.5rad", {arm(-0.75, 0, 0, 1, 0, 0, 0), arm(0.75, 0, 0, 1, 0, 0, 0)}, 1.13});
-        // ratio 1 + v^2 / (a L): 1.125 for J1 (0.75 rad/s, 3 rad/s^2, 1.5 rad), 1.208 for J7 (2.5, 10, 3 rad)
-        cases.push_back({"single_wrist_j7_3rad", {arm(0, 0, 0, 1, 0, 0, -1.5), arm(0, 0, 0, 1, 0, 0, 1.5)}, 1.21});
+        cases.push_back({"single_j1_1.5rad", {arm(-0.75, 0, 0, 1, 0, 0, 0), arm(0.75, 0, 0, 1, 0, 0, 0)}, 1.17});
+        // ratio 1 + v^2 / (a L): 1.16 for J1 (1.571 rad/s, 10 rad/s^2, 1.5 rad), 1.018 for J7 (1.047, 20, 3 rad)
+        cases.push_back({"single_wrist_j7_3rad", {arm(0, 0, 0, 1, 0, 0, -1.5), arm(0, 0, 0, 1, 0, 0, 1.5)}, 1.02});
         cases.push_back({"start_to_reach_straight", {start, reach}, 1.3});
         cases.push_back({"start_to_reach_densified_0.05", densify({start, reach}, 0.05), 1.3});
         cases.push_back({"planner_like_2_corners_densified", densify({start, ready, reach}, 0.05), 1.5});
@@ -191,8 +191,9 @@ namespace
 TEST(TrajectoryLimits, DefaultsAreTheWamSets)
 {
     const TrajectoryLimits limits;
-    EXPECT_TRUE(limits.maxVelocity.isApprox(arm(0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5)));
-    EXPECT_TRUE(limits.maxAcceleration.isApprox(arm(3, 3, 6, 6, 10, 10, 10)));
+    EXPECT_TRUE(limits.maxVelocity.isApprox(arm(1.571, 1.047, 2.094, 2.094, 4.189, 4.189, 1.047)));
+    EXPECT_TRUE(wamConservativeVelocity().isApprox(arm(0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5)));
+    EXPECT_TRUE(limits.maxAcceleration.isApprox(arm(10, 6, 10, 10, 20, 20, 20)));
     EXPECT_NO_THROW(limits.validate());
 }
 
@@ -295,12 +296,14 @@ TEST(TimeParameterize, ShortSegmentIsATriangle)
 {
     const TrajectoryLimits limits;
     const ArmVector a = arm(0, 0, 0, 1, 0, 0, 0);
-    const ArmVector b = arm(0.1, 0, 0, 1, 0, 0, 0);  // J1: vs = 0.75, as = 3 -> needs 0.1875 rad to cruise
+    const ArmVector b = arm(0.1, 0, 0, 1, 0, 0, 0);  // J1: vs = 1.571, as = 10 -> needs 0.247 rad to cruise
+    const double as = limits.maxAcceleration[0];
+    ASSERT_LT(0.1, limits.maxVelocity[0] * limits.maxVelocity[0] / as);
     const Trajectory traj = timeParameterize({a, b}, limits);
-    EXPECT_NEAR(traj.duration, 2.0 * std::sqrt(0.1 / 3.0), 1e-12);
+    EXPECT_NEAR(traj.duration, 2.0 * std::sqrt(0.1 / as), 1e-12);
     expectLimitsRespected(traj, limits);
     // peak speed below the limit
-    EXPECT_NEAR(traj.sampleVelocity(0.5 * traj.duration)[0], std::sqrt(0.1 * 3.0), 1e-9);
+    EXPECT_NEAR(traj.sampleVelocity(0.5 * traj.duration)[0], std::sqrt(0.1 * as), 1e-9);
 }
 
 TEST(TimeParameterize, CollinearWaypointsDoNotStop)
@@ -360,7 +363,7 @@ TEST(TimeParameterize, PathToleranceMergesNoisyWaypoints)
     const double straight = timeParameterize({a, b}, limits).duration;
 
     const Trajectory strict = timeParameterize(noisy, limits);  // default 1e-6: every noisy point is a corner
-    EXPECT_GT(strict.duration, 2.0 * straight);
+    EXPECT_GT(strict.duration, 1.5 * straight);
     expectOnPath(strict, noisy, 1e-9);
 
     limits.pathTolerance = 1e-3;

@@ -52,7 +52,7 @@ TEST(RobotModel, LoadsWamWithHand)
     EXPECT_EQ(model->graspFrame(), model->linkIndex("grasp_frame"));
     EXPECT_DOUBLE_EQ(model->armLower()[3], -0.9);
     EXPECT_DOUBLE_EQ(model->armUpper()[3], 3.1);
-    EXPECT_DOUBLE_EQ(model->armVelocity()[0], 0.75);
+    EXPECT_DOUBLE_EQ(model->armVelocity()[0], 1.571);
     EXPECT_TRUE(model->links()[model->linkIndex("bh_f1_dist")].isHand);
     EXPECT_FALSE(model->links()[model->linkIndex("wam_link3")].isHand);
     EXPECT_NE(model->summary().find("wam_j4"), std::string::npos);

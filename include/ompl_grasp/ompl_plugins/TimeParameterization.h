@@ -12,17 +12,22 @@
 
 namespace ompl_grasp
 {
-    /** \brief The conservative published WAM joint velocity limits (rad/s): (0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5),
-        the set robots/wam7_bh280.urdf states (RobotModel::armVelocity() returns the same values). */
+    /** \brief The conservative published WAM joint velocity limits (rad/s): (0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5). */
     ArmVector wamConservativeVelocity();
 
-    /** \brief Default WAM joint acceleration limits (rad/s^2): (3, 3, 6, 6, 10, 10, 10).
+    /** \brief The faster published WAM joint velocity limits (rad/s): (1.571, 1.047, 2.094, 2.094, 4.189, 4.189,
+        1.047), the set robots/wam7_bh280.urdf states (RobotModel::armVelocity() returns the same values). */
+    ArmVector wamFastVelocity();
 
-        Barrett publishes no acceleration limits; these are chosen, WAM-plausible values: well below what the
-        motors can deliver (peak joint torques of tens of N m against link inertias of about 1-2 kg m^2 about
-        J1/J2 would allow more than 10 rad/s^2), with the heavy shoulder joints slowest and the light wrist
-        fastest. With the conservative velocities a joint reaches full speed in 0.25 s (J1, J2, wrist) or
-        0.33 s (J3, J4). */
+    /** \brief Default WAM joint acceleration limits (rad/s^2): (10, 6, 10, 10, 20, 20, 20).
+
+        Barrett publishes no acceleration limits; these are chosen, WAM-plausible values from a rough torque /
+        inertia estimate (URDF efforts 60, 60, 45, 30, 10, 10, 5 N m; link masses of a few kg): J1 60 N m against
+        at most ~3 kg m^2 of the stretched arm and hand (~20 rad/s^2 possible: half of it is used); J2 the same
+        torque, of which gravity takes up to ~40 N m with the arm horizontal (~6 rad/s^2 left: used as is); J3 and
+        J4 carry much less inertia (>= 14 rad/s^2 possible); the wrist moves only the hand (~0.05 kg m^2, far
+        more than 20 rad/s^2 possible). With the fast velocities a joint reaches full speed within 0.21 s
+        (J5/J6) or less. */
     ArmVector wamDefaultAcceleration();
 
     /** \brief BarrettHand finger closing speed (rad/s) on the proximal joint: a full close of 2.44 rad takes
@@ -33,7 +38,7 @@ namespace ompl_grasp
     struct TrajectoryLimits
     {
         /** \brief Joint velocity limits (rad/s), each finite and > 0 (usually RobotModel::armVelocity()). */
-        ArmVector maxVelocity = wamConservativeVelocity();
+        ArmVector maxVelocity = wamFastVelocity();
         /** \brief Joint acceleration limits (rad/s^2), each finite and > 0. */
         ArmVector maxAcceleration = wamDefaultAcceleration();
         /** \brief Largest joint-space distance (Euclidean, rad) by which the executed path may deviate from the
