@@ -53,6 +53,7 @@ set(OMPL_GRASP_SOURCES
   ompl_plugins/BiGraspRRT.cpp
   ompl_plugins/GraspRRT.cpp
   ompl_plugins/TimeParameterization.cpp
+  ompl_plugins/PathShortcut.cpp
 )
 
 add_library(ompl_grasp SHARED ${OMPL_GRASP_SOURCES})

@@ -28,6 +28,7 @@ ompl_grasp_add_test(test_goals
   goals/test_goal_region.cpp)
 ompl_grasp_add_test(test_ompl_plugins
   ompl_plugins/test_time_parameterization.cpp
+  ompl_plugins/test_path_shortcut.cpp
   ompl_plugins/test_planners.cpp)
 
 # the bundled URDF passes urdfdom's own checker

@@ -450,7 +450,15 @@ namespace ompl_grasp
             if (!ex.approachVerified)
                 ex.reason = "approach not verified: the path's last segment is used as the approach; ";
             if (options.simplify)
+            {
                 prefix = simplifyPrefix(si, prefix);
+                // then shortcut for execution time at the joint limits (fewer corners, fast joints)
+                TrajectoryLimits shortcutLimits;
+                shortcutLimits.maxVelocity = model.armVelocity();
+                shortcutLimits.maxAcceleration = wamDefaultAcceleration();
+                ompl::RNG shortcutRng(ompl::RNG::getSeed());  // same seed, same path
+                prefix = shortcutForDuration(si, prefix, shortcutLimits, shortcutRng);
+            }
             ex.path = prefix;
             ex.path.push_back(qGrasp);
             for (std::size_t i = 0; i + 1 < ex.path.size(); ++i)
