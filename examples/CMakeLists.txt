@@ -3,8 +3,9 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-# Code shared by the tools (and their tests): planner allocation, execution trajectory, JSON.
-set(OMPL_GRASP_TOOLS_SOURCES tools/PlanRunner.cpp tools/JsonWriter.cpp)
+# Code shared by the tools (and their tests): planner allocation, execution trajectory, JSON, common options,
+# physics check.
+set(OMPL_GRASP_TOOLS_SOURCES tools/PlanRunner.cpp tools/JsonWriter.cpp tools/CommonOptions.cpp tools/Physics.cpp)
 set(OMPL_GRASP_TOOLS_DEFINITIONS "")
 # The HTML report is written by another part of the project; use it when both files are there.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.h AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.cpp)
@@ -13,7 +14,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.h AND EXISTS ${CMAKE_CURR
 endif()
 add_library(ompl_grasp_tools STATIC ${OMPL_GRASP_TOOLS_SOURCES})
 target_include_directories(ompl_grasp_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ompl_grasp_tools PUBLIC ompl_grasp::ompl_grasp PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(ompl_grasp_tools PUBLIC ompl_grasp::ompl_grasp CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
+# --validate-physics: MuJoCo lift and shake (ompl_grasp_physics exists only with OMPL_GRASP_WITH_MUJOCO)
+if(OMPL_GRASP_WITH_MUJOCO AND TARGET ompl_grasp::ompl_grasp_physics)
+  target_link_libraries(ompl_grasp_tools PUBLIC ompl_grasp::ompl_grasp_physics)
+  target_compile_definitions(ompl_grasp_tools PUBLIC OMPL_GRASP_HAVE_PHYSICS)
+endif()
 target_compile_definitions(ompl_grasp_tools PUBLIC ${OMPL_GRASP_TOOLS_DEFINITIONS})
 target_compile_options(ompl_grasp_tools PRIVATE -Wall -Wextra)
 set_target_properties(ompl_grasp_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -3,6 +3,7 @@
 //
 //   ompl_grasp_benchmark --robot URDF --scene YAML [--target ID] [--base X Y Z YAW] --planners A,B,...
 //                        --runs N --time SEC --seed N --output FILE.log [--param PLANNER.key=value ...]
+//                        [--validate-physics]
 //
 // Planner names: those of ompl_grasp_plan plus "Oracle" (RRTConnect to a fixed grasp found beforehand with
 // BiGraspRRT: pure motion planning). Exit code 0 when the log was written, 2 on bad input. See docs/CLI.md.
@@ -19,11 +20,11 @@
 
 #include <CLI/CLI.hpp>
 #include <ompl/tools/benchmark/Benchmark.h>
-#include <ompl/util/Console.h>
-#include <ompl/util/RandomNumbers.h>
 
 #include <ompl_grasp/ompl_grasp.h>
 
+#include "tools/CommonOptions.h"
+#include "tools/Physics.h"
 #include "tools/PlanRunner.h"
 
 using namespace ompl_grasp;
@@ -68,64 +69,36 @@ namespace
 int main(int argc, char **argv)
 {
     CLI::App app{"ompl_grasp_benchmark: ompl::tools::Benchmark of grasp planners with the timing breakdown"};
-    tools::PlanOptions opt;
-    std::vector<double> base, start;
-    std::vector<std::string> params;
+    tools::CommonOptions common;
+    tools::PlanOptions &opt = common.plan;
     std::string plannerList, output;
-    unsigned int runs = 10, seed = 1;
-    double timeLimit = 5.0, oracleTime = 30.0, memory = 4096.0;
-    bool noExecution = false, verbose = false;
-    app.add_option("--robot", opt.robot, "robot URDF")->required();
-    app.add_option("--scene", opt.scene, "scene YAML")->required();
-    app.add_option("--target", opt.target, "object id to grasp (default: the scene's)");
-    app.add_option("--base", base, "robot base pose X Y Z (m) YAW (rad)")->expected(4);
-    app.add_option("--start", start, "start joint values q1..q7 (rad)")->expected(7);
+    unsigned int runs = 10;
+    double oracleTime = 30.0, memory = 4096.0;
+    bool noExecution = false;
+    tools::addCommonOptions(app, common, "planner parameter PLANNER.key=value (repeatable)",
+                            "lift and shake each run's grasp in MuJoCo (physics_pass, physics_drift)");
     app.add_option("--planners", plannerList, "comma-separated planner names (GraspRRT, BiGraspRRT, RRTConnect, RRT, "
                                               "RRTstar, PRM, KPIECE1, BiTRRT, Oracle)")
         ->required();
     app.add_option("--runs", runs, "runs per planner")->required();
-    app.add_option("--time", timeLimit, "time limit per run (s)")->required();
-    app.add_option("--seed", seed, "random seed (>= 1)")->required();
     app.add_option("--output", output, "benchmark log to write (.log)")->required();
-    app.add_option("--param", params, "planner parameter PLANNER.key=value (repeatable)");
-    app.add_option("--scorer", opt.scorer, "grasp scorer for all planners: epsilon, lp, harada");
     app.add_option("--oracle-time", oracleTime, "time (s) BiGraspRRT may take to find the Oracle's grasp");
     app.add_option("--memory", memory, "memory limit per run (MB)");
     app.add_flag("--no-execution", noExecution, "skip the execution trajectory (execution_* properties empty)");
-    app.add_flag("--verbose", verbose, "show OMPL's informational messages");
-    try
-    {
-        app.parse(argc, argv);
-    }
-    catch (const CLI::Success &e)
-    {
-        return app.exit(e);
-    }
-    catch (const CLI::ParseError &e)
-    {
-        app.exit(e);
-        return 2;
-    }
-    if (seed == 0)
-    {
-        std::cerr << "error: --seed must be >= 1 (OMPL cannot use seed 0)\n";
-        return 2;
-    }
-    ompl::RNG::setSeed(seed);
-    ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
+    const int parsed = tools::parseCommandLine(app, argc, argv);
+    if (parsed >= 0)
+        return parsed;
 
     try
     {
+        tools::applyCommonOptions(common);  // seeds ompl::RNG before anything random exists
+        const double timeLimit = opt.timeLimit;
         if (runs < 1)
             throwError("--runs must be >= 1");
         if (!(timeLimit > 0.0) || !std::isfinite(timeLimit))
             throwError("--time must be a finite number of seconds > 0, got ", timeLimit);
         if (!(oracleTime > 0.0) || !std::isfinite(oracleTime))
             throwError("--oracle-time must be > 0, got ", oracleTime);
-        if (!base.empty())
-            opt.basePose = BasePose{base[0], base[1], base[2], base[3]};
-        if (!start.empty())
-            opt.start = start;
         const std::vector<std::string> names = splitList(plannerList);
         if (names.empty())
             throwError("--planners: no planner given");
@@ -140,7 +113,7 @@ int main(int argc, char **argv)
                            "RRTstar, PRM, KPIECE1, BiTRRT, Oracle)");
         }
         std::map<std::string, std::vector<std::pair<std::string, std::string>>> plannerParams;
-        for (const std::string &p : params)
+        for (const std::string &p : common.params)
         {
             const auto dot = p.find('.');
             const auto eq = p.find('=');
@@ -225,7 +198,7 @@ int main(int argc, char **argv)
                 run["grasp_attempts INTEGER"] = std::to_string(b.graspAttempts);
                 run["goal_roots INTEGER"] = std::to_string(planner->getName() == "Oracle" ? 1 : b.goalRoots);
             }
-            std::string quality, exec, bound, arm, totalTime, liftOk;
+            std::string quality, exec, bound, arm, totalTime, liftOk, physicsPass, physicsDrift;
             const bool exact = ss.haveExactSolutionPath();
             bool graspValid = false;
             if (exact)
@@ -247,6 +220,19 @@ int main(int argc, char **argv)
                             liftOk = ex.liftOk ? "1" : "0";
                         }
                     }
+                    if (common.validatePhysics)
+                    {
+                        try
+                        {
+                            const tools::PhysicsCheck pc = tools::checkPhysics(problem, g);
+                            physicsPass = pc.pass ? "1" : "0";
+                            physicsDrift = num(pc.drift);
+                        }
+                        catch (const Error &e)  // input the simulator refuses: this run's properties stay empty
+                        {
+                            std::cerr << planner->getName() << ": physics check not run: " << e.what() << "\n";
+                        }
+                    }
                 }
             }
             if (!own || !exact)
@@ -257,6 +243,11 @@ int main(int argc, char **argv)
             run["arm_motion_duration REAL"] = arm;
             run["plan_and_execute_time REAL"] = totalTime;
             run["lift_ok BOOLEAN"] = liftOk;
+            if (common.validatePhysics)
+            {
+                run["physics_pass BOOLEAN"] = physicsPass;
+                run["physics_drift REAL"] = physicsDrift;
+            }
             ++done;
             const unsigned int r = ++runOf[planner.get()];
             std::ostringstream progress;
@@ -265,6 +256,9 @@ int main(int argc, char **argv)
                      << std::setprecision(4) << planTime << " s";
             if (!exec.empty())
                 progress << ", execution " << std::setprecision(3) << std::stod(exec) << " s";
+            if (!physicsPass.empty())
+                progress << ", physics " << (physicsPass == "1" ? "pass" : "FAIL") << " (drift "
+                         << std::setprecision(3) << std::stod(physicsDrift) << " m)";
             std::cerr << progress.str() << "\n";
         });
 

@@ -6,6 +6,7 @@
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/tools/config/SelfConfig.h>
+#include <limits>
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/detail/Timing.h"
@@ -13,10 +14,6 @@
 
 namespace ompl_grasp
 {
-    namespace
-    {
-    }  // namespace
-
     BiGraspRRT::BiGraspRRT(const ompl::base::SpaceInformationPtr &si) : BiGraspRRT(si, "BiGraspRRT")
     {
     }
@@ -90,8 +87,11 @@ namespace ompl_grasp
     void BiGraspRRT::setup()
     {
         ompl::base::Planner::setup();
-        ompl::tools::SelfConfig sc(si_, getName());
-        sc.configurePlannerRange(maxDistance_);
+        // Default range: kDefaultRangeFraction of the space's extent (~1 rad for the WAM) instead of SelfConfig's
+        // 0.2 (~2.6 rad): in clutter a long extension usually ends in a collision and is then discarded whole;
+        // measured on the box / bookshelf / table scenes it halves the tree time without changing table.
+        if (maxDistance_ < std::numeric_limits<double>::epsilon())
+            maxDistance_ = kDefaultRangeFraction * si_->getMaximumExtent();
         if (!tStart_)
             tStart_.reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion *>(this));
         if (!tGoal_)
@@ -164,7 +164,8 @@ namespace ompl_grasp
         return reach ? REACHED : ADVANCED;
     }
 
-    bool BiGraspRRT::addGoalRoot(const ompl::base::PlannerTerminationCondition &ptc, GraspGoalRegion *region)
+    BiGraspRRT::Motion *BiGraspRRT::addGoalRoot(const ompl::base::PlannerTerminationCondition &ptc,
+                                                GraspGoalRegion *region)
     {
         if (region)
         {
@@ -176,7 +177,7 @@ namespace ompl_grasp
             timing_.approach += local.timeTotal - local.timeIk - local.timeScoring;
             timing_.graspAttempts += local.attempts;
             if (!ok)
-                return false;
+                return nullptr;
             auto *m = new Motion();
             m->state = si_->allocState();
             ArmStateSpace::copyFromArm(g.preGrasp, m->state);
@@ -187,11 +188,11 @@ namespace ompl_grasp
             motions_.push_back(m);
             tGoal_->add(m);
             ++timing_.goalRoots;
-            return true;
+            return m;
         }
         const ompl::base::State *st = tGoal_->size() == 0 ? pis_.nextGoal(ptc) : pis_.nextGoal();
         if (!st)
-            return false;
+            return nullptr;
         auto *m = new Motion();
         m->state = si_->allocState();
         si_->copyState(m->state, st);
@@ -200,7 +201,7 @@ namespace ompl_grasp
         motions_.push_back(m);
         tGoal_->add(m);
         ++timing_.goalRoots;
-        return true;
+        return m;
     }
 
     bool BiGraspRRT::tryApproach(const ompl::base::PlannerTerminationCondition &ptc, GraspGoalRegion &region,
@@ -288,19 +289,22 @@ namespace ompl_grasp
 
     void BiGraspRRT::buildSolution(Motion *startSide, Motion *goalSide, GraspGoalRegion *region)
     {
-        std::vector<Motion *> mpath1, mpath2;
+        // startSide and goalSide hold the same state: the path runs start -> startSide, then on from goalSide's
+        // parent to its goal root (and on to the grasp state for a grasp root)
+        std::vector<Motion *> mpath1;
         for (Motion *m = startSide; m; m = m->parent)
             mpath1.push_back(m);
-        for (Motion *m = goalSide; m; m = m->parent)
-            mpath2.push_back(m);
+        Motion *root = goalSide;
+        std::size_t goalCount = 0;
+        for (Motion *m = goalSide->parent; m; m = m->parent, ++goalCount)
+            root = m;
         auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-        path->getStates().reserve(mpath1.size() + mpath2.size() + 1);
+        path->getStates().reserve(mpath1.size() + goalCount + 1);
         for (auto it = mpath1.rbegin(); it != mpath1.rend(); ++it)
             path->append((*it)->state);
-        for (Motion *m : mpath2)
+        for (Motion *m = goalSide->parent; m; m = m->parent)
             path->append(m->state);
-        Motion *root = mpath2.empty() ? nullptr : mpath2.back();
-        if (region && root && root->grasp >= 0)
+        if (region && root->grasp >= 0)
         {
             const Grasp &g = grasps_[root->grasp];
             ompl::base::State *s = si_->allocState();
@@ -310,6 +314,34 @@ namespace ompl_grasp
             timing_.graspQuality = g.quality;
         }
         pdef_->addSolutionPath(path, false, 0.0, getName());
+    }
+
+    void BiGraspRRT::addApproachSolution(Motion *last, const Grasp &grasp)
+    {
+        std::size_t n = 0;
+        for (Motion *m = last; m; m = m->parent)
+            ++n;
+        auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+        std::vector<ompl::base::State *> &states = path->getStates();
+        states.resize(n, nullptr);
+        for (Motion *m = last; m; m = m->parent)
+            states[--n] = si_->cloneState(m->state);
+        timing_.graspQuality = grasp.quality;
+        pdef_->addSolutionPath(path, false, 0.0, getName());
+    }
+
+    bool BiGraspRRT::connectStartTreeTo(const ompl::base::PlannerTerminationCondition &ptc, Motion *goalMotion,
+                                        GraspGoalRegion *region)
+    {
+        Motion *reached = nullptr;
+        GrowState gs = ADVANCED;
+        while (gs == ADVANCED && !ptc)
+            gs = growTree(tStart_, goalMotion, reached);
+        if (gs != REACHED)
+            return false;
+        connectionPoint_ = {reached->state, goalMotion->state};
+        buildSolution(reached, goalMotion, region);
+        return true;
     }
 
     ompl::base::PlannerStatus BiGraspRRT::solve(const ompl::base::PlannerTerminationCondition &ptc)
@@ -349,12 +381,19 @@ namespace ompl_grasp
         {
             if (tGoal_->size() == 0 || rng_.uniform01() < newGoalProbability_)
             {
-                addGoalRoot(ptc, region);
+                Motion *root = addGoalRoot(ptc, region);
                 if (tGoal_->size() == 0)
                 {
                     if (!goal->couldSample() || (!region && !pis_.haveMoreGoalStates()))
                         break;
                     continue;
+                }
+                // a new root is first offered to the start tree directly (RRT-Connect's connect step toward it):
+                // in open scenes the grasp is often reachable in a few straight extensions
+                if (root && connectStartTreeTo(ptc, root, region))
+                {
+                    solved = true;
+                    break;
                 }
             }
             if (region && graspProbability_ > 0.0 && rng_.uniform01() < graspProbability_)
@@ -363,14 +402,7 @@ namespace ompl_grasp
                 Grasp g;
                 if (tryApproach(ptc, *region, last, g))
                 {
-                    std::vector<Motion *> mpath;
-                    for (Motion *m = last; m; m = m->parent)
-                        mpath.push_back(m);
-                    auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-                    for (auto it = mpath.rbegin(); it != mpath.rend(); ++it)
-                        path->append((*it)->state);
-                    timing_.graspQuality = g.quality;
-                    pdef_->addSolutionPath(path, false, 0.0, getName());
+                    addApproachSolution(last, g);
                     solved = true;
                     break;
                 }
@@ -393,9 +425,8 @@ namespace ompl_grasp
             {
                 Motion *startSide = added->startTree ? added : reached;
                 Motion *goalSide = added->startTree ? reached : added;
-                // both motions hold the same state: the goal side continues from its parent
                 connectionPoint_ = {startSide->state, goalSide->state};
-                buildSolution(startSide, goalSide->parent, region);
+                buildSolution(startSide, goalSide, region);
                 solved = true;
                 break;
             }

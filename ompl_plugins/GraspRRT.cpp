@@ -1,7 +1,5 @@
 #include "ompl_grasp/ompl_plugins/GraspRRT.h"
 
-#include <ompl/geometric/PathGeometric.h>
-
 #include "ompl_grasp/Error.h"
 
 namespace ompl_grasp
@@ -59,14 +57,7 @@ namespace ompl_grasp
                 Grasp g;
                 if (tryApproach(ptc, *region, last, g))
                 {
-                    std::vector<Motion *> mpath;
-                    for (Motion *m = last; m; m = m->parent)
-                        mpath.push_back(m);
-                    auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-                    for (auto it = mpath.rbegin(); it != mpath.rend(); ++it)
-                        path->append((*it)->state);
-                    timing_.graspQuality = g.quality;
-                    pdef_->addSolutionPath(path, false, 0.0, getName());
+                    addApproachSolution(last, g);
                     solved = true;
                     break;
                 }

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Turn an ompl_grasp_benchmark log into an SQLite database and a PDF of plots (ompl_benchmark_statistics), then
-# print a per-planner table: runs, success rate, median / p95 plan time, median breakdown, grasp quality and
-# execution duration.
+# Turn an ompl_grasp_benchmark log into an SQLite database and a PDF of plots (ompl_benchmark_statistics), print
+# a per-planner table: runs, success rate, median / p95 plan time, median breakdown, grasp quality, execution
+# duration (and the physics pass rate of a --validate-physics log), and draw a summary PNG: success rate bars,
+# plan time box plot, stacked median breakdown bars (time_rrt, time_approach, time_scoring, time_ik).
 #
-#   scripts/bench-report.sh FILE.log     -> FILE.db, FILE.pdf, table on stdout
+#   scripts/bench-report.sh FILE.log     -> FILE.db, FILE.pdf, FILE.png, table on stdout
 #
 # Times over all runs (an unsolved run counts with the time it used, i.e. about the time limit); breakdown,
 # quality and execution over the solved runs. Needs ompl-demos (ompl_benchmark_statistics), /usr/bin/python3
-# with sqlite3 (and matplotlib for the PDF).
+# with sqlite3 and matplotlib (python3-matplotlib: the PDF and the PNG).
 set -euo pipefail
 if [ $# -ne 1 ] || [ ! -f "$1" ]; then
   echo "usage: $0 FILE.log" >&2
@@ -16,6 +17,7 @@ fi
 log="$1"
 db="${log%.log}.db"
 pdf="${db%.db}.pdf"
+png="${db%.db}.png"
 py=/usr/bin/python3
 [ -x "$py" ] || py="$(command -v python3)"
 
@@ -28,7 +30,7 @@ if [ -z "$stats" ]; then
   exit 2
 fi
 
-rm -f "$db" "$pdf"
+rm -f "$db" "$pdf" "$png"
 "$py" "$stats" "$log" -d "$db" -p >"${db%.db}.statistics.txt" 2>&1 || {
   cat "${db%.db}.statistics.txt" >&2
   echo "bench-report: ompl_benchmark_statistics failed on $log" >&2
@@ -38,13 +40,16 @@ rm -f "${db%.db}.statistics.txt"
 echo "database: $db"
 [ -f "$pdf" ] && echo "plots:    $pdf"
 
-"$py" - "$db" <<'EOF'
+# the table on stdout, then the summary PNG, both from the database
+"$py" - "$db" "$png" <<'EOF'
 import sqlite3
 import statistics
 import sys
 
 db = sqlite3.connect(sys.argv[1])
 cols = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
+physics = "physics_pass" in cols
+parts = [("time_rrt", "RRT"), ("time_approach", "approach"), ("time_scoring", "scoring"), ("time_ik", "IK")]
 
 
 def pct(values, p):
@@ -58,8 +63,13 @@ def fmt(x, digits=4):
     return "-" if x is None else f"{x:.{digits}f}"
 
 
-print(f"{'planner':<12} {'runs':>4} {'success':>8} {'median s':>9} {'p95 s':>9} {'rrt':>8} {'approach':>8} "
-      f"{'scoring':>8} {'ik':>8} {'quality':>8} {'exec s':>7} {'exec/LB':>7}")
+def med(rs, key):
+    v = [r[key] for r in rs if r.get(key) is not None]
+    return statistics.median(v) if v else None
+
+
+# per planner: label, all runs, solved runs (with a valid grasp), plan times of all runs
+planners = []
 for pid, name in db.execute("SELECT id, name FROM plannerConfigs ORDER BY id"):
     rows = db.execute("SELECT * FROM runs WHERE plannerid = ?", (pid,))
     names = [d[0] for d in rows.description]
@@ -68,17 +78,68 @@ for pid, name in db.execute("SELECT id, name FROM plannerConfigs ORDER BY id"):
         continue
     ok = [r for r in runs if r.get("solved") and (r.get("grasp_valid", 1) in (1, None))]
     times = [r["time"] for r in runs if r.get("time") is not None]
+    checked = [r["physics_pass"] for r in ok if r.get("physics_pass") is not None]
+    planners.append({
+        "label": name[len("geometric_"):] if name.startswith("geometric_") else name,
+        "runs": runs, "ok": ok, "times": times,
+        "success": 100.0 * len(ok) / len(runs),
+        "physics": 100.0 * sum(checked) / len(checked) if checked else None,
+    })
 
-    def med(key, rs=ok):
-        v = [r[key] for r in rs if key in r and r[key] is not None]
-        return statistics.median(v) if v else None
-
+print(f"{'planner':<12} {'runs':>4} {'success':>8} {'median s':>9} {'p95 s':>9} {'rrt':>8} {'approach':>8} "
+      f"{'scoring':>8} {'ik':>8} {'quality':>8} {'exec s':>7} {'exec/LB':>7}" + (f" {'physics':>8}" if physics else ""))
+for p in planners:
+    ok, times = p["ok"], p["times"]
     ratio = [r["arm_motion_duration"] / r["execution_lower_bound"] for r in ok
              if r.get("arm_motion_duration") and r.get("execution_lower_bound")]
-    label = name[len("geometric_"):] if name.startswith("geometric_") else name
-    print(f"{label:<12} {len(runs):>4} {100.0 * len(ok) / len(runs):>7.1f}% "
-          f"{fmt(statistics.median(times) if times else None):>9} {fmt(pct(times, 95) if times else None):>9} "
-          f"{fmt(med('time_rrt')):>8} {fmt(med('time_approach')):>8} {fmt(med('time_scoring')):>8} "
-          f"{fmt(med('time_ik')):>8} {fmt(med('grasp_quality')):>8} {fmt(med('execution_duration'), 2):>7} "
-          f"{fmt(statistics.median(ratio) if ratio else None, 2):>7}")
+    row = (f"{p['label']:<12} {len(p['runs']):>4} {p['success']:>7.1f}% "
+           f"{fmt(statistics.median(times) if times else None):>9} {fmt(pct(times, 95) if times else None):>9} "
+           f"{fmt(med(ok, 'time_rrt')):>8} {fmt(med(ok, 'time_approach')):>8} {fmt(med(ok, 'time_scoring')):>8} "
+           f"{fmt(med(ok, 'time_ik')):>8} {fmt(med(ok, 'grasp_quality')):>8} {fmt(med(ok, 'execution_duration'), 2):>7} "
+           f"{fmt(statistics.median(ratio) if ratio else None, 2):>7}")
+    if physics:
+        row += f" {'-' if p['physics'] is None else format(p['physics'], '.1f') + '%':>8}"
+    print(row)
+sys.stdout.flush()
+
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    print("bench-report: matplotlib not found (install python3-matplotlib): no summary PNG", file=sys.stderr)
+    sys.exit(0)
+
+labels = [p["label"] for p in planners]
+x = list(range(len(planners)))
+fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.8))
+w = 0.4 if physics else 0.6
+a1.bar([i - w / 2 if physics else i for i in x], [p["success"] for p in planners], w, label="solved, valid grasp",
+       color="#4c72b0")
+if physics:
+    a1.bar([i + w / 2 for i in x], [p["physics"] or 0.0 for p in planners], w, label="physics pass (of solved)",
+           color="#55a868")
+a1.set_ylim(0, 125)  # room for the legend above the 100 % bars
+a1.set_yticks(range(0, 101, 20))
+a1.set_ylabel("%")
+a1.set_title("success rate")
+a1.legend(loc="upper center", ncol=2, fontsize=8)
+a2.boxplot([p["times"] or [0.0] for p in planners], positions=x)
+a2.set_ylabel("plan time (s)")
+a2.set_title("plan time (all runs)")
+bottom = [0.0] * len(planners)
+for key, label in parts:
+    v = [med(p["ok"], key) or 0.0 for p in planners]
+    a3.bar(x, v, 0.6, bottom=bottom, label=label)
+    bottom = [s + t for s, t in zip(bottom, v)]
+a3.set_ylabel("median time (s)")
+a3.set_title("median breakdown (solved runs)")
+a3.legend(fontsize=8)
+for a in (a1, a2, a3):
+    a.set_xticks(x)
+    a.set_xticklabels(labels, rotation=30, ha="right")
+fig.suptitle(sys.argv[2].rsplit("/", 1)[-1])
+fig.tight_layout()
+fig.savefig(sys.argv[2], dpi=100)
+print(f"summary:  {sys.argv[2]}")
 EOF

@@ -13,7 +13,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev
   libmujoco-dev libjs-three chromium
-  python3 sqlite3
+  python3 python3-matplotlib sqlite3
 )
 
 missing=()

@@ -39,5 +39,15 @@ for pid, name in db.execute("SELECT id, name FROM plannerConfigs"):
 b, o, g = med.get("BiGraspRRT"), med.get("Oracle"), med.get("GraspRRT")
 if b and o and g:
     print(f"ratios: BiGraspRRT / Oracle = {b / o:.2f}, BiGraspRRT / GraspRRT = {b / g:.3f}")
+pid = [p for p, n in db.execute("SELECT id, name FROM plannerConfigs") if n.endswith("BiGraspRRT")]
+if pid:
+    rows = db.execute("SELECT time, execution_duration, arm_motion_duration, execution_lower_bound FROM runs "
+                      "WHERE plannerid = ? AND solved = 1", (pid[0],)).fetchall()
+    total = sorted(t + e for t, e, _, _ in rows if e is not None)
+    ratio = [a / lb for _, _, a, lb in rows if a and lb]
+    if total:
+        print(f"BiGraspRRT plan + execution: median {statistics.median(total):.2f} s, max {total[-1]:.2f} s, "
+              f"{sum(x < 5.0 for x in total)}/{len(total)} runs < 5 s; arm motion / lower bound: median "
+              f"{statistics.median(ratio):.3f}, max {max(ratio):.3f}")
 EOF
 done

@@ -42,7 +42,9 @@ namespace ompl_grasp
         if (!scene_->robot()->withinArmLimits(q))
             return false;
         CollisionData &data = data_.local();
-        if (inCollision(*scene_, data, q, qHand_, report))
+        // the hand vector is the same on every call: only the arm chain is recomputed
+        updateRobotGeometryCached(*scene_, data, q, qHand_);
+        if (inCollisionPlaced(*scene_, data, report))
             return false;
         for (const auto &v : variants_)
             if (handVariantInCollision(*scene_, data, v, report))

@@ -10,7 +10,6 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "ompl_grasp/Error.h"
-#include "ompl_grasp/validity/detail/Broadphase.h"
 
 namespace ompl_grasp
 {
@@ -24,6 +23,46 @@ namespace ompl_grasp
             data.result.clear();
             fcl::collide(a, Xa, b, Xb, data.request, data.result);
             return data.result.isCollision();
+        }
+
+        /** Half side lengths of a box about the shape frame's origin containing the shape (the FCL geometry of
+            createCollisionGeometry: the frustum's polygon is inscribed in its circles). */
+        Eigen::Vector3d shapeHalfExtents(const ShapeSpec &shape)
+        {
+            const auto &d = shape.dimensions;
+            switch (shape.type)
+            {
+                case ShapeType::Box:
+                    return 0.5 * Eigen::Vector3d(d[0], d[1], d[2]);
+                case ShapeType::Sphere:
+                    return Eigen::Vector3d::Constant(d[0]);
+                case ShapeType::Cylinder:
+                case ShapeType::Cone:
+                    return Eigen::Vector3d(d[1], d[1], 0.5 * d[0]);
+                case ShapeType::Ellipsoid:
+                    return Eigen::Vector3d(d[0], d[1], d[2]);
+                case ShapeType::Capsule:
+                    return Eigen::Vector3d(d[1], d[1], 0.5 * d[0] + d[1]);
+                case ShapeType::TruncatedCone:
+                {
+                    const double r = std::max(d[1], d[2]);
+                    return Eigen::Vector3d(r, r, 0.5 * d[0]);
+                }
+            }
+            const double r = boundingRadius(shape);
+            return Eigen::Vector3d::Constant(r);
+        }
+
+        /** World AABB of an oriented box (centre and axes X_WB, half side lengths e) overlaps \a box. */
+        inline bool orientedBoxAabbOverlap(const Eigen::Isometry3d &X_WB, const Eigen::Vector3d &e,
+                                           const fcl::AABB<double> &box)
+        {
+            const Eigen::Vector3d c = X_WB.translation();
+            const Eigen::Vector3d w = X_WB.linear().cwiseAbs() * e;
+            for (int i = 0; i < 3; ++i)
+                if (c[i] - w[i] > box.max_[i] || c[i] + w[i] < box.min_[i])
+                    return false;
+            return true;
         }
 
         /** Links that are rigidly connected or connected through one joint (possibly through links
@@ -40,6 +79,43 @@ namespace ompl_grasp
             return -1;
         }
     }  // namespace
+
+    bool orientedBoxesOverlap(const Eigen::Isometry3d &X_WA, const Eigen::Vector3d &eA, const Eigen::Isometry3d &X_WB,
+                              const Eigen::Vector3d &eB)
+    {
+        // Separating-axis test (Gottschalk, Lin, Manocha, OBBTree, SIGGRAPH 1996) in A's frame. The slack keeps
+        // the test conservative against rounding; the small addition to |R| keeps the edge-edge axes of nearly
+        // parallel edges (almost zero cross products) from claiming a separation.
+        constexpr double kSlack = 1e-9;
+        const Eigen::Matrix3d R = X_WA.linear().transpose() * X_WB.linear();
+        const Eigen::Vector3d t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
+        const Eigen::Matrix3d AR = R.cwiseAbs().array() + 1e-12;
+        for (int i = 0; i < 3; ++i)
+            if (std::abs(t[i]) > eA[i] + AR.row(i).dot(eB) + kSlack)
+                return false;
+        for (int j = 0; j < 3; ++j)
+            if (std::abs(t.dot(R.col(j))) > AR.col(j).dot(eA) + eB[j] + kSlack)
+                return false;
+        for (int i = 0; i < 3; ++i)
+        {
+            const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+            for (int j = 0; j < 3; ++j)
+            {
+                const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+                const double ra = eA[i1] * AR(i2, j) + eA[i2] * AR(i1, j);
+                const double rb = eB[j1] * AR(i, j2) + eB[j2] * AR(i, j1);
+                if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb + kSlack)
+                    return false;
+            }
+        }
+        return true;
+    }
+
+    bool mayCollide(const RobotGeometry &rg, const Eigen::Isometry3d &X_WG, const ObjectGeometry &og)
+    {
+        return orientedBoxAabbOverlap(X_WG, rg.halfExtents, og.aabb) &&
+               orientedBoxesOverlap(X_WG, rg.halfExtents, og.X_WS, og.halfExtents);
+    }
 
     std::string CollisionReport::describe(const CollisionScene &scene) const
     {
@@ -78,6 +154,10 @@ namespace ompl_grasp
                 g.X_LS = c.X_LS;
                 g.geometry = createCollisionGeometry(c.shape);
                 g.radius = boundingRadius(c.shape);
+                g.halfExtents = shapeHalfExtents(c.shape);
+                g.anchorLink = static_cast<int>(l);
+                while (links[g.anchorLink].isHand && links[g.anchorLink].parentJoint >= 0)
+                    g.anchorLink = robot_->joints()[links[g.anchorLink].parentJoint].parentLink;
                 robotGeometries_.push_back(g);
             }
         for (std::size_t o = 0; o < objects_.size(); ++o)
@@ -88,6 +168,7 @@ namespace ompl_grasp
                 g.shape = p.shape;
                 g.X_WS = p.X_WS;
                 g.geometry = createCollisionGeometry(p.shape);
+                g.halfExtents = shapeHalfExtents(p.shape);
                 g.geometry->computeLocalAABB();
                 const fcl::AABB<double> &local = g.geometry->aabb_local;
                 g.aabb = fcl::AABB<double>(g.X_WS * local.min_, g.X_WS * local.min_);
@@ -206,6 +287,26 @@ namespace ompl_grasp
             data.X_WG[g] = data.robot.X_WL[geoms[g].link] * geoms[g].X_LS;
     }
 
+    void updateRobotGeometryCached(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                                   const Eigen::VectorXd &qHand)
+    {
+        const auto &geoms = scene.robotGeometries();
+        if (!data.handCacheValid || data.cachedHand.size() != qHand.size() || data.cachedHand != qHand)
+        {
+            updateRobotGeometry(scene, data, qArm, qHand);
+            data.X_AG.resize(geoms.size());
+            for (std::size_t g = 0; g < geoms.size(); ++g)
+                data.X_AG[g] = data.robot.X_WL[geoms[g].anchorLink].inverse() * data.X_WG[g];
+            data.cachedHand = qHand;
+            data.handCacheValid = true;
+            return;
+        }
+        armForwardKinematics(*scene.robot(), data.robot, qArm);
+        for (std::size_t g = 0; g < geoms.size(); ++g)
+            data.X_WG[g] = geoms[g].isHand ? data.robot.X_WL[geoms[g].anchorLink] * data.X_AG[g]
+                                           : data.robot.X_WL[geoms[g].link] * geoms[g].X_LS;
+    }
+
     bool inCollisionPlaced(const CollisionScene &scene, CollisionData &data, CollisionReport *report)
     {
         const auto &geoms = scene.robotGeometries();
@@ -213,13 +314,20 @@ namespace ompl_grasp
         for (std::size_t g = 0; g < geoms.size(); ++g)
         {
             const RobotGeometry &rg = geoms[g];
-            const Eigen::Vector3d c = data.X_WG[g].translation();
+            const Eigen::Isometry3d &X = data.X_WG[g];
+            // world AABB of the geometry's oriented box, tighter than its bounding sphere for long links
+            const Eigen::Vector3d c = X.translation();
+            const Eigen::Vector3d w = X.linear().cwiseAbs() * rg.halfExtents;
             for (const ObjectGeometry &og : objs)
             {
+                if (c.x() - w.x() > og.aabb.max_.x() || c.x() + w.x() < og.aabb.min_.x() ||
+                    c.y() - w.y() > og.aabb.max_.y() || c.y() + w.y() < og.aabb.min_.y() ||
+                    c.z() - w.z() > og.aabb.max_.z() || c.z() + w.z() < og.aabb.min_.z())
+                    continue;
                 const ObjectMode mode = scene.objectMode(og.object);
                 if (mode == ObjectMode::Ignored || (mode == ObjectMode::HandAllowed && rg.isHand))
                     continue;
-                if (!detail::sphereOverlapsBox(c, rg.radius, og.aabb))
+                if (!orientedBoxesOverlap(X, rg.halfExtents, og.X_WS, og.halfExtents))
                     continue;
                 if (collidePair(rg.geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS, data))
                 {
@@ -239,6 +347,8 @@ namespace ompl_grasp
             const RobotGeometry &a = geoms[p.first], &b = geoms[p.second];
             const double r = a.radius + b.radius;
             if ((data.X_WG[p.first].translation() - data.X_WG[p.second].translation()).squaredNorm() > r * r)
+                continue;
+            if (!orientedBoxesOverlap(data.X_WG[p.first], a.halfExtents, data.X_WG[p.second], b.halfExtents))
                 continue;
             if (collidePair(a.geometry.get(), data.X_WG[p.first], b.geometry.get(), data.X_WG[p.second], data))
             {
@@ -273,10 +383,9 @@ namespace ompl_grasp
             if (!geoms[g].isHand)
                 continue;
             data.X_WG[g] = X[geoms[g].link] * geoms[g].X_LS;
-            const Eigen::Vector3d c = data.X_WG[g].translation();
             for (const ObjectGeometry &og : scene.objectGeometries())
             {
-                if (scene.objectMode(og.object) != ObjectMode::Obstacle || !detail::sphereOverlapsBox(c, geoms[g].radius, og.aabb))
+                if (scene.objectMode(og.object) != ObjectMode::Obstacle || !mayCollide(geoms[g], data.X_WG[g], og))
                     continue;
                 if (collidePair(geoms[g].geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS, data))
                 {
@@ -298,6 +407,8 @@ namespace ompl_grasp
                 continue;
             const double r = a.radius + b.radius;
             if ((data.X_WG[p.first].translation() - data.X_WG[p.second].translation()).squaredNorm() > r * r)
+                continue;
+            if (!orientedBoxesOverlap(data.X_WG[p.first], a.halfExtents, data.X_WG[p.second], b.halfExtents))
                 continue;
             if (collidePair(a.geometry.get(), data.X_WG[p.first], b.geometry.get(), data.X_WG[p.second], data))
             {

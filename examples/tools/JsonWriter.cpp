@@ -123,7 +123,7 @@ namespace ompl_grasp
             if (r.physicsRan)
                 j["physics"] = Json{{"pass", r.physicsPass},
                                     {"lifted", r.physicsLifted},
-                                    {"drift", r.physicsDrift},
+                                    {"drift_m", r.physicsDrift},
                                     {"reason", r.physicsReason}};
             return j.dump(indent, ' ', false, Json::error_handler_t::replace);
         }

@@ -1,5 +1,7 @@
 #include "tools/PlanRunner.h"
 
+#include "tools/Physics.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -710,6 +712,8 @@ namespace ompl_grasp
         {
             if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit))
                 throwError("time limit must be a finite number of seconds > 0, got ", options.timeLimit);
+            if (options.validatePhysics && !physicsAvailable())
+                throwError(physicsUnavailableMessage());
             GraspProblem problem(makeProblemConfig(options));
             auto &ss = problem.simpleSetup();
             auto planner = makePlanner(options.planner, problem.spaceInformation());
@@ -799,6 +803,8 @@ namespace ompl_grasp
                     r.executionLowerBound = ex.lowerBound;
                     fillLinkTracks(problem, r);
                 }
+                if (options.validatePhysics)
+                    storePhysics(checkPhysics(problem, r.grasp), r);
             }
             r.treePoints = treePoints(problem, *planner);
             return r;
@@ -853,6 +859,7 @@ namespace ompl_grasp
                << fixed(r.planTime + r.postTime + r.executionDuration, 3) << " s\n";
             if (!r.executionNote.empty())
                 os << "note: " << r.executionNote << "\n";
+            os << physicsSummary(r);
             return os.str();
         }
     }  // namespace tools

@@ -51,6 +51,10 @@ namespace ompl_grasp
             std::vector<std::pair<std::string, std::string>> params;  ///< planner parameters, applied in order
             double timeLimit = 5.0;                     ///< s, > 0
             std::string scorer;                         ///< "epsilon" | "lp" | "harada"; empty: the default (epsilon)
+            /** \brief After a successful plan, lift and shake the grasp in MuJoCo (tools/Physics.h checkPhysics();
+                fills the record's physics fields). runPlan() throws ompl_grasp::Error when the tools were built
+                without MuJoCo. */
+            bool validatePhysics = false;
         };
 
         /** \brief GraspProblem::Config for \a options (scorer into the goal options). Throws ompl_grasp::Error
@@ -168,14 +172,16 @@ namespace ompl_grasp
 
         /** \brief One planning run as ompl_grasp_plan does it: build the GraspProblem, the planner (parameters,
             scorer), solve with the time limit, breakdown, grasp result, execution trajectory, link tracks and
-            tree points. The caller seeds ompl::RNG first (record.seed = ompl::RNG::getSeed()). Throws
-            ompl_grasp::Error for bad input (files, target, start, planner name, parameters, time limit). */
+            tree points, and the physics check when options.validatePhysics. The caller seeds ompl::RNG first
+            (record.seed = ompl::RNG::getSeed()). Throws ompl_grasp::Error for bad input (files, target, start,
+            planner name, parameters, time limit) and for validatePhysics in a build without MuJoCo. */
         PlanRecord runPlan(const PlanOptions &options, const ExecutionOptions &execution = {});
 
         /** \brief Name of the robot link a contact is on (record.robotLinkNames), "link#i" if unknown. */
         std::string contactLinkName(const PlanRecord &record, const Contact &contact);
 
-        /** \brief The human summary ompl_grasp_plan prints (several lines, each ending in '\n'). */
+        /** \brief The human summary ompl_grasp_plan prints (several lines, each ending in '\n'; the last is
+            physicsSummary() when the physics check ran). */
         std::string summaryText(const PlanRecord &record);
     }  // namespace tools
 }  // namespace ompl_grasp

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ctest case: a tiny ompl_grasp_benchmark run (2 planners x 2 runs x 1 s) whose log must convert with
 # ompl_benchmark_statistics into a database holding the runs and the breakdown / execution properties; then
-# scripts/bench-report.sh on it, and the benchmark's bad-input exits.
+# scripts/bench-report.sh on it (table, summary PNG), a --validate-physics run (physics_pass / physics_drift
+# properties; skipped when the tool was built without MuJoCo), and the benchmark's bad-input exits.
 #   test_benchmark_log.sh BENCHMARK_TOOL SOURCE_DIR WORK_DIR
 set -euo pipefail
 bench="$1"; src="$2"; work="$3"
@@ -42,6 +43,46 @@ PY
 "$src/scripts/bench-report.sh" "$work/tiny.log" >"$work/report.txt"
 grep -Eq "^BiGraspRRT +2 " "$work/report.txt" && grep -Eq "^RRTConnect +2 " "$work/report.txt" || { cat "$work/report.txt"; exit 1; }
 [ -f "$work/tiny.db" ]
+# the summary PNG: a PNG file (magic bytes) of non-trivial size
+png_ok() {
+  [ -f "$1" ] && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] \
+    && [ "$(stat -c %s "$1")" -gt 10000 ]
+}
+png_ok "$work/tiny.png" || { echo "bench-report: no summary PNG $work/tiny.png"; ls -l "$work"; cat "$work/report.txt"; exit 1; }
+grep -q "summary:  $work/tiny.png" "$work/report.txt" || { cat "$work/report.txt"; exit 1; }
+
+# --validate-physics: physics_pass BOOLEAN / physics_drift REAL per run, the log still converts
+set +e
+"$bench" --robot "$robot" --scene "$src/scenes/shape_cylinder.yaml" --planners BiGraspRRT --runs 2 --time 2 \
+  --seed 1 --validate-physics --output "$work/phys.log" 2>"$work/phys_progress.txt"
+rc=$?
+set -e
+if grep -q "built without MuJoCo (OMPL_GRASP_WITH_MUJOCO=OFF)" "$work/phys_progress.txt"; then
+  [ "$rc" -eq 2 ] || { echo "--validate-physics without MuJoCo: exit $rc (expected 2)"; exit 1; }
+  echo "built without MuJoCo: physics properties not checked"
+else
+  [ "$rc" -eq 0 ] || { echo "--validate-physics benchmark: exit $rc"; cat "$work/phys_progress.txt"; exit 1; }
+  grep -Eq "\[2/2\] BiGraspRRT run 2/2: solved .*physics (pass|FAIL) \(drift" "$work/phys_progress.txt" \
+    || { echo "no physics in the progress"; cat "$work/phys_progress.txt"; exit 1; }
+  grep -q "physics_pass BOOLEAN" "$work/phys.log" && grep -q "physics_drift REAL" "$work/phys.log" \
+    || { echo "physics properties missing from the log"; exit 1; }
+  "$py" "$stats" "$work/phys.log" -d "$work/phys.db" >"$work/phys_statistics.txt" 2>&1 \
+    || { cat "$work/phys_statistics.txt"; exit 1; }
+  "$py" - "$work/phys.db" <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+runs = db.execute("SELECT solved, physics_pass, physics_drift FROM runs").fetchall()
+assert len(runs) == 2, runs
+for solved, ok, drift in runs:
+    assert solved == 1, runs  # the cylinder is solved in far less than 2 s
+    assert ok in (0, 1), runs
+    assert isinstance(drift, float) and drift >= 0, runs
+print("physics benchmark db: 2 runs with physics_pass / physics_drift")
+PY
+  "$src/scripts/bench-report.sh" "$work/phys.log" >"$work/phys_report.txt"
+  grep -Eq "^BiGraspRRT +2 .* [0-9.]+%$" "$work/phys_report.txt" || { cat "$work/phys_report.txt"; exit 1; }
+  png_ok "$work/phys.png" || { echo "bench-report: no summary PNG for the physics log"; exit 1; }
+fi
 
 # bad input exits 2
 for args in "--planners Foo" "--planners BiGraspRRT,BiGraspRRT" "--planners BiGraspRRT --param RRT.range=1" \

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# ctest case: ompl_grasp_plan end to end: exit codes 0 / 1 / 2, summary, JSON and CSV outputs, determinism.
+# ctest case: ompl_grasp_plan end to end: exit codes 0 / 1 / 2 / 3, summary, JSON and CSV outputs, determinism,
+# --validate-physics (skipped when the tool says it was built without MuJoCo).
 #   test_cli.sh PLAN_TOOL SOURCE_DIR WORK_DIR
 set -uo pipefail
 plan="$1"; src="$2"; work="$3"
@@ -98,7 +99,56 @@ expect 2 "in collision" "${ok[@]}" --start 0 1.57 0 0 0 0 0
 expect 2 "base" "${ok[@]}" --base 0 0
 expect 2 "--time" --robot "$robot" --scene "$table" --planner BiGraspRRT --seed 1
 expect 2 "cannot open" "${ok[@]}" --json "$work/no/such/dir/x.json"
-expect 2 "validate-physics" "${ok[@]}" --validate-physics
+
+# physics validation (MuJoCo lift and shake): JSON block, summary line, exit 0 on pass / 3 on failure
+phys=(--robot "$robot" --scene "$src/scenes/shape_cylinder.yaml" --planner BiGraspRRT --time 5 --seed 1
+      --validate-physics)
+out="$("$plan" "${phys[@]}" --json "$work/p.json" 2>&1)"; rc=$?
+if grep -q "built without MuJoCo (OMPL_GRASP_WITH_MUJOCO=OFF)" <<<"$out"; then
+  [ "$rc" -eq 2 ] || fail "--validate-physics without MuJoCo: exit $rc (expected 2)"
+  echo "test_cli: built without MuJoCo, physics checks skipped"
+else
+  if [ "$rc" -ne 0 ] && [ "$rc" -ne 3 ]; then
+    fail "--validate-physics: exit $rc (expected 0 or 3)"; echo "$out" | tail -5
+  fi
+  grep -Eq "^physics: (pass|FAIL)  drift [0-9]+\.[0-9]{3} m  lifted (yes|no)" <<<"$out" \
+    || { fail "no physics summary line"; echo "$out" | tail -5; }
+  "$py" - "$work/p.json" "$rc" <<'PY' || fail "physics JSON block"
+import json, numbers, sys
+p = json.load(open(sys.argv[1]))["physics"]
+assert isinstance(p["pass"], bool) and isinstance(p["lifted"], bool), p
+assert isinstance(p["drift_m"], numbers.Real) and not isinstance(p["drift_m"], bool) and p["drift_m"] >= 0, p
+assert isinstance(p["reason"], str) and (p["reason"] == "") == p["pass"], p
+assert (sys.argv[2] == "0") == p["pass"], (sys.argv[2], p)
+PY
+  # exit 3 when the planned grasp fails in simulation: sphere grasps often do (which seeds do depends on the
+  # planner); every run's exit code must agree with its JSON, and at least one of the seeds should give 3
+  seen3=0
+  for seed in 1 2 3 4 5 6 7 8 9 10; do
+    out="$("$plan" --robot "$robot" --scene "$src/scenes/shape_sphere.yaml" --planner BiGraspRRT --time 5 \
+      --seed "$seed" --validate-physics --json "$work/p3.json" 2>&1)"; rc=$?
+    if [ "$rc" -eq 3 ]; then
+      seen3=1
+      grep -Eq "^physics: FAIL  drift [0-9.]+ m  lifted (yes|no)  \(.+\)$" <<<"$out" \
+        || { fail "exit 3 without a FAIL line (sphere, seed $seed)"; echo "$out" | tail -3; }
+    elif [ "$rc" -ne 0 ]; then
+      fail "--validate-physics on the sphere, seed $seed: exit $rc"; echo "$out" | tail -3; continue
+    fi
+    "$py" -c "import json,sys; p=json.load(open(sys.argv[1]))['physics']; assert p['pass'] == (sys.argv[2] == '0')" \
+      "$work/p3.json" "$rc" || fail "exit $rc and the JSON physics block disagree (sphere, seed $seed)"
+    [ "$seen3" -eq 1 ] && break
+  done
+  [ "$seen3" -eq 1 ] || echo "test_cli: warning: no sphere grasp failed the physics check; exit 3 not exercised"
+  # no grasp: exit 1, no physics block
+  expect 1 "reason: " --robot "$robot" --scene "$table" --planner BiGraspRRT --time 2 --seed 1 --base -2.5 0 0.5 0 \
+    --validate-physics --json "$work/p1.json"
+  "$py" -c "import json,sys; assert 'physics' not in json.load(open(sys.argv[1]))" "$work/p1.json" \
+    || fail "physics block without a grasp"
+  if [ -f "$src/examples/tools/HtmlReport.h" ] && [ -f "$src/examples/tools/HtmlReport.cpp" ]; then
+    expect 0 "wrote .*p.html" "${phys[@]}" --html "$work/p.html"
+    grep -q "<h2>Physics</h2>" "$work/p.html" || fail "--html: no physics section after --validate-physics"
+  fi
+fi
 if [ -f "$src/examples/tools/HtmlReport.h" ] && [ -f "$src/examples/tools/HtmlReport.cpp" ]; then
   expect 0 "wrote .*a.html" "${ok[@]}" --html "$work/a.html"
   grep -qi "<html" "$work/a.html" || fail "--html wrote no HTML page"

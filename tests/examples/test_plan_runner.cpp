@@ -1,13 +1,16 @@
 // Tests of the command-line tools' shared code (examples/tools): planner allocation and parameters, the
-// execution trajectory (simplified path, preshape, approach, close, lift), link tracks, the Oracle planner and
-// the JSON form.
+// execution trajectory (simplified path, preshape, approach, close, lift), link tracks, the Oracle planner, the
+// JSON form, the physics check and the shared command-line options.
 #include <cmath>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
+#include "tools/CommonOptions.h"
 #include "tools/JsonWriter.h"
+#include "tools/Physics.h"
 #include "tools/PlanRunner.h"
 #include "../test_common.h"
 
@@ -403,4 +406,137 @@ TEST_F(PlanRunnerTest, JsonCarriesTheDocumentedFields)
     EXPECT_EQ(f["reason"], "no grasp");
 
     EXPECT_ERROR_MATCHES(writeJsonFile(r, "/nonexistent-dir/x.json"), "/nonexistent-dir/x.json: cannot open");
+}
+
+// ---- physics check (--validate-physics) and the shared command-line options ----
+
+using PhysicsCheckTest = Quiet;
+using CommonOptionsTest = Quiet;
+
+TEST_F(PhysicsCheckTest, SummaryLineAndJsonBlock)
+{
+    PlanRecord r;
+    EXPECT_EQ(physicsSummary(r), "");  // not run
+    EXPECT_FALSE(nlohmann::json::parse(planRecordToJson(r)).contains("physics"));
+    PhysicsCheck pass;
+    pass.pass = pass.lifted = true;
+    pass.drift = 0.0041;
+    storePhysics(pass, r);
+    EXPECT_TRUE(r.physicsRan && r.physicsPass && r.physicsLifted);
+    EXPECT_EQ(physicsSummary(r), "physics: pass  drift 0.004 m  lifted yes\n");
+    PhysicsCheck fail;
+    fail.drift = 0.1;
+    fail.reason = "the object never left its support";
+    storePhysics(fail, r);
+    EXPECT_EQ(physicsSummary(r), "physics: FAIL  drift 0.100 m  lifted no  (the object never left its support)\n");
+    const nlohmann::json j = nlohmann::json::parse(planRecordToJson(r))["physics"];
+    EXPECT_TRUE(j["pass"].is_boolean() && j["lifted"].is_boolean());
+    EXPECT_FALSE(j["pass"].get<bool>());
+    EXPECT_DOUBLE_EQ(j["drift_m"].get<double>(), 0.1);
+    EXPECT_EQ(j["reason"], "the object never left its support");
+}
+
+TEST_F(PhysicsCheckTest, InvalidGraspOrNoMuJoCoIsAnError)
+{
+    GraspProblem problem(tableConfig());
+    GraspResult none;  // valid = false
+    none.reason = "no solution";
+    if (physicsAvailable())
+        EXPECT_ERROR_MATCHES(checkPhysics(problem, none), "no valid grasp to validate \\(no solution\\)");
+    else
+        EXPECT_ERROR_MATCHES(checkPhysics(problem, none), "built without MuJoCo \\(OMPL_GRASP_WITH_MUJOCO=OFF\\)");
+}
+
+TEST_F(PhysicsCheckTest, RunPlanValidatesTheGraspWhenAsked)
+{
+    PlanOptions o = tableOptions();
+    o.scene = ompl_grasp_test::sourcePath("scenes/shape_cylinder.yaml");
+    o.validatePhysics = true;
+    ompl::RNG::setSeed(1);
+    if (!physicsAvailable())
+    {
+        EXPECT_ERROR_MATCHES(runPlan(o), "built without MuJoCo");
+        return;
+    }
+    const PlanRecord r = runPlan(o);
+    ASSERT_TRUE(r.success) << r.reason;
+    ASSERT_TRUE(r.physicsRan);
+    EXPECT_TRUE(std::isfinite(r.physicsDrift) && r.physicsDrift >= 0.0);
+    EXPECT_EQ(r.physicsPass, r.physicsReason.empty()) << r.physicsReason;
+    if (r.physicsPass)
+    {
+        EXPECT_TRUE(r.physicsLifted);
+    }
+    EXPECT_NE(summaryText(r).find("physics: "), std::string::npos);
+    // the check is deterministic: the same grasp gives the same result
+    GraspProblem problem(tableConfig("shape_cylinder"));
+    const PhysicsCheck again = checkPhysics(problem, r.grasp);
+    EXPECT_EQ(again.pass, r.physicsPass);
+    EXPECT_DOUBLE_EQ(again.drift, r.physicsDrift);
+    // not asked: not run
+    o.validatePhysics = false;
+    EXPECT_FALSE(runPlan(o).physicsRan);
+}
+
+namespace
+{
+    /** Parse \a args (after the program name) with the common options; returns parseCommandLine()'s code. */
+    int parseCommon(std::vector<std::string> args, CommonOptions &values)
+    {
+        CLI::App app{"test"};
+        addCommonOptions(app, values, "key=value", "physics");
+        args.insert(args.begin(), "tool");
+        std::vector<char *> argv;
+        for (std::string &a : args)
+            argv.push_back(a.data());
+        testing::internal::CaptureStdout();
+        testing::internal::CaptureStderr();
+        const int code = parseCommandLine(app, static_cast<int>(argv.size()), argv.data());
+        testing::internal::GetCapturedStdout();
+        testing::internal::GetCapturedStderr();
+        return code;
+    }
+}  // namespace
+
+TEST_F(CommonOptionsTest, ParsesAndAppliesTheSharedOptions)
+{
+    CommonOptions v;
+    ASSERT_EQ(parseCommon({"--robot", "r.urdf", "--scene", "s.yaml", "--target", "Can1", "--time", "2.5", "--seed",
+                           "7", "--base", "0.1", "0.2", "0.3", "0.4", "--start", "0", "1", "2", "3", "4", "5", "6",
+                           "--param", "range=1", "scorer=lp", "--scorer", "harada"},
+                          v),
+              -1);
+    EXPECT_EQ(v.plan.robot, "r.urdf");
+    EXPECT_EQ(v.plan.scene, "s.yaml");
+    EXPECT_EQ(v.plan.target, "Can1");
+    EXPECT_DOUBLE_EQ(v.plan.timeLimit, 2.5);
+    EXPECT_EQ(v.plan.scorer, "harada");
+    EXPECT_EQ(v.params, (std::vector<std::string>{"range=1", "scorer=lp"}));
+    EXPECT_FALSE(v.validatePhysics);
+    applyCommonOptions(v);
+    EXPECT_EQ(ompl::RNG::getSeed(), 7u);
+    ASSERT_TRUE(v.plan.basePose && v.plan.start);
+    EXPECT_DOUBLE_EQ(v.plan.basePose->yaw, 0.4);
+    EXPECT_DOUBLE_EQ((*v.plan.start)[6], 6.0);
+}
+
+TEST_F(CommonOptionsTest, BadCommandLinesAreRejected)
+{
+    CommonOptions v;
+    EXPECT_EQ(parseCommon({"--help"}, v), 0);
+    EXPECT_EQ(parseCommon({"--robot", "r.urdf", "--scene", "s.yaml", "--seed", "1"}, v), 2);  // --time missing
+    CommonOptions w;
+    EXPECT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--base", "0", "0"}, w), 2);
+    CommonOptions zero;
+    ASSERT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "0"}, zero), -1);
+    EXPECT_ERROR_MATCHES(applyCommonOptions(zero), "--seed must be >= 1");
+    CommonOptions physics;
+    ASSERT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--validate-physics"},
+                          physics),
+              -1);
+    EXPECT_TRUE(physics.validatePhysics);
+    if (physicsAvailable())
+        EXPECT_NO_THROW(applyCommonOptions(physics));
+    else
+        EXPECT_ERROR_MATCHES(applyCommonOptions(physics), "built without MuJoCo");
 }

@@ -1,3 +1,5 @@
+#include <atomic>
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -281,5 +283,116 @@ ompl_grasp:
         EXPECT_LT(took, 30.0);  // ends (the budget is 1 s; generous bound against a hang, not a timing test)
         EXPECT_FALSE(problem.graspResult().valid);
         EXPECT_FALSE(problem.graspResult().reason.empty());
+    }
+}
+
+namespace
+{
+    /** Delegates to the problem's checker and counts the checks (all threads). */
+    class CountingChecker : public ompl::base::StateValidityChecker
+    {
+    public:
+        CountingChecker(const ompl::base::SpaceInformationPtr &si, ompl::base::StateValidityCheckerPtr inner)
+          : ompl::base::StateValidityChecker(si), inner_(std::move(inner))
+        {
+        }
+        bool isValid(const ompl::base::State *state) const override
+        {
+            ++count;
+            return inner_->isValid(state);
+        }
+        mutable std::atomic<long> count{0};
+
+    private:
+        ompl::base::StateValidityCheckerPtr inner_;
+    };
+
+    /** Runs \a planner with a termination condition that turns true at its \a fireAt-th evaluation (no clock) and
+        reports the largest number of state checks between two consecutive evaluations, and the checks made
+        after the condition turned true until solve() returned. */
+    struct TerminationProbe
+    {
+        long maxChecksBetween = 0;
+        long checksAfterFire = -1;  // -1: the planner finished before the condition turned true
+        long evaluations = 0;
+        ompl::base::PlannerStatus status;
+    };
+
+    TerminationProbe probeTermination(GraspProblem &problem, const ompl::base::PlannerPtr &planner, long fireAt)
+    {
+        auto &ss = problem.simpleSetup();
+        auto counter = std::make_shared<CountingChecker>(ss.getSpaceInformation(), problem.validityChecker());
+        ss.setStateValidityChecker(counter);
+        ss.setPlanner(planner);
+        ss.setup();
+        TerminationProbe probe;
+        long last = 0, fireCount = -1;
+        ompl::base::PlannerTerminationCondition ptc([&] {
+            const long c = counter->count.load();
+            probe.maxChecksBetween = std::max(probe.maxChecksBetween, c - last);
+            last = c;
+            if (++probe.evaluations < fireAt)
+                return false;
+            if (fireCount < 0)
+                fireCount = c;
+            return true;
+        });
+        probe.status = planner->solve(ptc);
+        if (fireCount >= 0)
+            probe.checksAfterFire = counter->count.load() - fireCount;
+        return probe;
+    }
+
+    /** States checked by one motion check of the planner's range (the largest step between two evaluations). */
+    long checksPerRangeStep(GraspProblem &problem, double range)
+    {
+        auto si = problem.spaceInformation();
+        return static_cast<long>(std::ceil(range / (si->getStateValidityCheckingResolution() *
+                                                    si->getStateSpace()->getMaximumExtent()))) + 1;
+    }
+}  // namespace
+
+TEST(Planners, GraspRRTStopsPromptlyWhenTerminated)
+{
+    // Box scene: GraspRRT's tree grows for long without a grasp (connect loop, approaches, hand closing all run).
+    // Between two evaluations of the termination condition at most one range step (plus an approach step's
+    // refinements) is checked, and once it is true solve() returns within one such step.
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    for (long fireAt : {200L, 3000L})
+    {
+        ompl::RNG::setSeed(11);
+        GraspProblem problem(config("motion_bench_maker/box"));
+        auto planner = std::make_shared<GraspRRT>(problem.spaceInformation());
+        planner->setGraspProbability(0.5);  // many approaches and hand closings
+        const TerminationProbe probe = probeTermination(problem, planner, fireAt);
+        const long step = checksPerRangeStep(problem, planner->getRange());
+        EXPECT_LE(probe.maxChecksBetween, step + 50) << "fireAt " << fireAt;
+        if (probe.status != ompl::base::PlannerStatus::EXACT_SOLUTION)
+        {
+            ASSERT_GE(probe.checksAfterFire, 0);
+            EXPECT_LE(probe.checksAfterFire, step + 50) << "fireAt " << fireAt;
+            EXPECT_LE(probe.evaluations, fireAt + 5);
+        }
+    }
+}
+
+TEST(Planners, BiGraspRRTStopsPromptlyWhenTerminated)
+{
+    // Fires during the first goal searches (findGrasp is interrupted through the same condition) and later
+    // during tree growth.
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    for (long fireAt : {3L, 20L, 40L})
+    {
+        ompl::RNG::setSeed(12);
+        GraspProblem problem(config("motion_bench_maker/box"));
+        auto planner = std::make_shared<BiGraspRRT>(problem.spaceInformation());
+        const TerminationProbe probe = probeTermination(problem, planner, fireAt);
+        const long step = checksPerRangeStep(problem, planner->getRange());
+        EXPECT_LE(probe.maxChecksBetween, step + 50) << "fireAt " << fireAt;
+        if (probe.checksAfterFire >= 0)
+        {
+            EXPECT_LE(probe.checksAfterFire, step + 50) << "fireAt " << fireAt;
+            EXPECT_LE(probe.evaluations, fireAt + 5);
+        }
     }
 }

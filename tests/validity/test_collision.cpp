@@ -1,5 +1,8 @@
 #include <thread>
 
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/collision.h>
 #include <gtest/gtest.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/util/RandomNumbers.h>
@@ -217,4 +220,150 @@ TEST(ArmValidityChecker, ClearanceIsPositiveWhenFree)
     EXPECT_LT(d, 2.0);
     space->freeState(s);
     EXPECT_ERROR_MATCHES(checker->setHandConfiguration(Eigen::VectorXd::Zero(3)), "expected 8 hand values, got 3");
+}
+
+namespace
+{
+    /** Reference collision test without any broad phase: every robot geometry against every obstacle geometry and
+        every self pair, with FCL. */
+    bool bruteForceCollision(const CollisionScene &scene, const ArmVector &q, const Eigen::VectorXd &qHand)
+    {
+        CollisionData data(scene);
+        updateRobotGeometry(scene, data, q, qHand);
+        const auto &rg = scene.robotGeometries();
+        for (std::size_t g = 0; g < rg.size(); ++g)
+            for (const ObjectGeometry &og : scene.objectGeometries())
+            {
+                if (scene.objectMode(og.object) != ObjectMode::Obstacle)
+                    continue;
+                data.result.clear();
+                fcl::collide(rg[g].geometry.get(), data.X_WG[g], og.geometry.get(), og.X_WS, data.request, data.result);
+                if (data.result.isCollision())
+                    return true;
+            }
+        for (const auto &p : scene.selfPairs())
+        {
+            data.result.clear();
+            fcl::collide(rg[p.first].geometry.get(), data.X_WG[p.first], rg[p.second].geometry.get(),
+                         data.X_WG[p.second], data.request, data.result);
+            if (data.result.isCollision())
+                return true;
+        }
+        return false;
+    }
+}  // namespace
+
+TEST(CollisionScene, OrientedBoxTestIsConservativeAgainstFcl)
+{
+    // Whenever FCL finds two boxes (or a cylinder and a box) in contact, the separating-axis test must report an
+    // overlap of their oriented bounding boxes; it may only say "separated" when they are.
+    ompl::RNG rng(5);
+    auto randomPose = [&rng] {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        double q[4];
+        rng.quaternion(q);
+        X.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+        X.translation() = Eigen::Vector3d(rng.uniformReal(-0.3, 0.3), rng.uniformReal(-0.3, 0.3), rng.uniformReal(-0.3, 0.3));
+        return X;
+    };
+    fcl::CollisionRequest<double> request;
+    fcl::CollisionResult<double> result;
+    int contacts = 0, separated = 0;
+    for (int k = 0; k < 20000; ++k)
+    {
+        const Eigen::Vector3d eA(rng.uniformReal(0.01, 0.2), rng.uniformReal(0.01, 0.2), rng.uniformReal(0.01, 0.2));
+        const Eigen::Vector3d eB(rng.uniformReal(0.01, 0.2), rng.uniformReal(0.01, 0.2), rng.uniformReal(0.01, 0.2));
+        const Eigen::Isometry3d XA = randomPose(), XB = randomPose();
+        const bool overlap = orientedBoxesOverlap(XA, eA, XB, eB);
+        EXPECT_EQ(overlap, orientedBoxesOverlap(XB, eB, XA, eA));
+        fcl::Boxd a(2 * eA), b(2 * eB);
+        fcl::Cylinderd c(eB.x(), 2 * eB.z());  // inside its box (radius eB.x <= both half sides only if eB.x <= eB.y)
+        result.clear();
+        fcl::collide(&a, XA, &b, XB, request, result);
+        if (result.isCollision())
+        {
+            ++contacts;
+            EXPECT_TRUE(overlap) << "boxes in contact reported separated, k = " << k;
+        }
+        else if (!overlap)
+            ++separated;
+        if (eB.x() <= eB.y())
+        {
+            result.clear();
+            fcl::collide(&a, XA, &c, XB, request, result);
+            if (result.isCollision())
+            {
+                EXPECT_TRUE(overlap) << "cylinder in contact reported separated, k = " << k;
+            }
+        }
+    }
+    EXPECT_GT(contacts, 1000);
+    EXPECT_GT(separated, 1000);
+    // an edge-edge separation: two unit cubes, one turned 45 deg about z and x, just apart along the diagonal
+    Eigen::Isometry3d XA = Eigen::Isometry3d::Identity(), XB = Eigen::Isometry3d::Identity();
+    XB.linear() = (Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix();
+    const Eigen::Vector3d e(0.5, 0.5, 0.5);
+    XB.translation() = Eigen::Vector3d(3.0, 0.0, 0.0);
+    EXPECT_FALSE(orientedBoxesOverlap(XA, e, XB, e));
+    XB.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
+    EXPECT_TRUE(orientedBoxesOverlap(XA, e, XB, e));
+    // touching faces count as overlapping
+    XB.linear().setIdentity();
+    XB.translation() = Eigen::Vector3d(1.0, 0.0, 0.0);
+    EXPECT_TRUE(orientedBoxesOverlap(XA, e, XB, e));
+}
+
+TEST(CollisionScene, CachedHandPlacementMatchesFullKinematics)
+{
+    TableFixture f;
+    CollisionData full(*f.collision), cached(*f.collision);
+    ompl::RNG rng(9);
+    Eigen::VectorXd hands[2] = {f.model->openHand(), f.model->openHand()};
+    const RobotJoint &j0 = f.model->joints()[f.model->handJoints()[0]];
+    hands[1][j0.index] = 0.5 * (j0.lower + j0.upper);
+    f.model->applyMimic(hands[1]);
+    for (int k = 0; k < 400; ++k)
+    {
+        ArmVector q;
+        for (int i = 0; i < kArmDof; ++i)
+            q[i] = rng.uniformReal(f.model->armLower()[i], f.model->armUpper()[i]);
+        const Eigen::VectorXd &h = hands[(k / 50) % 2];  // the cache is refreshed when the hand vector changes
+        updateRobotGeometry(*f.collision, full, q, h);
+        updateRobotGeometryCached(*f.collision, cached, q, h);
+        for (std::size_t g = 0; g < full.X_WG.size(); ++g)
+            EXPECT_TRUE(full.X_WG[g].isApprox(cached.X_WG[g], 1e-12)) << "geometry " << g << ", sample " << k;
+    }
+}
+
+TEST(ArmValidityChecker, SameAnswerAsBruteForceFcl)
+{
+    // The broad phase (oriented bounding boxes, cached hand placement) must not change any answer: random states
+    // and states near the obstacles (along motions into them) of the box scene, compared with FCL on every pair.
+    Scene scene = loadScene(ompl_grasp_test::sourcePath("scenes/motion_bench_maker/box.yaml"));
+    RobotModelOptions opt;
+    opt.X_WB = scene.basePose->toIsometry();
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), opt);
+    auto collision = std::make_shared<CollisionScene>(model, scene.objects);
+    auto space = std::make_shared<ArmStateSpace>(model);
+    auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+    auto checker = std::make_shared<ArmValidityChecker>(si, collision);
+    ompl::RNG rng(21);
+    ArmVector start;
+    for (int i = 0; i < kArmDof; ++i)
+        start[i] = (*scene.start)[i];
+    int collisions = 0, free = 0;
+    for (int k = 0; k < 4000; ++k)
+    {
+        ArmVector q;
+        for (int i = 0; i < kArmDof; ++i)
+            q[i] = rng.uniformReal(model->armLower()[i], model->armUpper()[i]);
+        if (k % 2)
+            q = start + rng.uniform01() * (q - start);  // many states close to contact
+        const bool brute = bruteForceCollision(*collision, q, checker->handConfiguration());
+        EXPECT_EQ(checker->isValid(q), !brute) << "sample " << k;
+        (brute ? collisions : free)++;
+    }
+    EXPECT_GT(collisions, 200);
+    EXPECT_GT(free, 200);
 }

@@ -38,10 +38,14 @@ namespace ompl_grasp
         Goal roots come from the goal: with a GraspGoalRegion, GraspGoalRegion::findGrasp() gives a grasp whose
         pre-grasp (stand-off) state becomes a new root, and the solution path ends pre-grasp -> grasp state (the
         straight approach the region verified with the preshape). A new root is searched with probability
-        `new_goal_probability` per iteration, or whenever the forest is empty. With any other
+        `new_goal_probability` per iteration, or whenever the forest is empty; each new root is first offered to
+        the start tree by one RRT-Connect connect step toward it (repeated range-long extensions until reached or
+        trapped) before the trees alternate again. With any other
         GoalSampleableRegion the roots are its samples (a goal-forest RRT-Connect). Optionally
         (`grasp_probability` > 0, GraspGoalRegion only) a GraspRRT approach step from a random start-tree node is
         tried as an extra source of grasps.
+
+        Defaults: range 0.075 x the space's maximum extent (~1 rad for the WAM), new_goal_probability 0.01.
 
         Parameters (declareParam): range, new_goal_probability, grasp_probability, approach_step_translation,
         approach_step_rotation, max_approach_steps, min_quality, min_contacts, scorer. Run properties (in
@@ -157,10 +161,21 @@ namespace ompl_grasp
         };
 
         GrowState growTree(TreeData &tree, Motion *target, Motion *&added);
-        bool addGoalRoot(const ompl::base::PlannerTerminationCondition &ptc, GraspGoalRegion *region);
+        /** Search one new goal root (a grasp's pre-grasp state, or a goal sample) and add it to the goal forest;
+            nullptr when none was found (or \a ptc fired). */
+        Motion *addGoalRoot(const ompl::base::PlannerTerminationCondition &ptc, GraspGoalRegion *region);
         bool tryApproach(const ompl::base::PlannerTerminationCondition &ptc, GraspGoalRegion &region, Motion *&last,
                          Grasp &grasp);
+        /** Add the path start -> \a startSide -> (goal tree from \a goalSide, which holds the same state) -> goal root
+            (-> grasp state for a grasp root) as the solution. */
         void buildSolution(Motion *startSide, Motion *goalSide, GraspGoalRegion *region);
+        /** Add the start-tree path root -> \a last (a successful approach: \a last is the grasp state) as the
+            solution and record the grasp's quality. Shared by BiGraspRRT and GraspRRT. */
+        void addApproachSolution(Motion *last, const Grasp &grasp);
+        /** RRT-Connect's connect step of the start tree toward \a goalMotion (a goal-tree node); on reaching it the
+            solution is added and true returned. */
+        bool connectStartTreeTo(const ompl::base::PlannerTerminationCondition &ptc, Motion *goalMotion,
+                                GraspGoalRegion *region);
         void freeMemory();
         /** Impose the planner's acceptance parameters on the region if any was set, else adopt the region's. */
         void syncAcceptance(GraspGoalRegion &region);
@@ -177,7 +192,11 @@ namespace ompl_grasp
         std::vector<Motion *> motions_;
         std::vector<Grasp> grasps_;
         double maxDistance_ = 0.0;
-        double newGoalProbability_ = 0.1;
+        /** Default of range as a fraction of the state space's maximum extent (the WAM: 0.075 * 13.1 rad ~ 1 rad). */
+        static constexpr double kDefaultRangeFraction = 0.075;
+        /** Default 0.01: a root search (IK, hand closing, approach checks: 0.5-2.5 ms on the bundled scenes) costs as
+            much as 20-100 tree iterations; at 0.1 over half the time went into roots the trees never used. */
+        double newGoalProbability_ = 0.01;
         double graspProbability_ = 0.0;
         double minQuality_ = 0.0;
         int minContacts_ = 3;

@@ -50,6 +50,12 @@ namespace ompl_grasp
         Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
         std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
         double radius = 0.0;  ///< bounding-sphere radius about X_LS's origin
+        /** \brief Half side lengths (m) of a box about X_LS's origin, axes along S, that contains the shape
+            (its oriented bounding box). */
+        Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
+        /** \brief Nearest ancestor link (or the link itself) that is not a hand link: the pose of the geometry
+            relative to it depends on the hand vector only. */
+        int anchorLink = -1;
     };
 
     /** \brief One collision primitive of a scene object, fixed in the world. */
@@ -60,7 +66,20 @@ namespace ompl_grasp
         Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
         std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
         fcl::AABB<double> aabb;  ///< world-frame bounding box
+        /** \brief Half side lengths (m) of the shape's oriented bounding box about X_WS's origin, axes along S. */
+        Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
     };
+
+    /** \brief Conservative separation test of two oriented boxes (separating-axis theorem, 15 axes): false only
+        when the boxes (centre and axes \a X_WA / \a X_WB, half side lengths \a eA / \a eB in m) are separated by
+        more than 1e-9 m along some axis, so a false result proves that any shapes inside them do not touch. */
+    bool orientedBoxesOverlap(const Eigen::Isometry3d &X_WA, const Eigen::Vector3d &eA, const Eigen::Isometry3d &X_WB,
+                              const Eigen::Vector3d &eB);
+
+    /** \brief Cheap conservative pre-test before FCL's narrow phase: false proves that robot geometry \a rg
+        placed at \a X_WG and scene geometry \a og do not touch (world AABB test, then oriented-box SAT); true
+        means "call FCL". */
+    bool mayCollide(const RobotGeometry &rg, const Eigen::Isometry3d &X_WG, const ObjectGeometry &og);
 
     /** \brief What a collision query found (for diagnostics). */
     struct CollisionReport
@@ -148,11 +167,23 @@ namespace ompl_grasp
         fcl::CollisionResult<double> result;
         fcl::DistanceRequest<double> distanceRequest;
         fcl::DistanceResult<double> distanceResult;
+        /** \brief Cache of updateRobotGeometryCached(): the hand vector it holds and, per robot geometry, its
+            pose relative to its anchor link (RobotGeometry::anchorLink) for that hand vector. */
+        Eigen::VectorXd cachedHand;
+        std::vector<Eigen::Isometry3d> X_AG;
+        bool handCacheValid = false;
     };
 
     /** \brief Places every robot geometry (runs forward kinematics into data.robot). */
     void updateRobotGeometry(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
                              const Eigen::VectorXd &qHand);
+
+    /** \brief Same placement as updateRobotGeometry, faster when \a qHand is the hand vector of the previous
+        call with this \a data (the typical arm-only validity check): then only the arm chain is recomputed
+        (armForwardKinematics) and each hand geometry is placed from its anchor link with the cached relative pose.
+        Hand link poses in data.robot.X_WL are then not updated; use updateRobotGeometry when they are needed. */
+    void updateRobotGeometryCached(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,
+                                   const Eigen::VectorXd &qHand);
 
     /** \brief True when the robot at (qArm, qHand) collides with an obstacle or itself. */
     bool inCollision(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,

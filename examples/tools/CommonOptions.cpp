@@ -1,0 +1,65 @@
+#include "tools/CommonOptions.h"
+
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "tools/Physics.h"
+
+namespace ompl_grasp
+{
+    namespace tools
+    {
+        void addCommonOptions(CLI::App &app, CommonOptions &values, const std::string &paramHelp,
+                              const std::string &physicsHelp)
+        {
+            PlanOptions &p = values.plan;
+            app.add_option("--robot", p.robot, "robot URDF (e.g. robots/wam7_bh280.urdf)")->required();
+            app.add_option("--scene", p.scene, "scene YAML (MoveIt PlanningScene format, scenes/README.md)")
+                ->required();
+            app.add_option("--target", p.target, "object id to grasp (default: the scene's ompl_grasp.target)");
+            app.add_option("--base", values.base, "robot base pose X Y Z (m) YAW (rad) (default: the scene's)")
+                ->expected(4);
+            app.add_option("--start", values.start, "start joint values q1..q7 (rad) (default: the scene's)")
+                ->expected(7);
+            app.add_option("--time", p.timeLimit, "planning time limit (s)")->required();
+            app.add_option("--seed", values.seed, "random seed (>= 1)")->required();
+            app.add_option("--param", values.params, paramHelp);
+            app.add_option("--scorer", p.scorer, "grasp scorer: epsilon, lp or harada (default epsilon)");
+            app.add_flag("--validate-physics", values.validatePhysics, physicsHelp);
+            app.add_flag("--verbose", values.verbose, "show OMPL's informational messages");
+        }
+
+        int parseCommandLine(CLI::App &app, int argc, char **argv)
+        {
+            try
+            {
+                app.parse(argc, argv);
+            }
+            catch (const CLI::Success &e)
+            {
+                return app.exit(e);
+            }
+            catch (const CLI::ParseError &e)
+            {
+                app.exit(e);
+                return 2;
+            }
+            return -1;
+        }
+
+        void applyCommonOptions(CommonOptions &values)
+        {
+            if (values.seed == 0)
+                throwError("--seed must be >= 1 (OMPL cannot use seed 0)");
+            if (values.validatePhysics && !physicsAvailable())
+                throwError(physicsUnavailableMessage());
+            // before anything random exists
+            ompl::RNG::setSeed(values.seed);
+            ompl::msg::setLogLevel(values.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
+            if (!values.base.empty())
+                values.plan.basePose = BasePose{values.base[0], values.base[1], values.base[2], values.base[3]};
+            if (!values.start.empty())
+                values.plan.start = values.start;
+        }
+    }  // namespace tools
+}  // namespace ompl_grasp
