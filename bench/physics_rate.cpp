@@ -6,9 +6,12 @@
 
    Usage: physics_rate [--runs N] [--time SECONDS] [--seed S] [--scenes a,b,...] [--scorers a,b,...]
                        [--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N]
-                       [--lock] [--verbose]
+                       [--lock] [--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre] [--verbose]
    --min-contacts N sets BiGraspRRT's min_contacts (default: the planner's 3); --lock sets
-   PhysicsOptions::lockProximalOnBreakaway = true.
+   PhysicsOptions::lockProximalOnBreakaway = true; --mu-safety, --obstacle-stop, --prefer-contacts and --no-centre
+   set GraspValidityOptions::frictionSafetyFactor, GraspGoalOptions::obstacleStopDistance (< 0 disables),
+   GraspGoalOptions::preferredMinContacts and GraspGoalOptions::centreCirclePreshape = false (ablations of the
+   acceptance and sampling options).
    OMPL's RNG is seeded once (--seed, default 1): the whole program is deterministic for given arguments, and runs
    differ from each other because they continue the random stream. */
 
@@ -91,6 +94,10 @@ int main(int argc, char **argv)
     unsigned long seed = 1;
     bool verbose = false;
     int minContacts = 0;  // 0: the planner's default
+    double muSafety = -1.0;      // < 0: GraspValidityOptions' default
+    double obstacleStop = -2.0;  // < -1: GraspGoalOptions' default
+    bool centre = true;
+    int preferContacts = -1;     // < 0: GraspGoalOptions' default
     std::vector<std::string> scenes, scorers{"epsilon", "lp", "harada"};
     ompl_grasp::PhysicsOptions options;
     for (int i = 1; i < argc; ++i)
@@ -122,6 +129,14 @@ int main(int argc, char **argv)
             options.fingerTorque = std::atof(next().c_str());
         else if (a == "--min-contacts")
             minContacts = std::atoi(next().c_str());
+        else if (a == "--mu-safety")
+            muSafety = std::atof(next().c_str());
+        else if (a == "--obstacle-stop")
+            obstacleStop = std::atof(next().c_str());
+        else if (a == "--prefer-contacts")
+            preferContacts = std::atoi(next().c_str());
+        else if (a == "--no-centre")
+            centre = false;
         else if (a == "--lock")
             options.lockProximalOnBreakaway = true;
         else if (a == "--close-speed")
@@ -132,7 +147,7 @@ int main(int argc, char **argv)
         {
             std::cerr << "usage: physics_rate [--runs N] [--time S] [--seed S] [--scenes a,b] [--scorers a,b] "
                          "[--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N] [--lock] "
-                         "[--verbose]\n";
+                         "[--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre] [--verbose]\n";
             return 2;
         }
     }
@@ -152,6 +167,7 @@ int main(int argc, char **argv)
     ompl::RNG::setSeed(seed);
     std::map<std::pair<std::string, std::string>, Cell> cells;
     std::map<std::pair<long, std::size_t>, std::pair<int, int>> byGraspType;  // (spread deg, contacts) -> (n, pass)
+    std::map<std::string, std::pair<int, int>> byRule;                          // approach rule -> (n, pass)
     std::cout << "# physics_rate: " << runs << " BiGraspRRT runs (" << planTime
               << " s each) per scene and scorer, seed " << seed << ", min_contacts "
               << (minContacts > 0 ? std::to_string(minContacts) : std::string("default")) << "; object "
@@ -167,6 +183,13 @@ int main(int argc, char **argv)
                 cfg.robot = root + "/robots/wam7_bh280.urdf";
                 cfg.scene = root + "/scenes/" + scene + ".yaml";
                 cfg.goal.scorer = scorer;
+                if (muSafety >= 0.0)
+                    cfg.goal.grasp.frictionSafetyFactor = muSafety;
+                if (obstacleStop >= -1.0)
+                    cfg.goal.obstacleStopDistance = obstacleStop;
+                cfg.goal.centreCirclePreshape = centre;
+                if (preferContacts >= 0)
+                    cfg.goal.preferredMinContacts = preferContacts;
                 ompl_grasp::GraspProblem problem(cfg);
                 auto planner = std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation());
                 planner->setScorer(scorer);  // the planner applies its own scorer parameter in solve()
@@ -193,11 +216,26 @@ int main(int argc, char **argv)
                 cell.simSum += r.simulatedTime;
                 cell.driftSum += r.drift;
                 auto &type = byGraspType[{std::lround(g.spread * 180.0 / M_PI), g.contacts.size()}];
+                std::string ruleName = "unknown rule";
+                std::string links;
+                {
+                    ompl_grasp::Grasp stored;
+                    const auto &region = problem.goalRegion();
+                    if (region->graspForState(g.graspState, stored) && stored.rule >= 0)
+                        ruleName = region->approachRules().rules()[static_cast<std::size_t>(stored.rule)].name;
+                    for (const auto &c : g.contacts)
+                        links += (links.empty() ? "" : " ") +
+                                 (c.link >= 0 ? problem.robotModel()->links()[static_cast<std::size_t>(c.link)].name
+                                              : std::string("?"));
+                }
+                auto &rule = byRule[ruleName];
                 ++type.first;
+                ++rule.first;
                 if (r.pass)
                 {
                     ++cell.pass;
                     ++type.second;
+                    ++rule.second;
                 }
                 else
                     ++cell.reasons[reasonClass(r.reason)];
@@ -206,7 +244,21 @@ int main(int argc, char **argv)
                     std::cout << scene << " " << scorer << " run " << run << ": " << (r.pass ? "PASS" : "FAIL")
                               << " drift " << std::setprecision(3) << r.drift << " m, spread " << g.spread
                               << ", planned contacts " << g.contacts.size() << ", sim contacts " << r.handContacts
-                              << ", quality " << g.quality << ", cpu " << cpu << " s";
+                              << ", quality " << g.quality << ", cpu " << cpu << " s, rule " << ruleName
+                              << ", contacts [" << links << "], touch travel";
+                    // proximal travel (rad) at which each finger first touched (its closed proximal angle), - if none
+                    const char *prox[3] = {"bh_j12", "bh_j22", "bh_j32"};
+                    const char *fl[3] = {"bh_f1", "bh_f2", "bh_f3"};
+                    for (int f = 0; f < 3; ++f)
+                    {
+                        const int hi = problem.robotModel()->handJointIndex(prox[f]);
+                        const bool touched = links.find(fl[f]) != std::string::npos;
+                        std::cout << " ";
+                        if (touched && hi >= 0)
+                            std::cout << std::setprecision(2) << g.handJoints[hi] - g.preshape[hi];
+                        else
+                            std::cout << "-";
+                    }
                     if (!r.pass)
                         std::cout << " -- " << r.reason;
                     // full-precision replay line: scene, pre-grasp, grasp, preshape, closed hand
@@ -265,6 +317,9 @@ int main(int argc, char **argv)
     for (const auto &kv : byGraspType)
         std::cout << "\n  spread " << kv.first.first << " deg, " << kv.first.second << " contacts: " << kv.second.second
                   << "/" << kv.second.first << " pass";
+    std::cout << "\n\nby approach rule:";
+    for (const auto &kv : byRule)
+        std::cout << "\n  " << kv.first << ": " << kv.second.second << "/" << kv.second.first << " pass";
     std::cout << "\n";
     if (!allReasons.empty())
     {

@@ -133,26 +133,47 @@ namespace ompl_grasp
         {
         public:
             SphereDirectionsRule(std::string name, double weight, double radius, double separation, bool fits,
-                                 const std::vector<Eigen::Vector3d> &dirs)
-              : ApproachRule(std::move(name), weight, spread::circle, true), radius_(radius), separation_(separation)
+                                 const std::vector<Eigen::Vector3d> &dirs, double spread = spread::circle)
+              : ApproachRule(std::move(name), weight, spread, spread != spread::twoOpposingOne)
+              , radius_(radius)
+              , separation_(separation)
             {
                 if (!fits)
                     return;
                 for (const auto &d : dirs)
                     if (separation_ == 0.0 || std::abs(d.z()) > 1e-12)
-                        base_.push_back(frameFor(d));
+                    {
+                        base_.push_back(frameFor(d, false));
+                        if (!anyRoll())
+                            base_.push_back(frameFor(d, true));
+                    }
             }
 
             void sample(ompl::RNG &rng, NominalFrame &frame) const override
             {
-                frame = frameFor(sampleUnitVector(rng));
+                const Eigen::Vector3d d = sampleUnitVector(rng);
+                frame = frameFor(d, !anyRoll() && flip(rng));
             }
 
         private:
-            NominalFrame frameFor(const Eigen::Vector3d &d) const
+            /* Circle preshape: G x along the coordinate axis least aligned with d. Two-opposing-one: G y (the
+               F1/F2 pair) along the projection of O z, so that from the side the fingers close in O's x-y plane
+               (around a ball resting on a support below it); near +-z, G x along the least aligned axis. */
+            NominalFrame frameFor(const Eigen::Vector3d &d, bool flipped) const
             {
                 const Eigen::Vector3d c(0.0, 0.0, separation_ > 0.0 ? std::copysign(separation_, d.z()) : 0.0);
-                return {c + radius_ * d, frameFromZX(-d, leastAlignedAxis(d))};
+                Eigen::Matrix3d R;
+                const Eigen::Vector3d yHint = Eigen::Vector3d::UnitZ() - d.z() * d;
+                if (anyRoll() || yHint.norm() < 0.2)
+                    R = frameFromZX(-d, leastAlignedAxis(d));
+                else
+                    R = frameFromZX(-d, yHint.normalized().cross(-d));  // x = y cross z
+                if (flipped)
+                {
+                    R.col(0) = -R.col(0);
+                    R.col(1) = -R.col(1);
+                }
+                return {c + radius_ * d, R};
             }
 
             double radius_, separation_;
@@ -429,6 +450,7 @@ namespace ompl_grasp
         checkFinite("maxRoll", maxRoll, 0.0, true);
         if (maxRoll > kPi)
             throwError("ApproachOptions.maxRoll must be <= pi, got ", maxRoll);
+        checkFinite("circlePreshapeWeight", circlePreshapeWeight, 0.0, true);
         for (std::size_t i = 0; i < ruleWeights.size(); ++i)
             if (!std::isfinite(ruleWeights[i]) || ruleWeights[i] < 0.0)
                 throwError("ApproachOptions.ruleWeights[", i, "] must be finite and >= 0, got ", ruleWeights[i]);
@@ -451,6 +473,9 @@ namespace ompl_grasp
             case ShapeType::Sphere:
                 rules_.push_back(std::make_shared<SphereDirectionsRule>("sphere_directions", 1.0, d[0], 0.0,
                                                                         2.0 * d[0] <= aperture, dirs));
+                rules_.push_back(std::make_shared<SphereDirectionsRule>("sphere_two_opposing_one", 1.0, d[0], 0.0,
+                                                                        2.0 * d[0] <= aperture, dirs,
+                                                                        spread::twoOpposingOne));
                 break;
             case ShapeType::Ellipsoid:
             {
@@ -521,13 +546,17 @@ namespace ompl_grasp
             throwError("ApproachOptions.ruleWeights: ", shapeTypeName(primitive_->type()), " has ", rules_.size(),
                        " rules, got ", o.ruleWeights.size(), " weights");
 
-        bool anyFeasible = false;
+        bool anyFeasible = false, twoOpposingOneFeasible = false;
+        for (const auto &rule : rules_)
+            twoOpposingOneFeasible = twoOpposingOneFeasible || (rule->feasible() && rule->spread() == spread::twoOpposingOne);
         for (std::size_t i = 0; i < rules_.size(); ++i)
         {
             const ApproachRule &rule = *rules_[i];
             ApproachRuleInfo info;
             info.name = rule.name();
             info.weight = o.ruleWeights.empty() ? rule.defaultWeight() : o.ruleWeights[i];
+            if (o.ruleWeights.empty() && twoOpposingOneFeasible && rule.spread() == spread::circle)
+                info.weight *= o.circlePreshapeWeight;
             info.spread = rule.spread();
             info.anyRoll = rule.anyRoll();
             info.feasible = rule.feasible();

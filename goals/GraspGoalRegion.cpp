@@ -1,5 +1,6 @@
 #include "ompl_grasp/goals/GraspGoalRegion.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "ompl_grasp/detail/Timing.h"
 #include "ompl_grasp/validity/detail/Broadphase.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"
+#include "ompl_grasp/validity/ArmValidityChecker.h"
 
 namespace ompl_grasp
 {
@@ -37,6 +39,19 @@ namespace ompl_grasp
             return o;
         }
 
+        /* Centre (z = 0) of the circle through the x-y projections of three points; zero when they are collinear. */
+        Eigen::Vector3d circumcentreXY(const std::array<Eigen::Vector3d, 3> &p)
+        {
+            const Eigen::Vector2d a = p[0].head<2>(), b = p[1].head<2>(), c = p[2].head<2>();
+            const Eigen::Vector2d ab = b - a, ac = c - a;
+            const double d = 2.0 * (ab.x() * ac.y() - ab.y() * ac.x());
+            if (std::abs(d) < 1e-12)
+                return Eigen::Vector3d::Zero();
+            const double ab2 = ab.squaredNorm(), ac2 = ac.squaredNorm();
+            const Eigen::Vector2d u((ac.y() * ab2 - ab.y() * ac2) / d, (ab.x() * ac2 - ac.x() * ab2) / d);
+            return Eigen::Vector3d(a.x() + u.x(), a.y() + u.y(), 0.0);
+        }
+
     }  // namespace
 
     GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, std::uint_fast32_t seed)
@@ -54,6 +69,12 @@ namespace ompl_grasp
       , X_WO_(scene_->objects()[targetIndex_].primitives[0].X_WS)
       , options_(std::move(options))
       , rules_(primitive_, options_.approach)
+      , fallbackRules_(primitive_,
+                       [this] {
+                           ApproachOptions o = options_.approach;
+                           o.circlePreshapeWeight = 1.0;
+                           return o;
+                       }())
       , data_([this] {
           std::uint_fast32_t seed;
           {
@@ -68,9 +89,23 @@ namespace ompl_grasp
             throwError("GraspGoalRegion: attemptsPerSample must be >= 1, got ", options_.attemptsPerSample);
         if (options_.maxFailedAttempts < 1)
             throwError("GraspGoalRegion: maxFailedAttempts must be >= 1, got ", options_.maxFailedAttempts);
+        if (options_.fallbackAttempts < 0)
+            throwError("GraspGoalRegion: fallbackAttempts must be >= 0, got ", options_.fallbackAttempts);
+        if (options_.circleFallbackAttempts < 0)
+            throwError("GraspGoalRegion: circleFallbackAttempts must be >= 0, got ", options_.circleFallbackAttempts);
+        if (!std::isfinite(options_.obstacleStopDistance))
+            throwError("GraspGoalRegion: obstacleStopDistance must be finite, got ", options_.obstacleStopDistance);
         if (!(options_.slideStep > 0.0) || !(options_.contactGap >= 0.0))
             throwError("GraspGoalRegion: slideStep must be > 0 and contactGap >= 0");
         makeChecker();
+        ruleOffsets_G_.assign(rules_.rules().size(), Eigen::Vector3d::Zero());
+        if (options_.centreCirclePreshape)
+            for (std::size_t r = 0; r < rules_.rules().size(); ++r)
+            {
+                const ApproachRuleInfo &info = rules_.rules()[r];
+                if (info.anyRoll && info.spread > 0.0)
+                    ruleOffsets_G_[r] = circumcentreXY(checker_->hand().knuckles_G(info.spread));
+            }
         for (std::size_t g = 0; g < scene_->robotGeometries().size(); ++g)
             if (scene_->robotGeometries()[g].isHand)
                 handGeoms_.push_back(static_cast<int>(g));
@@ -155,6 +190,47 @@ namespace ompl_grasp
         return false;
     }
 
+    bool GraspGoalRegion::handTouchesTarget(ThreadData &td, const Eigen::Isometry3d &X_WG,
+                                            const std::vector<Eigen::Isometry3d> &X_GL) const
+    {
+        const auto &rg = scene_->robotGeometries();
+        const auto &og = scene_->objectGeometries();
+        CollisionData &cd = td.collision;
+        for (int g : handGeoms_)
+        {
+            const Eigen::Isometry3d X = X_WG * X_GL[rg[g].link] * rg[g].X_LS;
+            for (const ObjectGeometry &o : og)
+            {
+                if (o.object != targetIndex_ || !detail::sphereOverlapsBox(X.translation(), rg[g].radius, o.aabb))
+                    continue;
+                cd.result.clear();
+                fcl::collide(rg[g].geometry.get(), X, o.geometry.get(), o.X_WS, cd.request, cd.result);
+                if (cd.result.isCollision())
+                    return true;
+            }
+        }
+        return false;
+    }
+
+    bool GraspGoalRegion::planningHandClear(ThreadData &td, const Eigen::Isometry3d &X_WG) const
+    {
+        const auto *avc = dynamic_cast<const ArmValidityChecker *>(si_->getStateValidityChecker().get());
+        if (!avc || avc->handConfiguration().size() == 0)
+            return true;
+        const Eigen::VectorXd &qHand = avc->handConfiguration();
+        if (td.cachedPlanHand.size() != qHand.size() || td.cachedPlanHand != qHand)
+        {
+            const RobotModel &model = *scene_->robot();
+            forwardKinematics(model, td.robot, ArmVector::Zero(), qHand);
+            const Eigen::Isometry3d X_GW = td.robot.X_WL[model.graspFrame()].inverse();
+            td.X_GL_plan.resize(model.links().size());
+            for (std::size_t l = 0; l < model.links().size(); ++l)
+                td.X_GL_plan[l] = X_GW * td.robot.X_WL[l];
+            td.cachedPlanHand = qHand;
+        }
+        return !handTouchesTarget(td, X_WG, td.X_GL_plan);
+    }
+
     bool GraspGoalRegion::slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG) const
     {
         ThreadData &td = data_.local();
@@ -170,10 +246,18 @@ namespace ompl_grasp
         if (handBlocked(td, at(0.0), touching) || touching)
             return false;  // blocked or already touching at the stand-off
         double free = 0.0, hit = -1.0;
+        const Eigen::Isometry3d X_OW = X_WO_.inverse();
         for (double s = options_.slideStep; s <= maxTravel; s += options_.slideStep)
         {
             if (handBlocked(td, at(s), touching))
-                return false;  // an obstacle before the target
+            {
+                // an obstacle before the target: the end of the slide only if the open fingers reach around it
+                if (!(options_.obstacleStopDistance >= 0.0) ||
+                    primitive_->signedDistance(X_OW * at(free).translation()) > options_.obstacleStopDistance)
+                    return false;
+                hit = s;
+                break;
+            }
             if (touching)
             {
                 hit = s;
@@ -206,15 +290,28 @@ namespace ompl_grasp
     bool GraspGoalRegion::attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local) const
     {
         ++local.attempts;
-        const ApproachCandidate cand = rules_.sample(td.rng);
+        const ApproachCandidate cand = (circleFallbackActive_.load() ? fallbackRules_ : rules_).sample(td.rng);
         if (cand.rule < 0)
         {
             ++local.noCandidate;
             return false;
         }
-        const Eigen::Isometry3d X_WG0 = X_WO_ * cand.X_OG;
+        const Eigen::Isometry3d X_WGc = X_WO_ * cand.X_OG;
+        const Eigen::Vector3d &offset = ruleOffsets_G_[static_cast<std::size_t>(cand.rule)];
         Eigen::Isometry3d X_WG;
-        if (!slideToContact(X_WG0, cand.spread, X_WG))
+        bool slid = false, centred = false;
+        if (offset.squaredNorm() == 0.0)
+            slid = slideToContact(X_WGc, cand.spread, X_WG);
+        else
+            // centred on the knuckle circle as far as the planning hand at the grasp pose stays off the target
+            for (int k = 3; k >= 0 && !slid; --k)
+            {
+                Eigen::Isometry3d X_WG0 = X_WGc;
+                X_WG0.translation() -= X_WG0.linear() * (offset * (k / 3.0));
+                slid = slideToContact(X_WG0, cand.spread, X_WG) && (k == 0 || planningHandClear(td, X_WG));
+                centred = slid && k > 0;
+            }
+        if (!slid)
         {
             ++local.handBlocked;
             return false;
@@ -248,6 +345,14 @@ namespace ompl_grasp
         t0 = std::chrono::steady_clock::now();
         const bool accepted = checker_->evaluate(ik.q, cand.spread, ev);
         local.timeScoring += detail::secondsSince(t0);
+        if (accepted && static_cast<int>(ev.contacts.size()) < options_.preferredMinContacts && !fallbackActive_.load())
+        {
+            si_->freeState(s);
+            ++local.graspRejected;
+            local.lastRejection = "only " + std::to_string(ev.contacts.size()) + " contacts (preferring >= " +
+                                  std::to_string(options_.preferredMinContacts) + " until the fallback)";
+            return false;
+        }
         if (!accepted)
         {
             si_->freeState(s);
@@ -272,6 +377,11 @@ namespace ompl_grasp
             ompl::base::State *p = si_->allocState();
             ArmStateSpace::copyFromArm(pre.q, p);
             approachOk = si_->isValid(p);
+            // A hand shifted onto the knuckle circle moves the planning hand (spread 0) off the palm axis too:
+            // keep the straight approach valid for the planner's own checker as well (ompl_grasp's execution
+            // path and its checks use it).
+            if (approachOk && centred)
+                approachOk = si_->checkMotion(p, s);
             si_->freeState(p);
             const int spreadSteps = std::max(1, static_cast<int>(std::ceil(std::abs(cand.spread) / 0.1)));
             for (int k = 1; k <= spreadSteps && approachOk; ++k)
@@ -349,9 +459,18 @@ namespace ompl_grasp
         if (!local.lastRejection.empty())
             stats_.lastRejection = local.lastRejection;
         if (ok)
+        {
             grasps_.push_back(grasp);
+            attemptsAtLastGrasp_ = stats_.attempts;
+        }
         else if (grasps_.empty() && stats_.attempts >= options_.maxFailedAttempts)
             exhausted_ = true;
+        // the fallbacks: after so many consecutive attempts without a grasp (latched until clear())
+        const long sinceLastGrasp = stats_.attempts - attemptsAtLastGrasp_;
+        if (sinceLastGrasp >= options_.fallbackAttempts)
+            fallbackActive_ = true;
+        if (sinceLastGrasp >= options_.circleFallbackAttempts)
+            circleFallbackActive_ = true;
         return ok;
     }
 
@@ -501,6 +620,9 @@ namespace ompl_grasp
         grasps_.clear();
         stats_ = GraspGoalStatistics();
         exhausted_ = false;
+        fallbackActive_ = false;
+        circleFallbackActive_ = false;
+        attemptsAtLastGrasp_ = 0;
     }
 
     GraspGoalStatistics GraspGoalRegion::statistics() const

@@ -8,28 +8,6 @@
 
 namespace ompl_grasp
 {
-    double segmentDuration(const ArmVector &a, const ArmVector &b, const TrajectoryLimits &limits)
-    {
-        const ArmVector d = b - a;
-        const double length = d.norm();
-        if (!(length > 0.0))
-            return 0.0;
-        double vs = std::numeric_limits<double>::infinity();
-        double as = std::numeric_limits<double>::infinity();
-        for (int j = 0; j < kArmDof; ++j)
-        {
-            const double uj = std::abs(d[j]) / length;
-            if (uj > 0.0)
-            {
-                vs = std::min(vs, limits.maxVelocity[j] / uj);
-                as = std::min(as, limits.maxAcceleration[j] / uj);
-            }
-        }
-        if (length >= vs * vs / as)
-            return length / vs + vs / as;
-        return 2.0 * std::sqrt(length / as);
-    }
-
     double polylineDuration(const std::vector<ArmVector> &waypoints, const TrajectoryLimits &limits)
     {
         double t = 0.0;

@@ -145,6 +145,23 @@ namespace ompl_grasp
             return p;
         }
 
+        /* Path velocity and acceleration limits along the unit joint-space direction u: min_j v_j / |u_j| and
+           min_j a_j / |u_j| over the joints that move. */
+        void projectLimits(const ArmVector &u, const TrajectoryLimits &limits, double &vs, double &as)
+        {
+            vs = std::numeric_limits<double>::infinity();
+            as = std::numeric_limits<double>::infinity();
+            for (int j = 0; j < kArmDof; ++j)
+            {
+                const double uj = std::abs(u[j]);
+                if (uj > 0.0)
+                {
+                    vs = std::min(vs, limits.maxVelocity[j] / uj);
+                    as = std::min(as, limits.maxAcceleration[j] / uj);
+                }
+            }
+        }
+
         /* Rest-to-rest time-optimal profile along the straight segment P -> Q (bang-coast-bang under the
            projected path limits); appends its pieces from time t and advances t. */
         void appendSegment(const ArmVector &P, const ArmVector &Q, const Eigen::VectorXd &hand,
@@ -155,17 +172,8 @@ namespace ompl_grasp
             if (!(length > 0.0))
                 return;
             const ArmVector u = delta / length;
-            double vs = std::numeric_limits<double>::infinity();
-            double as = std::numeric_limits<double>::infinity();
-            for (int j = 0; j < kArmDof; ++j)
-            {
-                const double uj = std::abs(u[j]);
-                if (uj > 0.0)
-                {
-                    vs = std::min(vs, limits.maxVelocity[j] / uj);
-                    as = std::min(as, limits.maxAcceleration[j] / uj);
-                }
-            }
+            double vs, as;
+            projectLimits(u, limits, vs, as);
             double ta = vs / as;
             const double da = 0.5 * vs * ta;
             if (2.0 * da >= length)
@@ -260,6 +268,19 @@ namespace ompl_grasp
                            "' contains a comma, quote or line break");
         }
     }  // namespace
+
+    double segmentDuration(const ArmVector &a, const ArmVector &b, const TrajectoryLimits &limits)
+    {
+        const ArmVector d = b - a;
+        const double length = d.norm();
+        if (!(length > 0.0))
+            return 0.0;
+        double vs, as;
+        projectLimits(d / length, limits, vs, as);
+        if (length >= vs * vs / as)
+            return length / vs + vs / as;
+        return 2.0 * std::sqrt(length / as);
+    }
 
     ArmVector wamConservativeVelocity()
     {

@@ -101,6 +101,18 @@ namespace ompl_grasp
         return q;
     }
 
+    std::array<Eigen::Vector3d, 3> BarrettHand::knuckles_G(double spread) const
+    {
+        const RobotModel &model = *scene_->robot();
+        RobotData rd(model);
+        forwardKinematics(model, rd, ArmVector::Zero(), preshape(spread));
+        const Eigen::Isometry3d X_GW = rd.X_WL[model.graspFrame()].inverse();
+        std::array<Eigen::Vector3d, 3> out;
+        for (int k = 0; k < 3; ++k)
+            out[k] = X_GW * rd.X_WL[fingers_[k].proximalLink].translation();
+        return out;
+    }
+
     void BarrettHand::placeGeoms(const std::vector<int> &geoms, CollisionData &data) const
     {
         const auto &rg = scene_->robotGeometries();

@@ -307,6 +307,43 @@ namespace ompl_grasp
                                            : data.robot.X_WL[geoms[g].link] * geoms[g].X_LS;
     }
 
+    namespace
+    {
+        /** The filtered self-collision pairs at the placed geometry poses data.X_WG (only pairs with a hand
+            geometry when \a handOnly); fills \a report (collision or cleared). */
+        bool selfPairsInCollision(const CollisionScene &scene, CollisionData &data, bool handOnly,
+                                  CollisionReport *report)
+        {
+            const auto &geoms = scene.robotGeometries();
+            for (const auto &p : scene.selfPairs())
+            {
+                const RobotGeometry &a = geoms[p.first], &b = geoms[p.second];
+                if (handOnly && !a.isHand && !b.isHand)
+                    continue;
+                const double r = a.radius + b.radius;
+                if ((data.X_WG[p.first].translation() - data.X_WG[p.second].translation()).squaredNorm() > r * r)
+                    continue;
+                if (!orientedBoxesOverlap(data.X_WG[p.first], a.halfExtents, data.X_WG[p.second], b.halfExtents))
+                    continue;
+                if (collidePair(a.geometry.get(), data.X_WG[p.first], b.geometry.get(), data.X_WG[p.second], data))
+                {
+                    if (report)
+                    {
+                        *report = CollisionReport();
+                        report->collision = true;
+                        report->selfCollision = true;
+                        report->linkA = a.link;
+                        report->linkB = b.link;
+                    }
+                    return true;
+                }
+            }
+            if (report)
+                *report = CollisionReport();
+            return false;
+        }
+    }  // namespace
+
     bool inCollisionPlaced(const CollisionScene &scene, CollisionData &data, CollisionReport *report)
     {
         const auto &geoms = scene.robotGeometries();
@@ -342,30 +379,7 @@ namespace ompl_grasp
                 }
             }
         }
-        for (const auto &p : scene.selfPairs())
-        {
-            const RobotGeometry &a = geoms[p.first], &b = geoms[p.second];
-            const double r = a.radius + b.radius;
-            if ((data.X_WG[p.first].translation() - data.X_WG[p.second].translation()).squaredNorm() > r * r)
-                continue;
-            if (!orientedBoxesOverlap(data.X_WG[p.first], a.halfExtents, data.X_WG[p.second], b.halfExtents))
-                continue;
-            if (collidePair(a.geometry.get(), data.X_WG[p.first], b.geometry.get(), data.X_WG[p.second], data))
-            {
-                if (report)
-                {
-                    *report = CollisionReport();
-                    report->collision = true;
-                    report->selfCollision = true;
-                    report->linkA = a.link;
-                    report->linkB = b.link;
-                }
-                return true;
-            }
-        }
-        if (report)
-            *report = CollisionReport();
-        return false;
+        return selfPairsInCollision(scene, data, false, report);
     }
 
     bool handVariantInCollision(const CollisionScene &scene, CollisionData &data, const Eigen::VectorXd &qHand,
@@ -400,32 +414,7 @@ namespace ompl_grasp
                 }
             }
         }
-        for (const auto &p : scene.selfPairs())
-        {
-            const RobotGeometry &a = geoms[p.first], &b = geoms[p.second];
-            if (!a.isHand && !b.isHand)
-                continue;
-            const double r = a.radius + b.radius;
-            if ((data.X_WG[p.first].translation() - data.X_WG[p.second].translation()).squaredNorm() > r * r)
-                continue;
-            if (!orientedBoxesOverlap(data.X_WG[p.first], a.halfExtents, data.X_WG[p.second], b.halfExtents))
-                continue;
-            if (collidePair(a.geometry.get(), data.X_WG[p.first], b.geometry.get(), data.X_WG[p.second], data))
-            {
-                if (report)
-                {
-                    *report = CollisionReport();
-                    report->collision = true;
-                    report->selfCollision = true;
-                    report->linkA = a.link;
-                    report->linkB = b.link;
-                }
-                return true;
-            }
-        }
-        if (report)
-            *report = CollisionReport();
-        return false;
+        return selfPairsInCollision(scene, data, true, report);
     }
 
     bool inCollision(const CollisionScene &scene, CollisionData &data, const ArmVector &qArm,

@@ -50,6 +50,9 @@ namespace ompl_grasp
             throwError("GraspValidityChecker: minContacts must be >= 1, got ", options_.minContacts);
         if (!std::isfinite(options_.minScore))
             throwError("GraspValidityChecker: minScore must be finite");
+        if (!std::isfinite(options_.frictionSafetyFactor) || options_.frictionSafetyFactor < 1.0)
+            throwError("GraspValidityChecker: frictionSafetyFactor must be finite and >= 1, got ",
+                       options_.frictionSafetyFactor);
     }
 
     bool GraspValidityChecker::evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out) const
@@ -118,6 +121,25 @@ namespace ompl_grasp
                 out.reason = os.str();
                 out.scoreSeconds = detail::secondsSince(t1);
                 return false;
+            }
+            if (options_.requireForceClosure && options_.frictionSafetyFactor > 1.0)
+            {
+                thread_local std::vector<Contact> reduced;
+                reduced.assign(out.contacts.begin(), out.contacts.end());
+                for (Contact &c : reduced)
+                    c.mu /= options_.frictionSafetyFactor;
+                ForceClosureOptions fr = fo;
+                fr.handJacobian = nullptr;
+                const ForceClosureResult fcr = checkForceClosure(reduced, fr, workspace);
+                if (!fcr.frictionalFormClosure)
+                {
+                    std::ostringstream os;
+                    os << "no force closure with mu / " << options_.frictionSafetyFactor << " (LP2 d* "
+                       << fcr.formClosureMargin << ")";
+                    out.reason = os.str();
+                    out.scoreSeconds = detail::secondsSince(t1);
+                    return false;
+                }
             }
             GraspContacts gc{out.contacts, center_, torqueScale_, fo.handJacobian};
             out.score = scorer_->score(gc);

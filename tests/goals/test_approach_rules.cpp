@@ -249,14 +249,28 @@ namespace
             o.directionCount = count;
             o.maxTilt = 0.0;
             const ApproachRules rules(std::make_shared<SpherePrimitive>(0.04), o);
-            ASSERT_EQ(rules.candidates().size(), static_cast<std::size_t>(count));
+            ASSERT_EQ(rules.rules().size(), 2u);
+            ASSERT_EQ(rules.candidates().size(), 3 * static_cast<std::size_t>(count));
             EXPECT_EQ(rules.rules()[0].name, "sphere_directions");
+            EXPECT_EQ(rules.rules()[1].name, "sphere_two_opposing_one");
             EXPECT_TRUE(rules.rules()[0].anyRoll);
+            EXPECT_FALSE(rules.rules()[1].anyRoll);
+            EXPECT_EQ(rules.rules()[0].candidateCount, static_cast<std::size_t>(count));
+            EXPECT_EQ(rules.rules()[1].candidateCount, 2 * static_cast<std::size_t>(count));  // and flipped
+            for (const auto &c : rules.candidates())
+            {
+                // two-opposing-one from the side: the F1/F2 pair (G y) stacked along O z, closing in O's x-y plane
+                const Eigen::Matrix3d R = c.X_OG.linear();
+                if (c.rule == 1 && std::abs(R.col(2).z()) < 1e-9)
+                {
+                    EXPECT_NEAR(std::abs(R.col(1).z()), 1.0, 1e-12);
+                }
+            }
             for (const auto &c : rules.candidates())
             {
                 EXPECT_LT(c.X_OG.translation().cross(c.X_OG.linear().col(2)).norm(), 1e-12);
                 EXPECT_NEAR(c.X_OG.translation().norm(), 0.12, 1e-12);
-                EXPECT_EQ(c.spread, spread::circle);
+                EXPECT_EQ(c.spread, c.rule == 0 ? spread::circle : spread::twoOpposingOne);
             }
             ompl::RNG rng(4);
             for (int i = 0; i < 100; ++i)
@@ -517,3 +531,38 @@ namespace
         EXPECT_ERROR_MATCHES(ApproachRules(nullptr), "ApproachRules: primitive is null");
     }
 }  // namespace
+
+TEST(ApproachRulesShapes, CirclePreshapeWeightScalesTheCircleRules)
+{
+    const auto can = Primitive::create({ShapeType::Cylinder, {0.12, 0.03}});
+    const ApproachRules byDefault(can);
+    ASSERT_EQ(byDefault.rules().size(), 3u);
+    EXPECT_EQ(byDefault.rules()[0].weight, 2.0);  // side
+    EXPECT_EQ(byDefault.rules()[1].weight, 0.0);  // caps: circle preshape, a spread-0 rule is feasible
+    EXPECT_EQ(byDefault.rules()[2].weight, 0.0);
+    EXPECT_EQ(byDefault.rules()[1].candidateCount, 4u);  // candidates() still lists them
+    ompl::RNG rng(3);
+    for (int i = 0; i < 200; ++i)
+        EXPECT_EQ(byDefault.sample(rng).spread, spread::twoOpposingOne);
+    ApproachOptions miller;
+    miller.circlePreshapeWeight = 1.0;
+    const ApproachRules restored(can, miller);
+    EXPECT_EQ(restored.rules()[1].weight, 0.5);
+    EXPECT_EQ(restored.rules()[2].weight, 0.5);
+    // no feasible spread-0 rule (side too wide for the hand, caps fit): the circle rules keep their weight
+    const auto cone = Primitive::create({ShapeType::Cone, {0.1, 0.04}});
+    ApproachOptions tiny;
+    tiny.maxAperture = 0.001;  // only the apex rule is feasible
+    const ApproachRules apexOnly(cone, tiny);
+    EXPECT_FALSE(apexOnly.rules()[0].feasible);
+    EXPECT_TRUE(apexOnly.rules()[2].feasible);
+    EXPECT_EQ(apexOnly.rules()[2].weight, 0.5);
+    EXPECT_FALSE(apexOnly.empty());
+    // explicit weights are used as given
+    ApproachOptions explicitWeights;
+    explicitWeights.ruleWeights = {1.0, 1.0, 1.0};
+    EXPECT_EQ(ApproachRules(can, explicitWeights).rules()[2].weight, 1.0);
+    ApproachOptions bad;
+    bad.circlePreshapeWeight = -1.0;
+    EXPECT_ERROR_MATCHES(ApproachRules(can, bad), "ApproachOptions.circlePreshapeWeight must be finite and >= 0");
+}

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -175,4 +176,153 @@ TEST(GraspProblem, BadStartIsAClearError)
     cfg.start.reset();
     cfg.robot = "/nonexistent.urdf";
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "/nonexistent.urdf: cannot open");
+}
+
+TEST(GraspGoalRegion, CirclePreshapeIsCentredOnTheKnuckles)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    // circumcentre of F3 (A1, 0) and F1/F2 (-A1 cos s, +-(Aw + A1 sin s)), Aw = 0.025, A1 = 0.05, s = 60 deg:
+    // on the G x axis at c = (A1^2 sin^2 s - (Aw + A1 sin s)^2) / (2 A1 (1 + cos s)) = -0.0186 m
+    const double s = M_PI / 3, aw = 0.025, a1 = 0.05;
+    const double expected =
+        (a1 * a1 * std::sin(s) * std::sin(s) - std::pow(aw + a1 * std::sin(s), 2)) / (2.0 * a1 * (1.0 + std::cos(s)));
+    EXPECT_NEAR(expected, -0.0186, 1e-4);
+    for (bool centre : {true, false})
+    {
+        auto cfg = config("shape_cylinder");
+        cfg.goal.centreCirclePreshape = centre;
+        GraspProblem problem(cfg);
+        const auto &region = problem.goalRegion();
+        const auto &rules = region->approachRules().rules();
+        ASSERT_EQ(rules.size(), 3u);
+        for (std::size_t r = 0; r < rules.size(); ++r)
+        {
+            const Eigen::Vector3d off = region->approachOffset(static_cast<int>(r));
+            if (centre && rules[r].spread == spread::circle)
+                EXPECT_LT((off - Eigen::Vector3d(expected, 0.0, 0.0)).norm(), 1e-9) << rules[r].name;
+            else
+                EXPECT_EQ(off, Eigen::Vector3d::Zero()) << rules[r].name;
+        }
+        EXPECT_EQ(region->approachOffset(-1), Eigen::Vector3d::Zero());
+        EXPECT_EQ(region->approachOffset(99), Eigen::Vector3d::Zero());
+        // grasps are still found, and every stored grasp state is valid with the planning (spread 0) hand
+        Grasp g;
+        int found = 0;
+        for (int k = 0; k < 20 && found < 3; ++k)
+            found += region->findGrasp(g) ? 1 : 0;
+        EXPECT_GE(found, 1);
+        for (std::size_t i = 0; i < region->graspCount(); ++i)
+            EXPECT_TRUE(problem.validityChecker()->isValid(region->grasp(i).q));
+    }
+}
+
+TEST(GraspGoalRegion, SlideMayEndAtAnObstacleAroundSmallObjects)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    // shape_sphere: a 0.04 m sphere on the table; from straight above, the open hand (spread 0) passes around it
+    // and its fingertips (0.075 m past G) meet the table before the palm meets the sphere
+    for (double stop : {0.02, -1.0})
+    {
+        auto cfg = config("shape_sphere");
+        cfg.goal.obstacleStopDistance = stop;
+        GraspProblem problem(cfg);
+        const auto &region = problem.goalRegion();
+        EXPECT_EQ(region->options().obstacleStopDistance, stop);
+        Eigen::Isometry3d X_WG0 = Eigen::Isometry3d::Identity();
+        X_WG0.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // G z down
+        X_WG0.translation() = region->targetPose().translation() + Eigen::Vector3d(0, 0, 0.04 + 0.08);
+        Eigen::Isometry3d X_WG;
+        const bool ok = region->slideToContact(X_WG0, spread::twoOpposingOne, X_WG);
+        if (stop < 0.0)
+        {
+            EXPECT_FALSE(ok);
+            continue;
+        }
+        ASSERT_TRUE(ok);
+        // the grasp frame ended near the top of the sphere, the fingertips just above the table top (z 0.72)
+        const double zTop = region->targetPose().translation().z() + 0.04;
+        EXPECT_NEAR(X_WG.translation().z(), 0.72 + 0.075, 3e-3);
+        EXPECT_LE(region->primitive()->signedDistance(region->targetPose().inverse() * X_WG.translation()), 0.02);
+        EXPECT_LT(X_WG.translation().z(), zTop + 0.02);
+    }
+}
+
+TEST(GraspGoalRegion, CirclePreshapeFallbackWhenNothingElseWorks)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(3);
+    {
+        // a can in an open box: the side approaches are blocked, only top (circle-preshape) grasps exist
+        GraspProblem problem(config("motion_bench_maker/box"));
+        const auto &region = problem.goalRegion();
+        EXPECT_FALSE(region->usingFallbackRules());
+        Grasp g;
+        bool found = false;
+        for (int k = 0; k < 60 && !found; ++k)
+            found = region->findGrasp(g);
+        ASSERT_TRUE(found) << region->failureReason();
+        EXPECT_TRUE(region->usingFallbackRules());
+        EXPECT_TRUE(region->acceptingPinches());
+        EXPECT_GE(region->statistics().attempts, region->options().circleFallbackAttempts);
+        EXPECT_EQ(region->fallbackApproachRules().rules()[static_cast<std::size_t>(g.rule)].spread, spread::circle);
+        problem.goalRegion()->clear();
+        EXPECT_FALSE(region->usingFallbackRules());
+        EXPECT_FALSE(region->acceptingPinches());
+    }
+    {
+        GraspProblem problem(config("shape_cylinder"));
+        const auto &region = problem.goalRegion();
+        Grasp g;
+        bool found = false;
+        for (int k = 0; k < 5 && !found; ++k)
+            found = region->findGrasp(g);
+        ASSERT_TRUE(found);
+        EXPECT_FALSE(region->usingFallbackRules());
+        EXPECT_EQ(g.spread, spread::twoOpposingOne);
+    }
+    auto cfg = config("shape_cylinder");
+    cfg.goal.fallbackAttempts = -1;
+    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "fallbackAttempts must be >= 0, got -1");
+    cfg = config("shape_cylinder");
+    cfg.goal.circleFallbackAttempts = -2;
+    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "circleFallbackAttempts must be >= 0, got -2");
+    cfg = config("shape_cylinder");
+    cfg.goal.obstacleStopDistance = std::nan("");
+    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "obstacleStopDistance must be finite");
+}
+
+TEST(GraspGoalRegion, EnclosingGraspsArePreferredOverPinches)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    for (int prefer : {4, 0})
+    {
+        ompl::RNG::setSeed(5);
+        auto cfg = config("shape_cylinder");
+        cfg.goal.preferredMinContacts = prefer;
+        GraspProblem problem(cfg);
+        const auto &region = problem.goalRegion();
+        Grasp g;
+        int found = 0;
+        for (int k = 0; k < 40 && found < 5; ++k)
+            found += region->findGrasp(g) ? 1 : 0;
+        ASSERT_EQ(found, 5);
+        if (prefer == 4 && !region->acceptingPinches())
+        {
+            for (std::size_t i = 0; i < region->graspCount(); ++i)
+                EXPECT_GE(region->grasp(i).contacts.size(), 4u);
+        }
+    }
+    // a lying ellipsoid only admits fingertip pinches: they are accepted once the fallback is active
+    ompl::RNG::setSeed(5);
+    GraspProblem problem(config("shape_ellipsoid"));
+    const auto &region = problem.goalRegion();
+    Grasp g;
+    bool found = false;
+    for (int k = 0; k < 100 && !found; ++k)
+        found = region->findGrasp(g);
+    ASSERT_TRUE(found) << region->failureReason();
+    if (g.contacts.size() < 4u)
+    {
+        EXPECT_TRUE(region->acceptingPinches());
+    }
 }

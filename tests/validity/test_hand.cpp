@@ -1,3 +1,6 @@
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "ompl_grasp/Error.h"
@@ -173,4 +176,47 @@ TEST(GraspScorers, ByNameAndBadInput)
                          "unknown target object 'nope'");
     EXPECT_ERROR_MATCHES(GraspValidityChecker(scene, "ball", createGraspScorer("lp"), Eigen::Vector3d::Zero(), 0.0),
                          "torqueScale");
+}
+
+TEST(BarrettHand, KnucklesFollowTheFacts)
+{
+    // Aw = 25 mm (palm centre to the F1/F2 spread pivots), A1 = 50 mm (pivot to knuckle); knuckles 0.045 m
+    // behind the grasp frame (flexion axes 0.075 m past the flange, G 0.12 m past it)
+    HandFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("ball", {ShapeType::Sphere, {0.03}}, Eigen::Isometry3d::Identity())});
+    BarrettHand hand(scene, 0);
+    for (double s : {0.0, M_PI / 3, M_PI / 2})
+    {
+        const auto k = hand.knuckles_G(s);
+        EXPECT_LT((k[0] - Eigen::Vector3d(-0.05 * std::cos(s), 0.025 + 0.05 * std::sin(s), -0.045)).norm(), 1e-9);
+        EXPECT_LT((k[1] - Eigen::Vector3d(-0.05 * std::cos(s), -0.025 - 0.05 * std::sin(s), -0.045)).norm(), 1e-9);
+        EXPECT_LT((k[2] - Eigen::Vector3d(0.05, 0.0, -0.045)).norm(), 1e-9);
+    }
+}
+
+TEST(GraspValidityChecker, FrictionSafetyFactor)
+{
+    HandFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("can", {ShapeType::Cylinder, {0.12, 0.03}}, f.sideCylinderPose())});
+    const Eigen::Vector3d c = f.X_WG.translation();
+    GraspEvaluation ev;
+    GraspValidityOptions o;
+    EXPECT_EQ(o.frictionSafetyFactor, 1.25);
+    GraspValidityChecker byDefault(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
+    EXPECT_TRUE(byDefault.evaluate(f.q, 0.0, ev)) << ev.reason;  // an enveloping side grasp keeps closure
+    o.frictionSafetyFactor = 1.0;  // off
+    GraspValidityChecker off(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
+    EXPECT_TRUE(off.evaluate(f.q, 0.0, ev)) << ev.reason;
+    o.frictionSafetyFactor = 1e6;  // (almost) frictionless: six soft contacts on a cylinder cannot hold it
+    GraspValidityChecker strict(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
+    EXPECT_FALSE(strict.evaluate(f.q, 0.0, ev));
+    EXPECT_NE(ev.reason.find("no force closure with mu / 1e+06"), std::string::npos) << ev.reason;
+    for (double bad : {0.5, std::nan(""), std::numeric_limits<double>::infinity()})
+    {
+        o.frictionSafetyFactor = bad;
+        EXPECT_ERROR_MATCHES(GraspValidityChecker(scene, "can", createGraspScorer("epsilon"), c, 0.067, o),
+                             "frictionSafetyFactor must be finite and >= 1");
+    }
 }

@@ -85,6 +85,17 @@ namespace ompl_grasp
             affect sample(); candidates() always lists every feasible rule. */
         std::vector<double> ruleWeights;
 
+        /** \brief Factor (>= 0, finite) on the default weights of the circle-preshape rules (sphere_directions,
+            caps, cone apex, capsule ends) while a two-opposing-one rule of the same primitive is feasible; they
+            keep their listed weight when no other rule is feasible, and ruleWeights, when given, is used as is.
+            Default 0: the BH8-280's three knuckles are not equidistant from the palm axis (F3 0.05 m, F1/F2 0.072
+            m at spread 60 deg) and the hand cannot be centred on their circle while the planner's spread-0
+            hand must stay clear of the object, so F3 meets the object first and pushes it out of the hand or
+            over; measured in MuJoCo (bench/physics_rate, 420 grasps) 4 of 154 circle-preshape grasps and 8 of
+            125 with centring held the object, against about 90 % of the two-opposing-one grasps. 1 restores
+            Miller's weights. */
+        double circlePreshapeWeight = 0.0;
+
         /** \brief Throws ompl_grasp::Error naming the field if a value is out of range. */
         void validate() const;
     };
@@ -133,11 +144,18 @@ namespace ompl_grasp
         All frames are in the primitive's frame O (see ApproachCandidate for G). The fingers close in the G x-z
         plane, so a two-opposing-one grasp (spread 0) squeezes the object along G x; "width" below is the
         object's extent that the hand must close around, and rules whose width exceeds
-        ApproachOptions::maxAperture are not feasible. Default weights are given in brackets.
+        ApproachOptions::maxAperture are not feasible. Default weights are given in brackets (circle-preshape
+        rules: times ApproachOptions::circlePreshapeWeight, 0 by default, while a spread-0 rule is feasible).
 
         Rule tables (the index is the rule index of ApproachCandidate::rule):
         - sphere: 0 "sphere_directions" [1]: through the centre along each direction of the direction set
           (sample(): uniform direction), circle preshape, any roll; width = diameter.
+          1 "sphere_two_opposing_one" [1]: the same directions with the two-opposing-one preshape (spread 0), G y
+          (the F1/F2 pair) along the projection of O z (G x along the least aligned axis within 11.5 deg of +-z),
+          both signs: from the side the fingers close in O's x-y plane around a ball resting on a support below
+          it. F3 and F1/F2 close from equal distances (the circle preshape's knuckles are not
+          equidistant from the palm axis, and the hand cannot be centred on them while the spread-0 planning hand
+          must stay clear of the object; see GraspGoalOptions::centreCirclePreshape).
         - ellipsoid: 0 "ellipsoid_principal_axes" [1]: along +-x, +-y, +-z onto the axis end points, G x along
           the shorter of the two other axes (both signs), spread 0; width = twice that semi-axis.
           1 "ellipsoid_surface_normals" [1]: against the outward normal at the points whose normals are the

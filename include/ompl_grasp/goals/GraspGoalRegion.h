@@ -50,6 +50,46 @@ namespace ompl_grasp
         double slideStep = 0.004;          ///< m, step of the open-hand slide toward the object
         double contactGap = 1e-3;          ///< m, the grasp pose stops this far before first contact
         int ikAttempts = 4;                ///< IK restarts per candidate pose
+        /** \brief Centre circle-preshape grasps on the fingers (default true). The three knuckles of the
+            BH8-280 are not equidistant from the palm axis (F3's is 0.05 m away, F1's and F2's, whose spread pivots
+            sit Aw = 25 mm off the axis, about 0.072 m at spread 60 deg), so an object centred on the palm axis is touched by F3 long before F1/F2
+            arrive and is pushed out of (or tipped over in) the hand. With this option every rule with a free roll
+            and spread > 0 (sphere, caps, apex, capsule ends) shifts the sampled hand pose in its G x-y plane so
+            that the approach line through the object passes through the centre of the circle through the three
+            knuckles (computed from the robot model at the rule's preshape: ~18.6 mm from the palm axis toward
+            F1/F2 at 60 deg) instead of through the palm centre. See approachOffset(). The grasp state must also
+            be valid for the planner, whose ArmValidityChecker carries the hand in another configuration (open
+            at spread 0, F1/F2 opposite F3): when that hand would then intersect the target at the slid grasp
+            pose, the offset is reduced to 2/3, 1/3 and finally 0 of its value (one more slide each); a centred
+            grasp's straight approach must also pass the planner's own motion check (SpaceInformation::checkMotion).
+            Only circle-preshape rules are affected, which ApproachOptions::circlePreshapeWeight de-weights by
+            default (see fallbackAttempts). */
+        bool centreCirclePreshape = true;
+        /** \brief Where the open-hand slide may end at an obstacle (m; < 0 disables): when the sliding hand meets
+            an obstacle (typically the table under a small object) before it touches the target, the slide still
+            yields a grasp pose (contactGap before the obstacle) if the grasp frame origin is then at most this far
+            outside the target's surface (signed distance; inside counts as 0), i.e. the open fingers already reach
+            around the object. Default 0.02 m: with the BH8-280's fingertips 0.075 m past G this lets the hand
+            envelop objects lower than the fingers (a 0.04 m sphere on a table) instead of only pinching their
+            top with the fingertips. Closing still rejects fingers that stop at the obstacle
+            (GraspValidityOptions::rejectObstacleContact). */
+        double obstacleStopDistance = 0.02;
+        /** \brief Grasps with fewer contacts than this are passed over until the fallback (fallbackAttempts) is
+            active; <= grasp.minContacts disables the preference. Default 4: the physics check (bench/physics_rate,
+            MuJoCo lift and shake) holds about 96 % of the grasps with >= 4 hand-link contacts (palm and/or
+            proximal links enclosing the object) but only about 60 % of three-fingertip pinches, which tip cones
+            over, let balls roll out and slip on slanted sides. Objects that only admit pinches (a lying ellipsoid,
+            a ball on a table) still get them after fallbackAttempts failed attempts in a row. */
+        int preferredMinContacts = 4;
+        /** \brief Consecutive attempts without a grasp (>= 0) after which the region falls back (until clear())
+            to accepting grasps with fewer than preferredMinContacts contacts. Default 200. */
+        int fallbackAttempts = 200;
+        /** \brief Consecutive attempts without a grasp (>= 0) after which the region also samples (until
+            clear()) the approach rules with Miller's weights for the circle-preshape rules
+            (ApproachOptions::circlePreshapeWeight = 1; fallbackApproachRules()): the circle preshape is
+            de-weighted by default because it rarely holds the object in physics, but some targets can only be
+            grasped with it (a can in an open box: only top grasps). Default 400. */
+        int circleFallbackAttempts = 400;
         /** \brief Probability that sampleGoal() returns a cached grasp instead of searching a new one once
             grasps exist (it always searches while none exist, and reuses one when a search fails). */
         double reuseProbability = 0.0;
@@ -167,6 +207,32 @@ namespace ompl_grasp
         {
             return rules_;
         }
+        /** \brief The rules sampled after GraspGoalOptions::fallbackAttempts attempts without a grasp (the
+            same rule table as approachRules(), circle-preshape rules at Miller's weights). */
+        const ApproachRules &fallbackApproachRules() const
+        {
+            return fallbackRules_;
+        }
+        /** \brief Whether grasps with fewer than GraspGoalOptions::preferredMinContacts contacts are accepted now
+            (reset by clear()). */
+        bool acceptingPinches() const
+        {
+            return fallbackActive_.load();
+        }
+        /** \brief Whether sampling currently uses fallbackApproachRules() (reset by clear()). */
+        bool usingFallbackRules() const
+        {
+            return circleFallbackActive_.load();
+        }
+        /** \brief Offset p_GA (m, in the grasp frame G, z = 0) at which the approach line of \a rule's candidates
+            passes the hand: the sampled pose X_OG of ApproachRules is moved by -R_OG p_GA, so the point of the
+            object that was on the G z axis ends up at p_GA. Zero for rules without a free roll or when
+            GraspGoalOptions::centreCirclePreshape is off; zero for an unknown rule index. */
+        Eigen::Vector3d approachOffset(int rule) const
+        {
+            return rule >= 0 && rule < static_cast<int>(ruleOffsets_G_.size()) ? ruleOffsets_G_[rule]
+                                                                                : Eigen::Vector3d::Zero();
+        }
         const GraspValidityChecker &graspChecker() const
         {
             return *checker_;
@@ -176,8 +242,9 @@ namespace ompl_grasp
         Eigen::Isometry3d preGraspPose(const Eigen::Isometry3d &X_WG) const;
 
         /** \brief Slide the open hand (preshape \a spread) from X_WG0 along +z of G until just before it
-            touches the target. Returns false when an obstacle is met first or the target is never reached;
-            otherwise \a X_WG is the grasp pose. Uses per-thread data. */
+            touches the target. Returns false when an obstacle is met first (unless the grasp frame is then within
+            GraspGoalOptions::obstacleStopDistance of the target: the slide ends just before the obstacle) or the
+            target is never reached; otherwise \a X_WG is the grasp pose. Uses per-thread data. */
         bool slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG) const;
 
     private:
@@ -189,12 +256,17 @@ namespace ompl_grasp
             ompl::RNG rng;
             std::vector<Eigen::Isometry3d> X_GL;  ///< hand link poses in G for the current preshape
             double cachedSpread = -1.0;
+            std::vector<Eigen::Isometry3d> X_GL_plan;  ///< hand link poses in G for the planning hand vector
+            Eigen::VectorXd cachedPlanHand;            ///< the planning hand vector X_GL_plan is for
         };
 
         bool attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local) const;
         void makeChecker();
         void prepareHand(ThreadData &td, double spread) const;
         bool handBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, bool &hitsTarget) const;
+        bool handTouchesTarget(ThreadData &td, const Eigen::Isometry3d &X_WG,
+                               const std::vector<Eigen::Isometry3d> &X_GL) const;
+        bool planningHandClear(ThreadData &td, const Eigen::Isometry3d &X_WG) const;
 
         CollisionScenePtr scene_;
         std::string target_;
@@ -203,14 +275,19 @@ namespace ompl_grasp
         Eigen::Isometry3d X_WO_ = Eigen::Isometry3d::Identity();
         GraspGoalOptions options_;
         ApproachRules rules_;
+        ApproachRules fallbackRules_;
         GraspValidityCheckerPtr checker_;
         std::vector<int> handGeoms_;
+        std::vector<Eigen::Vector3d> ruleOffsets_G_;  ///< approachOffset() per rule
 
         mutable std::mutex mutex_;  ///< protects grasps_, stats_, seedRng_
         mutable std::vector<Grasp> grasps_;
         mutable GraspGoalStatistics stats_;
         mutable ompl::RNG seedRng_;
         mutable std::atomic<bool> exhausted_{false};
+        mutable std::atomic<bool> fallbackActive_{false};
+        mutable std::atomic<bool> circleFallbackActive_{false};
+        mutable long attemptsAtLastGrasp_ = 0;  ///< stats_.attempts when the last grasp was found (mutex_)
         detail::PerThread<ThreadData> data_;
     };
 }  // namespace ompl_grasp

@@ -11,12 +11,6 @@
 
 namespace ompl_grasp
 {
-    /** \brief Time (s) of the rest-to-rest motion along the straight joint-space segment \a a -> \a b under
-        \a limits: with u = (b - a) / L, vs = min_j v_j / |u_j|, as = min_j a_j / |u_j|, it is L / vs + vs / as
-        when the segment is long enough to cruise (L >= vs^2 / as), else 2 sqrt(L / as); 0 for a == b. The
-        same profile TrajectoryBuilder gives a segment between two real corners. Allocates nothing. */
-    double segmentDuration(const ArmVector &a, const ArmVector &b, const TrajectoryLimits &limits);
-
     /** \brief Sum of segmentDuration() over a polyline: the TrajectoryBuilder duration of the path when every
         interior waypoint is a real corner (the usual case after simplification). */
     double polylineDuration(const std::vector<ArmVector> &waypoints, const TrajectoryLimits &limits);

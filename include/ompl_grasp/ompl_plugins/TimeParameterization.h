@@ -143,6 +143,12 @@ namespace ompl_grasp
         std::string toCsv(const std::vector<std::string> &armNames, const std::vector<std::string> &handNames) const;
     };
 
+    /** \brief Time (s) of the rest-to-rest motion along the straight joint-space segment \a a -> \a b under
+        \a limits: with u = (b - a) / L, vs = min_j v_j / |u_j|, as = min_j a_j / |u_j|, it is L / vs + vs / as
+        when the segment is long enough to cruise (L >= vs^2 / as), else 2 sqrt(L / as); 0 for a == b. The
+        same profile TrajectoryBuilder gives a segment between two real corners. Allocates nothing. */
+    double segmentDuration(const ArmVector &a, const ArmVector &b, const TrajectoryLimits &limits);
+
     /** \brief Builds a trajectory phase by phase: arm paths, hand motions, arm paths, ...
 
         Arm paths are time-optimally parameterised under the per-joint velocity and acceleration limits

@@ -94,6 +94,11 @@ namespace ompl_grasp
         Eigen::MatrixXd contactJacobian(const std::vector<Contact> &contacts, ContactModel model,
                                         const HandCloseData &data) const;
 
+        /** \brief Knuckles (origins of the proximal flexion joints bh_j12, bh_j22, bh_j32) of F1, F2, F3 in the
+            grasp frame G (m) with the open hand at \a spread (rad, clamped like preshape()). Pure kinematics of the
+            robot model (allocates; not for hot paths). */
+        std::array<Eigen::Vector3d, 3> knuckles_G(double spread) const;
+
         /** \brief True when \a link is a finger or palm link of this hand. */
         bool isHandLink(int link) const;
 

@@ -29,6 +29,14 @@ namespace ompl_grasp
             internal force; requiring it rejects nearly every multi-contact (enveloping) grasp of this
             underactuated hand. */
         bool requireInternalForceControl = false;
+        /** \brief Friction safety factor k (>= 1; 1 disables): with requireForceClosure, frictional form closure
+            must also hold with every contact's mu divided by k. A grasp whose contact set closes only with mu
+            close to the planner's value (fingertips squeezing a slanted or curved surface, e.g. a cone's side or
+            an ellipsoid above its equator) loses the object once its weight, the shake and the unequal finger
+            forces of the real hand take part of the friction budget. Default 1.25 (mu 0.5 -> 0.4; 1.5 would
+            reject every grasp of the bundled cone, whose 18.4 deg half-angle needs mu >= tan 18.4 deg = 0.33 on
+            its side). */
+        double frictionSafetyFactor = 1.25;
         bool rejectObstacleContact = true;  ///< reject grasps where a finger stopped at an obstacle
         ForceClosureOptions forceClosure;   ///< center / torqueScale / handJacobian are filled in per grasp
         HandCloseOptions hand;
