@@ -82,14 +82,15 @@ namespace ompl_grasp
             a ball on a table) still get them after fallbackAttempts failed attempts in a row. */
         int preferredMinContacts = 4;
         /** \brief Consecutive attempts without a grasp (>= 0) after which the region falls back (until clear())
-            to accepting grasps with fewer than preferredMinContacts contacts. Default 200. */
-        int fallbackAttempts = 200;
+            to accepting grasps with fewer than preferredMinContacts contacts. Default 50 (200 planned the table and box
+            scenes 2-3x slower for the same physics pass rate, measured with bench/physics_rate). */
+        int fallbackAttempts = 50;
         /** \brief Consecutive attempts without a grasp (>= 0) after which the region also samples (until
             clear()) the approach rules with Miller's weights for the circle-preshape rules
             (ApproachOptions::circlePreshapeWeight = 1; fallbackApproachRules()): the circle preshape is
             de-weighted by default because it rarely holds the object in physics, but some targets can only be
-            grasped with it (a can in an open box: only top grasps). Default 400. */
-        int circleFallbackAttempts = 400;
+            grasped with it (a can in an open box: only top grasps). Default 100. */
+        int circleFallbackAttempts = 100;
         /** \brief Probability that sampleGoal() returns a cached grasp instead of searching a new one once
             grasps exist (it always searches while none exist, and reuses one when a search fails). */
         double reuseProbability = 0.0;
