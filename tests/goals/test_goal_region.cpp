@@ -8,32 +8,9 @@
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
-#include "../test_common.h"
+#include "../bundled_scenes.h"
 
 using namespace ompl_grasp;
-
-namespace
-{
-    const char *kScenes[] = {"motion_bench_maker/table",  "motion_bench_maker/box", "motion_bench_maker/bookshelf_small",
-                             "shape_sphere",              "shape_ellipsoid",        "shape_box",
-                             "shape_cylinder",            "shape_capsule",          "shape_cone",
-                             "shape_truncated_cone"};
-
-    GraspProblem::Config config(const std::string &scene)
-    {
-        GraspProblem::Config cfg;
-        cfg.robot = ompl_grasp_test::robotUrdf();
-        cfg.scene = ompl_grasp_test::sourcePath("scenes/" + scene + ".yaml");
-        return cfg;
-    }
-
-    std::string writeTemp(const std::string &name, const std::string &text)
-    {
-        const std::string path = std::string(::testing::TempDir()) + name;
-        std::ofstream(path) << text;
-        return path;
-    }
-}  // namespace
 
 class StockPlannerOnScene : public ::testing::TestWithParam<const char *>
 {
@@ -46,7 +23,7 @@ TEST_P(StockPlannerOnScene, RRTConnectReachesVerifiedGrasp)
     for (int seed = 1; seed <= 10; ++seed)
     {
         ompl::RNG::setSeed(seed);
-        GraspProblem problem(config(GetParam()));
+        GraspProblem problem(ompl_grasp_test::sceneConfig(GetParam()));
         auto &ss = problem.simpleSetup();
         ss.setPlanner(std::make_shared<ompl::geometric::RRTConnect>(ss.getSpaceInformation()));
         if (ss.solve(5.0) != ompl::base::PlannerStatus::EXACT_SOLUTION)
@@ -73,7 +50,7 @@ TEST_P(StockPlannerOnScene, RRTConnectReachesVerifiedGrasp)
     EXPECT_GE(solved, 9) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledScenes, StockPlannerOnScene, ::testing::ValuesIn(kScenes),
+INSTANTIATE_TEST_SUITE_P(BundledScenes, StockPlannerOnScene, ::testing::ValuesIn(ompl_grasp_test::kBundledScenes),
                          [](const ::testing::TestParamInfo<const char *> &info) {
                              std::string n = info.param;
                              for (auto &c : n)
@@ -89,7 +66,7 @@ TEST(GraspGoalRegion, DeterministicGivenSeed)
     for (int run = 0; run < 2; ++run)
     {
         ompl::RNG::setSeed(77);
-        GraspProblem problem(config("shape_cylinder"));
+        GraspProblem problem(ompl_grasp_test::sceneConfig("shape_cylinder"));
         auto goal = problem.goalRegion();
         auto si = problem.spaceInformation();
         ompl::base::State *s = si->allocState();
@@ -108,7 +85,7 @@ TEST(GraspGoalRegion, DeterministicGivenSeed)
 
 TEST(GraspGoalRegion, UnknownTargetIsAClearError)
 {
-    auto cfg = config("motion_bench_maker/table");
+    auto cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/table");
     cfg.target = "Can9";
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "unknown object id 'Can9'");
 }
@@ -129,8 +106,8 @@ ompl_grasp:
   target: Dumbbell
   start: [0, -1.9, 0, 3.0, 0, 0, 0]
 )";
-    auto cfg = config("shape_sphere");
-    cfg.scene = writeTemp("dumbbell.yaml", yaml);
+    auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
+    cfg.scene = ompl_grasp_test::writeTemp("dumbbell.yaml", yaml);
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "target 'Dumbbell' must be a single primitive, it has 2");
 }
 
@@ -149,8 +126,8 @@ ompl_grasp:
   target: FarCan
   start: [0, -1.9, 0, 3.0, 0, 0, 0]
 )";
-    auto cfg = config("shape_sphere");
-    cfg.scene = writeTemp("farcan.yaml", yaml);
+    auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
+    cfg.scene = ompl_grasp_test::writeTemp("farcan.yaml", yaml);
     cfg.goal.maxFailedAttempts = 300;
     GraspProblem problem(cfg);
     auto &ss = problem.simpleSetup();
@@ -166,7 +143,7 @@ ompl_grasp:
 
 TEST(GraspProblem, BadStartIsAClearError)
 {
-    auto cfg = config("motion_bench_maker/table");
+    auto cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/table");
     cfg.start = std::vector<double>{0, 2.5, 0, 0, 0, 0, 0};
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "start state outside the joint limits: wam_j2=2.5");
     cfg.start = std::vector<double>{0, 0, 0};
@@ -189,7 +166,7 @@ TEST(GraspGoalRegion, CirclePreshapeIsCentredOnTheKnuckles)
     EXPECT_NEAR(expected, -0.0186, 1e-4);
     for (bool centre : {true, false})
     {
-        auto cfg = config("shape_cylinder");
+        auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
         cfg.goal.centreCirclePreshape = centre;
         GraspProblem problem(cfg);
         const auto &region = problem.goalRegion();
@@ -223,7 +200,7 @@ TEST(GraspGoalRegion, SlideMayEndAtAnObstacleAroundSmallObjects)
     // and its fingertips (0.075 m past G) meet the table before the palm meets the sphere
     for (double stop : {0.02, -1.0})
     {
-        auto cfg = config("shape_sphere");
+        auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
         cfg.goal.obstacleStopDistance = stop;
         GraspProblem problem(cfg);
         const auto &region = problem.goalRegion();
@@ -253,7 +230,7 @@ TEST(GraspGoalRegion, CirclePreshapeFallbackWhenNothingElseWorks)
     ompl::RNG::setSeed(3);
     {
         // a can in an open box: the side approaches are blocked, only top (circle-preshape) grasps exist
-        GraspProblem problem(config("motion_bench_maker/box"));
+        GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/box"));
         const auto &region = problem.goalRegion();
         EXPECT_FALSE(region->usingFallbackRules());
         Grasp g;
@@ -270,7 +247,7 @@ TEST(GraspGoalRegion, CirclePreshapeFallbackWhenNothingElseWorks)
         EXPECT_FALSE(region->acceptingPinches());
     }
     {
-        GraspProblem problem(config("shape_cylinder"));
+        GraspProblem problem(ompl_grasp_test::sceneConfig("shape_cylinder"));
         const auto &region = problem.goalRegion();
         Grasp g;
         bool found = false;
@@ -280,13 +257,13 @@ TEST(GraspGoalRegion, CirclePreshapeFallbackWhenNothingElseWorks)
         EXPECT_FALSE(region->usingFallbackRules());
         EXPECT_EQ(g.spread, spread::twoOpposingOne);
     }
-    auto cfg = config("shape_cylinder");
+    auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
     cfg.goal.fallbackAttempts = -1;
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "fallbackAttempts must be >= 0, got -1");
-    cfg = config("shape_cylinder");
+    cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
     cfg.goal.circleFallbackAttempts = -2;
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "circleFallbackAttempts must be >= 0, got -2");
-    cfg = config("shape_cylinder");
+    cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
     cfg.goal.obstacleStopDistance = std::nan("");
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "obstacleStopDistance must be finite");
 }
@@ -297,7 +274,7 @@ TEST(GraspGoalRegion, EnclosingGraspsArePreferredOverPinches)
     for (int prefer : {4, 0})
     {
         ompl::RNG::setSeed(5);
-        auto cfg = config("shape_cylinder");
+        auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
         cfg.goal.preferredMinContacts = prefer;
         GraspProblem problem(cfg);
         const auto &region = problem.goalRegion();
@@ -314,7 +291,7 @@ TEST(GraspGoalRegion, EnclosingGraspsArePreferredOverPinches)
     }
     // a lying ellipsoid only admits fingertip pinches: they are accepted once the fallback is active
     ompl::RNG::setSeed(5);
-    GraspProblem problem(config("shape_ellipsoid"));
+    GraspProblem problem(ompl_grasp_test::sceneConfig("shape_ellipsoid"));
     const auto &region = problem.goalRegion();
     Grasp g;
     bool found = false;

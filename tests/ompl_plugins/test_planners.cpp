@@ -12,25 +12,12 @@
 #include "ompl_grasp/ompl_plugins/BiGraspRRT.h"
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 #include "ompl_grasp/ompl_plugins/GraspRRT.h"
-#include "../test_common.h"
+#include "../bundled_scenes.h"
 
 using namespace ompl_grasp;
 
 namespace
 {
-    const char *kScenes[] = {"motion_bench_maker/table",  "motion_bench_maker/box", "motion_bench_maker/bookshelf_small",
-                             "shape_sphere",              "shape_ellipsoid",        "shape_box",
-                             "shape_cylinder",            "shape_capsule",          "shape_cone",
-                             "shape_truncated_cone"};
-
-    GraspProblem::Config config(const std::string &scene)
-    {
-        GraspProblem::Config cfg;
-        cfg.robot = ompl_grasp_test::robotUrdf();
-        cfg.scene = ompl_grasp_test::sourcePath("scenes/" + scene + ".yaml");
-        return cfg;
-    }
-
     template <typename P>
     std::shared_ptr<P> makePlanner(GraspProblem &problem)
     {
@@ -59,12 +46,6 @@ namespace
         EXPECT_LT((ArmStateSpace::toArm(path.getStates().front()) - problem.startState()).norm(), 1e-12);
     }
 
-    std::string writeTemp(const std::string &name, const std::string &text)
-    {
-        const std::string path = std::string(::testing::TempDir()) + name;
-        std::ofstream(path) << text;
-        return path;
-    }
 }  // namespace
 
 class PlannersOnScene : public ::testing::TestWithParam<const char *>
@@ -81,7 +62,7 @@ TEST_P(PlannersOnScene, BiGraspRRTFindsValidGrasps)
     for (int seed = 1; seed <= 3; ++seed)
     {
         ompl::RNG::setSeed(seed);
-        GraspProblem problem(config(GetParam()));
+        GraspProblem problem(ompl_grasp_test::sceneConfig(GetParam()));
         makePlanner<BiGraspRRT>(problem);
         ASSERT_EQ(problem.simpleSetup().solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION) << "seed " << seed;
         expectValidGraspPath(problem);
@@ -94,7 +75,7 @@ TEST_P(PlannersOnScene, GraspRRTFindsValidGrasps)
     for (int seed = 1; seed <= 2; ++seed)
     {
         ompl::RNG::setSeed(seed);
-        GraspProblem problem(config(GetParam()));
+        GraspProblem problem(ompl_grasp_test::sceneConfig(GetParam()));
         makePlanner<GraspRRT>(problem);
         if (problem.simpleSetup().solve(10.0) != ompl::base::PlannerStatus::EXACT_SOLUTION)
             continue;
@@ -104,7 +85,7 @@ TEST_P(PlannersOnScene, GraspRRTFindsValidGrasps)
     EXPECT_GE(solved, 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledScenes, PlannersOnScene, ::testing::ValuesIn(kScenes),
+INSTANTIATE_TEST_SUITE_P(BundledScenes, PlannersOnScene, ::testing::ValuesIn(ompl_grasp_test::kBundledScenes),
                          [](const ::testing::TestParamInfo<const char *> &info) {
                              std::string n = info.param;
                              for (auto &c : n)
@@ -117,7 +98,7 @@ template <typename P>
 std::vector<ArmVector> solvePath(int seed)
 {
     ompl::RNG::setSeed(seed);
-    GraspProblem problem(config("motion_bench_maker/table"));
+    GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/table"));
     makePlanner<P>(problem);
     EXPECT_EQ(problem.simpleSetup().solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
     std::vector<ArmVector> out;
@@ -144,7 +125,7 @@ TEST(Planners, ClearThenSolveAgain)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(3);
-    GraspProblem problem(config("shape_cylinder"));
+    GraspProblem problem(ompl_grasp_test::sceneConfig("shape_cylinder"));
     auto planner = makePlanner<BiGraspRRT>(problem);
     auto &ss = problem.simpleSetup();
     ASSERT_TRUE(ss.solve(5.0));
@@ -175,7 +156,7 @@ TEST(Planners, ParallelPlanWithTwoInstances)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(4);
-    GraspProblem problem(config("motion_bench_maker/table"));
+    GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/table"));
     auto &ss = problem.simpleSetup();
     ss.setup();
     ompl::tools::ParallelPlan pp(ss.getProblemDefinition());
@@ -189,7 +170,7 @@ TEST(Planners, ParallelPlanWithTwoInstances)
 TEST(Planners, ParametersBySetParam)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    GraspProblem problem(config("shape_sphere"));
+    GraspProblem problem(ompl_grasp_test::sceneConfig("shape_sphere"));
     auto p = makePlanner<BiGraspRRT>(problem);
     EXPECT_TRUE(p->params().setParam("new_goal_probability", "0.3"));
     EXPECT_DOUBLE_EQ(p->getNewGoalProbability(), 0.3);
@@ -215,7 +196,7 @@ TEST(Planners, ConfigScorerKeptWhenParamNotSet)
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     for (const char *scorer : {"lp", "harada"})
     {
-        auto cfg = config("shape_cylinder");
+        auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
         cfg.goal.scorer = scorer;
         cfg.goal.grasp.minContacts = 4;
         GraspProblem problem(cfg);
@@ -232,7 +213,7 @@ TEST(Planners, ConfigScorerKeptWhenParamNotSet)
 TEST(Planners, UnsupportedGoal)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    GraspProblem problem(config("shape_sphere"));
+    GraspProblem problem(ompl_grasp_test::sceneConfig("shape_sphere"));
     auto &ss = problem.simpleSetup();
     auto si = ss.getSpaceInformation();
     // a plain goal state: GraspRRT refuses it in setup, BiGraspRRT plans to it (goal-forest RRT-Connect)
@@ -266,8 +247,8 @@ ompl_grasp:
   target: FarBall
   start: [0, -1.9, 0, 3.0, 0, 0, 0]
 )";
-    auto cfg = config("shape_sphere");
-    cfg.scene = writeTemp("farball.yaml", yaml);
+    auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
+    cfg.scene = ompl_grasp_test::writeTemp("farball.yaml", yaml);
     for (int k = 0; k < 2; ++k)
     {
         GraspProblem problem(cfg);
@@ -361,7 +342,7 @@ TEST(Planners, GraspRRTStopsPromptlyWhenTerminated)
     for (long fireAt : {200L, 3000L})
     {
         ompl::RNG::setSeed(11);
-        GraspProblem problem(config("motion_bench_maker/box"));
+        GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/box"));
         auto planner = std::make_shared<GraspRRT>(problem.spaceInformation());
         planner->setGraspProbability(0.5);  // many approaches and hand closings
         const TerminationProbe probe = probeTermination(problem, planner, fireAt);
@@ -384,7 +365,7 @@ TEST(Planners, BiGraspRRTStopsPromptlyWhenTerminated)
     for (long fireAt : {3L, 20L, 40L})
     {
         ompl::RNG::setSeed(12);
-        GraspProblem problem(config("motion_bench_maker/box"));
+        GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/box"));
         auto planner = std::make_shared<BiGraspRRT>(problem.spaceInformation());
         const TerminationProbe probe = probeTermination(problem, planner, fireAt);
         const long step = checksPerRangeStep(problem, planner->getRange());
