@@ -349,8 +349,8 @@ namespace ompl_grasp
         {
             si_->freeState(s);
             ++local.graspRejected;
-            local.lastRejection = "only " + std::to_string(ev.contacts.size()) + " contacts (preferring >= " +
-                                  std::to_string(options_.preferredMinContacts) + " until the fallback)";
+            // a fixed text: assigning it reuses the string's capacity (no formatting per rejected attempt)
+            local.lastRejection = "fewer contacts than preferredMinContacts (passed over until the fallback)";
             return false;
         }
         if (!accepted)

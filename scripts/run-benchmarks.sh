@@ -15,6 +15,13 @@ out="${1:-$root/build/benchmarks}"
 runs="${2:-50}"
 shape_runs="${3:-20}"
 build="${BUILD_DIR:-$root/build}"
+for v in "RUNS=$runs" "SHAPE_RUNS=$shape_runs"; do
+  if ! [[ "${v#*=}" =~ ^[1-9][0-9]*$ ]]; then
+    echo "run-benchmarks: ${v%%=*} must be a positive integer, got '${v#*=}'" >&2
+    echo "usage: $0 [OUT_DIR] [RUNS] [SHAPE_RUNS]" >&2
+    exit 2
+  fi
+done
 [ -x "$build/examples/ompl_grasp_benchmark" ] || "$root/scripts/build.sh" "$build"
 mkdir -p "$out"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'); load: $(cut -d' ' -f1-3 /proc/loadavg); $(date -u +%F)"

@@ -31,6 +31,10 @@ ompl_grasp_add_test(test_ompl_plugins
   ompl_plugins/test_path_shortcut.cpp
   ompl_plugins/test_planners.cpp)
 
+# scripts/run-benchmarks.sh rejects bad run counts before building anything
+add_test(NAME run_benchmarks_bad_arguments
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_run_benchmarks_args.sh ${PROJECT_SOURCE_DIR})
+
 # the bundled URDF passes urdfdom's own checker
 find_program(CHECK_URDF check_urdf)
 if(CHECK_URDF)

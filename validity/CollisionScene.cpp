@@ -25,34 +25,6 @@ namespace ompl_grasp
             return data.result.isCollision();
         }
 
-        /** Half side lengths of a box about the shape frame's origin containing the shape (the FCL geometry of
-            createCollisionGeometry: the frustum's polygon is inscribed in its circles). */
-        Eigen::Vector3d shapeHalfExtents(const ShapeSpec &shape)
-        {
-            const auto &d = shape.dimensions;
-            switch (shape.type)
-            {
-                case ShapeType::Box:
-                    return 0.5 * Eigen::Vector3d(d[0], d[1], d[2]);
-                case ShapeType::Sphere:
-                    return Eigen::Vector3d::Constant(d[0]);
-                case ShapeType::Cylinder:
-                case ShapeType::Cone:
-                    return Eigen::Vector3d(d[1], d[1], 0.5 * d[0]);
-                case ShapeType::Ellipsoid:
-                    return Eigen::Vector3d(d[0], d[1], d[2]);
-                case ShapeType::Capsule:
-                    return Eigen::Vector3d(d[1], d[1], 0.5 * d[0] + d[1]);
-                case ShapeType::TruncatedCone:
-                {
-                    const double r = std::max(d[1], d[2]);
-                    return Eigen::Vector3d(r, r, 0.5 * d[0]);
-                }
-            }
-            const double r = boundingRadius(shape);
-            return Eigen::Vector3d::Constant(r);
-        }
-
         /** World AABB of an oriented box (centre and axes X_WB, half side lengths e) overlaps \a box. */
         inline bool orientedBoxAabbOverlap(const Eigen::Isometry3d &X_WB, const Eigen::Vector3d &e,
                                            const fcl::AABB<double> &box)

@@ -113,32 +113,6 @@ namespace ompl_grasp
             return 0.0;
         }
 
-        /** Half extents of the shape's axis-aligned bounding box in its frame S (all shapes are centred). */
-        Eigen::Vector3d halfExtents(const ShapeSpec &s)
-        {
-            const auto &d = s.dimensions;
-            switch (s.type)
-            {
-                case ShapeType::Box:
-                    return Eigen::Vector3d(d[0], d[1], d[2]) / 2.0;
-                case ShapeType::Sphere:
-                    return Eigen::Vector3d::Constant(d[0]);
-                case ShapeType::Cylinder:
-                case ShapeType::Cone:
-                    return Eigen::Vector3d(d[1], d[1], d[0] / 2.0);
-                case ShapeType::Ellipsoid:
-                    return Eigen::Vector3d(d[0], d[1], d[2]);
-                case ShapeType::Capsule:
-                    return Eigen::Vector3d(d[1], d[1], d[0] / 2.0 + d[1]);
-                case ShapeType::TruncatedCone:
-                {
-                    const double r = std::max(d[1], d[2]);
-                    return Eigen::Vector3d(r, r, d[0] / 2.0);
-                }
-            }
-            return Eigen::Vector3d::Zero();
-        }
-
         /** Writes MJCF geoms (and the mesh assets they need). */
         class MjcfWriter
         {
@@ -364,7 +338,7 @@ namespace ompl_grasp
                     for (const auto &c : l.collisions)
                     {
                         const double m = lm.mass * shapeVolume(c.shape) / volume;
-                        const double r = halfExtents(c.shape).norm();
+                        const double r = shapeHalfExtents(c.shape).norm();
                         lm.inertia += 0.4 * m * r * r + m * (c.X_LS.translation() - lm.com).squaredNorm();
                     }
                 }
@@ -810,7 +784,7 @@ namespace ompl_grasp
             for (const auto &prim : obj.primitives)
             {
                 const Eigen::Isometry3d X_OS = X_OW * prim.X_WS;
-                const Eigen::Vector3d e = halfExtents(prim.shape);
+                const Eigen::Vector3d e = shapeHalfExtents(prim.shape);
                 for (int a = 0; a < 3; ++a)
                     for (int sgn = -1; sgn <= 1; sgn += 2)
                         points.push_back(X_OS * (sgn * e[a] * Eigen::Vector3d::Unit(a)));

@@ -1,5 +1,6 @@
 #include "ompl_grasp/validity/Shape.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fcl/geometry/shape/box.h>
@@ -170,5 +171,31 @@ namespace ompl_grasp
                 return std::hypot(0.5 * d[0], std::max(d[1], d[2]));
         }
         return 0.0;
+    }
+
+    Eigen::Vector3d shapeHalfExtents(const ShapeSpec &shape)
+    {
+        shape.validate();
+        const auto &d = shape.dimensions;
+        switch (shape.type)
+        {
+            case ShapeType::Box:
+                return 0.5 * Eigen::Vector3d(d[0], d[1], d[2]);
+            case ShapeType::Sphere:
+                return Eigen::Vector3d::Constant(d[0]);
+            case ShapeType::Cylinder:
+            case ShapeType::Cone:
+                return Eigen::Vector3d(d[1], d[1], 0.5 * d[0]);
+            case ShapeType::Ellipsoid:
+                return Eigen::Vector3d(d[0], d[1], d[2]);
+            case ShapeType::Capsule:
+                return Eigen::Vector3d(d[1], d[1], 0.5 * d[0] + d[1]);
+            case ShapeType::TruncatedCone:
+            {
+                const double r = std::max(d[1], d[2]);
+                return Eigen::Vector3d(r, r, 0.5 * d[0]);
+            }
+        }
+        return Eigen::Vector3d::Constant(boundingRadius(shape));
     }
 }  // namespace ompl_grasp

@@ -57,7 +57,18 @@ namespace
 }  // namespace
 
 using PlannerFactory = Quiet;
-using Execution_ = Quiet;
+/** Seeded: ctest runs each case in its own process, and the planner does not check that a grasp can be
+    lifted (on the table scene about 1 grasp in 3 cannot: the elbow meets a box), so unseeded runs would test
+    the lift only by chance. Seed 2 plans a liftable grasp. */
+class Execution_ : public Quiet
+{
+protected:
+    void SetUp() override
+    {
+        Quiet::SetUp();
+        ompl::RNG::setSeed(2);
+    }
+};
 using PlanRunnerTest = Quiet;
 
 TEST_F(PlannerFactory, EveryNameMakesThatPlanner)
@@ -120,10 +131,6 @@ TEST_F(PlannerFactory, BadScorerAndTimeLimitAreErrors)
 
 TEST_F(Execution_, TrajectoryPhasesDurationsAndBound)
 {
-    // Seeded (ctest runs each case in its own process): the planner does not check that a grasp can be
-    // lifted, and on the table scene about 1 grasp in 3 cannot (the elbow meets a box), so an unseeded run
-    // would test the lift only by chance. Seed 2 plans a liftable grasp.
-    ompl::RNG::setSeed(2);
     GraspProblem problem(tableConfig());
     const GraspResult grasp = solve(problem);
     ASSERT_TRUE(grasp.valid) << grasp.reason;

@@ -90,36 +90,10 @@ namespace
                                 "[{position: " + position + ", orientation: " + orientation + "}]")});
     }
 
-    /// Half extents of the shape's bounding box in its own frame S.
-    Eigen::Vector3d localHalfExtents(const ShapeSpec &s)
-    {
-        const auto &d = s.dimensions;
-        switch (s.type)
-        {
-            case ShapeType::Box:
-                return 0.5 * Eigen::Vector3d(d[0], d[1], d[2]);
-            case ShapeType::Sphere:
-                return Eigen::Vector3d::Constant(d[0]);
-            case ShapeType::Cylinder:
-            case ShapeType::Cone:
-                return Eigen::Vector3d(d[1], d[1], 0.5 * d[0]);
-            case ShapeType::Ellipsoid:
-                return Eigen::Vector3d(d[0], d[1], d[2]);
-            case ShapeType::Capsule:
-                return Eigen::Vector3d(d[1], d[1], 0.5 * d[0] + d[1]);
-            case ShapeType::TruncatedCone:
-            {
-                const double r = std::max(d[1], d[2]);
-                return Eigen::Vector3d(r, r, 0.5 * d[0]);
-            }
-        }
-        return Eigen::Vector3d::Zero();
-    }
-
     /// Horizontal distance from point (x, y) to the world-frame bounding box footprint of a primitive.
     double footprintDistance(const ScenePrimitive &p, double x, double y)
     {
-        const Eigen::Vector3d half = p.X_WS.rotation().cwiseAbs() * localHalfExtents(p.shape);
+        const Eigen::Vector3d half = p.X_WS.rotation().cwiseAbs() * shapeHalfExtents(p.shape);
         const Eigen::Vector3d c = p.X_WS.translation();
         const double dx = std::max(0.0, std::abs(x - c.x()) - half.x());
         const double dy = std::max(0.0, std::abs(y - c.y()) - half.y());
@@ -158,6 +132,20 @@ namespace
 
 // ---------------------------------------------------------------------------------------------
 // Valid input
+
+TEST(Shape, HalfExtentsPerTypeAndBadInput)
+{
+    auto he = [](ShapeType t, std::vector<double> d) { return shapeHalfExtents(ShapeSpec{t, std::move(d)}); };
+    EXPECT_TRUE(he(ShapeType::Box, {0.1, 0.2, 0.3}).isApprox(Eigen::Vector3d(0.05, 0.1, 0.15)));
+    EXPECT_TRUE(he(ShapeType::Sphere, {0.04}).isApprox(Eigen::Vector3d::Constant(0.04)));
+    EXPECT_TRUE(he(ShapeType::Cylinder, {0.12, 0.03}).isApprox(Eigen::Vector3d(0.03, 0.03, 0.06)));
+    EXPECT_TRUE(he(ShapeType::Cone, {0.1, 0.04}).isApprox(Eigen::Vector3d(0.04, 0.04, 0.05)));
+    EXPECT_TRUE(he(ShapeType::Ellipsoid, {0.05, 0.03, 0.02}).isApprox(Eigen::Vector3d(0.05, 0.03, 0.02)));
+    EXPECT_TRUE(he(ShapeType::Capsule, {0.1, 0.02}).isApprox(Eigen::Vector3d(0.02, 0.02, 0.07)));
+    EXPECT_TRUE(he(ShapeType::TruncatedCone, {0.1, 0.02, 0.04}).isApprox(Eigen::Vector3d(0.04, 0.04, 0.05)));
+    EXPECT_THROW(he(ShapeType::Box, {0.1, 0.0, 0.3}), Error);
+    EXPECT_THROW(he(ShapeType::Sphere, {std::nan("")}), Error);
+}
 
 TEST(Scene, ParsesMotionBenchMakerFormat)
 {
@@ -390,7 +378,7 @@ TEST(BundledScenes, ShapeScenesHaveTheirShape)
         EXPECT_EQ(t.primitives[0].shape.type, type);
         // The target rests on the table top (upper surface z = 0.72).
         const Eigen::Vector3d half = t.primitives[0].X_WS.rotation().cwiseAbs() *
-                                     localHalfExtents(t.primitives[0].shape);
+                                     shapeHalfExtents(t.primitives[0].shape);
         EXPECT_NEAR(t.primitives[0].X_WS.translation().z() - half.z(), 0.72, 1e-12);
         // The distractor is at least 0.2 m from the target (bounding boxes).
         const ScenePrimitive &dist = s.object("Distractor").primitives[0];

@@ -60,6 +60,11 @@ namespace ompl_grasp
 
     /** \brief Radius of the smallest origin-centred sphere containing the shape (m). */
     double boundingRadius(const ShapeSpec &shape);
+
+    /** \brief Half side lengths (m) of the axis-aligned box in the shape's frame S that contains the shape (all
+        shapes are centred at the origin of S; the frustum's FCL polygon is inscribed in its circles, so it is
+        contained too). Throws ompl_grasp::Error for invalid specs. */
+    Eigen::Vector3d shapeHalfExtents(const ShapeSpec &shape);
 }  // namespace ompl_grasp
 
 #endif
