@@ -6,12 +6,14 @@
 
    Usage: physics_rate [--runs N] [--time SECONDS] [--seed S] [--scenes a,b,...] [--scorers a,b,...]
                        [--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N]
-                       [--lock] [--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre] [--verbose]
+                       [--lock] [--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre]
+                       [--circle-weight W] [--fallbacks PINCH,CIRCLE] [--fallback-pinches N] [--verbose]
    --min-contacts N sets BiGraspRRT's min_contacts (default: the planner's 3); --lock sets
    PhysicsOptions::lockProximalOnBreakaway = true; --mu-safety, --obstacle-stop, --prefer-contacts and --no-centre
    set GraspValidityOptions::frictionSafetyFactor, GraspGoalOptions::obstacleStopDistance (< 0 disables),
-   GraspGoalOptions::preferredMinContacts and GraspGoalOptions::centreCirclePreshape = false (ablations of the
-   acceptance and sampling options).
+   GraspGoalOptions::preferredMinContacts and GraspGoalOptions::centreCirclePreshape = false, --circle-weight
+   ApproachOptions::circlePreshapeWeight, --fallbacks GraspGoalOptions::fallbackAttempts,circleFallbackAttempts and
+   --fallback-pinches GraspGoalOptions::fallbackPinches (ablations of the acceptance and sampling options).
    OMPL's RNG is seeded once (--seed, default 1): the whole program is deterministic for given arguments, and runs
    differ from each other because they continue the random stream. */
 
@@ -98,6 +100,9 @@ int main(int argc, char **argv)
     double obstacleStop = -2.0;  // < -1: GraspGoalOptions' default
     bool centre = true;
     int preferContacts = -1;     // < 0: GraspGoalOptions' default
+    double circleWeight = -1.0;  // < 0: ApproachOptions' default
+    int fallback = -1, circleFallback = -1;  // < 0: GraspGoalOptions' defaults
+    int fallbackPinches = -1;                // < 0: GraspGoalOptions' default
     std::vector<std::string> scenes, scorers{"epsilon", "lp", "harada"};
     ompl_grasp::PhysicsOptions options;
     for (int i = 1; i < argc; ++i)
@@ -137,6 +142,21 @@ int main(int argc, char **argv)
             preferContacts = std::atoi(next().c_str());
         else if (a == "--no-centre")
             centre = false;
+        else if (a == "--fallback-pinches")
+            fallbackPinches = std::atoi(next().c_str());
+        else if (a == "--circle-weight")
+            circleWeight = std::atof(next().c_str());
+        else if (a == "--fallbacks")
+        {
+            const std::vector<std::string> f = splitList(next());
+            if (f.size() != 2)
+            {
+                std::cerr << "--fallbacks needs two comma-separated counts (pinch,circle)\n";
+                return 2;
+            }
+            fallback = std::atoi(f[0].c_str());
+            circleFallback = std::atoi(f[1].c_str());
+        }
         else if (a == "--lock")
             options.lockProximalOnBreakaway = true;
         else if (a == "--close-speed")
@@ -147,7 +167,8 @@ int main(int argc, char **argv)
         {
             std::cerr << "usage: physics_rate [--runs N] [--time S] [--seed S] [--scenes a,b] [--scorers a,b] "
                          "[--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N] [--lock] "
-                         "[--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre] [--verbose]\n";
+                         "[--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre] [--circle-weight W] [--fallbacks A,B] "
+                         "[--fallback-pinches N] [--verbose]\n";
             return 2;
         }
     }
@@ -190,6 +211,14 @@ int main(int argc, char **argv)
                 cfg.goal.centreCirclePreshape = centre;
                 if (preferContacts >= 0)
                     cfg.goal.preferredMinContacts = preferContacts;
+                if (circleWeight >= 0.0)
+                    cfg.goal.approach.circlePreshapeWeight = circleWeight;
+                if (fallback >= 0)
+                    cfg.goal.fallbackAttempts = fallback;
+                if (circleFallback >= 0)
+                    cfg.goal.circleFallbackAttempts = circleFallback;
+                if (fallbackPinches >= 0)
+                    cfg.goal.fallbackPinches = fallbackPinches;
                 ompl_grasp::GraspProblem problem(cfg);
                 auto planner = std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation());
                 planner->setScorer(scorer);  // the planner applies its own scorer parameter in solve()

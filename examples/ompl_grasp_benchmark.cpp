@@ -210,7 +210,7 @@ int main(int argc, char **argv)
                     quality = num(g.quality);
                     if (!noExecution)
                     {
-                        const tools::Execution ex = tools::computeExecution(problem, g);
+                        const tools::Execution ex = tools::computeExecution(problem, g, common.execution);
                         if (ex.ok)
                         {
                             exec = num(ex.trajectory.duration);

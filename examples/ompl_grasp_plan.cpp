@@ -58,7 +58,7 @@ int main(int argc, char **argv)
         for (const std::string &p : common.params)
             opt.params.push_back(tools::parseKeyValue(p, "--param"));
         opt.validatePhysics = common.validatePhysics;
-        record = tools::runPlan(opt);
+        record = tools::runPlan(opt, common.execution);
     }
     catch (const Error &e)
     {

@@ -243,8 +243,9 @@ namespace ompl_grasp
         class CapRule final : public ApproachRule
         {
         public:
-            CapRule(std::string name, double weight, double zc, double sigma, double offsetRadius, bool fits)
-              : ApproachRule(std::move(name), weight, spread::circle, true)
+            CapRule(std::string name, double weight, double zc, double sigma, double offsetRadius, bool fits,
+                    double spreadAngle = spread::circle)
+              : ApproachRule(std::move(name), weight, spreadAngle, true)
               , zc_(zc)
               , sigma_(sigma)
               , offsetRadius_(offsetRadius)
@@ -451,6 +452,7 @@ namespace ompl_grasp
         if (maxRoll > kPi)
             throwError("ApproachOptions.maxRoll must be <= pi, got ", maxRoll);
         checkFinite("circlePreshapeWeight", circlePreshapeWeight, 0.0, true);
+        checkFinite("capPinchWeight", capPinchWeight, 0.0, true);
         for (std::size_t i = 0; i < ruleWeights.size(); ++i)
             if (!std::isfinite(ruleWeights[i]) || ruleWeights[i] < 0.0)
                 throwError("ApproachOptions.ruleWeights[", i, "] must be finite and >= 0, got ", ruleWeights[i]);
@@ -536,6 +538,18 @@ namespace ompl_grasp
                                                                2.0 * rt <= aperture));
                 else
                     rules_.push_back(std::make_shared<CapRule>(prefix + "_apex", 0.5, 0.5 * h, 1.0, 0.0, true));
+                if (type == ShapeType::Cylinder)
+                {
+                    // the caps with the two-opposing-one preshape as well: the fingers close on the vertical
+                    // side next to the cap, F1/F2 opposite F3 (centred, so no finger arrives first), the palm
+                    // on the cap; for a standing can the top grasp that needs no circle preshape
+                    rules_.push_back(std::make_shared<CapRule>(prefix + "_bottom_cap_pinch", o.capPinchWeight, -0.5 * h, -1.0,
+                                                               capOffset(rb), 2.0 * rb <= aperture,
+                                                               spread::twoOpposingOne));
+                    rules_.push_back(std::make_shared<CapRule>(prefix + "_top_cap_pinch", o.capPinchWeight, 0.5 * h, 1.0,
+                                                               capOffset(rt), 2.0 * rt <= aperture,
+                                                               spread::twoOpposingOne));
+                }
                 break;
             }
         }

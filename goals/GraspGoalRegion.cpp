@@ -2,11 +2,13 @@
 
 #include <array>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 #include <ompl/base/SpaceInformation.h>
 
 #include "ompl_grasp/Error.h"
@@ -54,9 +56,22 @@ namespace ompl_grasp
 
     }  // namespace
 
-    GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, std::uint_fast32_t seed)
-      : robot(*scene.robot()), collision(scene), rng(seed), X_GL(scene.robot()->links().size())
+    GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, std::uint_fast32_t seed,
+                                            ompl::base::SpaceInformationPtr spaceInformation)
+      : si(std::move(spaceInformation))
+      , state(si->allocState())
+      , preState(si->allocState())
+      , robot(*scene.robot())
+      , collision(scene)
+      , rng(seed)
+      , X_GL(scene.robot()->links().size())
     {
+    }
+
+    GraspGoalRegion::ThreadData::~ThreadData()
+    {
+        si->freeState(state);
+        si->freeState(preState);
     }
 
     GraspGoalRegion::GraspGoalRegion(const ompl::base::SpaceInformationPtr &si, CollisionScenePtr scene,
@@ -81,12 +96,16 @@ namespace ompl_grasp
               std::lock_guard<std::mutex> lock(mutex_);
               seed = static_cast<std::uint_fast32_t>(seedRng_.uniformInt(1, std::numeric_limits<int>::max()));
           }
-          return std::make_unique<ThreadData>(*scene_, seed);
+          return std::make_unique<ThreadData>(*scene_, seed, si_);
       })
     {
         setThreshold(options_.threshold);
         if (options_.attemptsPerSample < 1)
             throwError("GraspGoalRegion: attemptsPerSample must be >= 1, got ", options_.attemptsPerSample);
+        if (options_.fallbackPinches < 0)
+            throwError("GraspGoalRegion: fallbackPinches must be >= 0, got ", options_.fallbackPinches);
+        if (options_.ikCollisionRetries < 0)
+            throwError("GraspGoalRegion: ikCollisionRetries must be >= 0, got ", options_.ikCollisionRetries);
         if (options_.maxFailedAttempts < 1)
             throwError("GraspGoalRegion: maxFailedAttempts must be >= 1, got ", options_.maxFailedAttempts);
         if (options_.fallbackAttempts < 0)
@@ -109,6 +128,7 @@ namespace ompl_grasp
         for (std::size_t g = 0; g < scene_->robotGeometries().size(); ++g)
             if (scene_->robotGeometries()[g].isHand)
                 handGeoms_.push_back(static_cast<int>(g));
+        reach_ = computeArmReach(*scene_->robot());
     }
 
     void GraspGoalRegion::setAcceptance(const std::string &scorer, double minQuality, int minContacts)
@@ -231,12 +251,100 @@ namespace ompl_grasp
         return !handTouchesTarget(td, X_WG, td.X_GL_plan);
     }
 
+    namespace
+    {
+        /** Distance (m, >= 0; infinity if never) the centre \a c can travel along the unit \a z before it enters
+            \a box inflated by \a r on every side (a superset of where a sphere of radius r overlaps the box). */
+        double entryDistance(const Eigen::Vector3d &c, const Eigen::Vector3d &z, double r, const fcl::AABB<double> &box)
+        {
+            double enter = 0.0, leave = std::numeric_limits<double>::infinity();
+            for (int i = 0; i < 3; ++i)
+            {
+                const double lo = box.min_[i] - r, hi = box.max_[i] + r;
+                if (std::abs(z[i]) < 1e-12)
+                {
+                    if (c[i] < lo || c[i] > hi)
+                        return std::numeric_limits<double>::infinity();
+                    continue;
+                }
+                double t0 = (lo - c[i]) / z[i], t1 = (hi - c[i]) / z[i];
+                if (t0 > t1)
+                    std::swap(t0, t1);
+                enter = std::max(enter, t0);
+                leave = std::min(leave, t1);
+            }
+            return enter > leave ? std::numeric_limits<double>::infinity() : enter;
+        }
+    }  // namespace
+
+    bool GraspGoalRegion::slideStepBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, double s,
+                                           bool &hitsTarget) const
+    {
+        // handBlocked() at slide position s, skipping the (hand geometry, object) pairs proven apart there:
+        // the slide is a pure translation along z, so a pair at distance d stays apart for the next d metres.
+        // Each skipped pair would have tested free, so the outcome equals handBlocked()'s at every step.
+        const auto &rg = scene_->robotGeometries();
+        const auto &og = scene_->objectGeometries();
+        CollisionData &cd = td.collision;
+        const Eigen::Vector3d z = X_WG.linear().col(2);
+        const Eigen::Isometry3d X_OW = X_WO_.inverse();
+        const double margin = 1e-6;  // m, against rounding in the bounds
+        hitsTarget = false;
+        bool obstacle = false;
+        for (std::size_t gi = 0; gi < handGeoms_.size(); ++gi)
+        {
+            const int g = handGeoms_[gi];
+            const Eigen::Isometry3d X = X_WG * td.X_GL[rg[g].link] * rg[g].X_LS;
+            for (std::size_t oi = 0; oi < og.size(); ++oi)
+            {
+                const ObjectGeometry &o = og[oi];
+                const ObjectMode mode = scene_->objectMode(o.object);
+                const bool isTarget = o.object == targetIndex_;
+                if (!isTarget && mode != ObjectMode::Obstacle)
+                    continue;
+                if (isTarget && hitsTarget)
+                    continue;
+                double &freeUntil = td.slideFreeUntil[gi * og.size() + oi];
+                if (s < freeUntil)
+                    continue;
+                if (!detail::sphereOverlapsBox(X.translation(), rg[g].radius, o.aabb))
+                {
+                    freeUntil = s + entryDistance(X.translation(), z, rg[g].radius, o.aabb) - margin;
+                    continue;
+                }
+                if (isTarget)
+                {
+                    // the primitive's exact distance bounds the distance to the target's collision geometry
+                    // (the same shape, or for a frustum an inscribed polyhedron) from below
+                    const double clear = primitive_->signedDistance(X_OW * X.translation()) - rg[g].radius;
+                    if (clear > margin)
+                    {
+                        freeUntil = s + clear - margin;
+                        continue;
+                    }
+                }
+                cd.result.clear();
+                fcl::collide(rg[g].geometry.get(), X, o.geometry.get(), o.X_WS, cd.request, cd.result);
+                if (cd.result.isCollision())
+                {
+                    if (isTarget)
+                        hitsTarget = true;
+                    else
+                        obstacle = true;
+                }
+            }
+            if (obstacle)
+                return true;
+        }
+        return false;
+    }
+
     bool GraspGoalRegion::slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG) const
     {
         ThreadData &td = data_.local();
         prepareHand(td, spread);
         const Eigen::Vector3d z = X_WG0.linear().col(2);
-        const double maxTravel = options_.approach.standoff + 2.0 * primitive_->boundingRadius() + 0.05;
+        const double maxTravel = slideTravel();
         bool touching = false;
         auto at = [&](double s) {
             Eigen::Isometry3d X = X_WG0;
@@ -247,9 +355,12 @@ namespace ompl_grasp
             return false;  // blocked or already touching at the stand-off
         double free = 0.0, hit = -1.0;
         const Eigen::Isometry3d X_OW = X_WO_.inverse();
+        td.slideFreeUntil.assign(handGeoms_.size() * scene_->objectGeometries().size(), 0.0);
         for (double s = options_.slideStep; s <= maxTravel; s += options_.slideStep)
         {
-            if (handBlocked(td, at(s), touching))
+            const bool blocked = options_.slideSkipsClearPairs ? slideStepBlocked(td, at(s), s, touching)
+                                                               : handBlocked(td, at(s), touching);
+            if (blocked)
             {
                 // an obstacle before the target: the end of the slide only if the open fingers reach around it
                 if (!(options_.obstacleStopDistance >= 0.0) ||
@@ -280,6 +391,11 @@ namespace ompl_grasp
         return true;
     }
 
+    double GraspGoalRegion::slideTravel() const
+    {
+        return options_.approach.standoff + 2.0 * primitive_->boundingRadius() + 0.05;
+    }
+
     Eigen::Isometry3d GraspGoalRegion::preGraspPose(const Eigen::Isometry3d &X_WG) const
     {
         Eigen::Isometry3d X = X_WG;
@@ -287,8 +403,9 @@ namespace ompl_grasp
         return X;
     }
 
-    bool GraspGoalRegion::attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local) const
+    bool GraspGoalRegion::attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local, bool &passedOver) const
     {
+        passedOver = false;
         ++local.attempts;
         const ApproachCandidate cand = (circleFallbackActive_.load() ? fallbackRules_ : rules_).sample(td.rng);
         if (cand.rule < 0)
@@ -298,6 +415,18 @@ namespace ompl_grasp
         }
         const Eigen::Isometry3d X_WGc = X_WO_ * cand.X_OG;
         const Eigen::Vector3d &offset = ruleOffsets_G_[static_cast<std::size_t>(cand.rule)];
+        // Reachability first (a few flops): when no pose of the whole slide (or of its centred variants, at most
+        // |offset| away) can be reached by the arm, neither the slide nor IK are worth running.
+        const IkRequest ikDefaults;
+        if (!reach_.mayReachAlong(X_WGc, slideTravel(), ikDefaults.positionTolerance + offset.norm(),
+                                  ikDefaults.orientationTolerance))
+        {
+            ++local.ikFailed;
+            const double v = reach_.violationAlong(X_WGc, slideTravel());
+            if (local.closestIkError < 0.0 || v < local.closestIkError)
+                local.closestIkError = v;
+            return false;
+        }
         Eigen::Isometry3d X_WG;
         bool slid = false, centred = false;
         if (offset.squaredNorm() == 0.0)
@@ -320,6 +449,7 @@ namespace ompl_grasp
         IkRequest req;
         req.X_WF = X_WG;
         req.maxAttempts = options_.ikAttempts;
+        req.reach = &reach_;
         IkResult ik;
         auto t0 = std::chrono::steady_clock::now();
         const bool ikOk = solveIk(model, td.robot, req, td.rng, ik);
@@ -332,30 +462,43 @@ namespace ompl_grasp
             return false;
         }
         const Eigen::VectorXd preshape = checker_->hand().preshape(cand.spread);
-        ompl::base::State *s = si_->allocState();
-        ArmStateSpace::copyFromArm(ik.q, s);
-        const bool armOk = !inCollision(*scene_, td.collision, ik.q, preshape) && si_->isValid(s);
+        ompl::base::State *s = td.state;  // per-thread scratch: nothing is allocated per attempt
+        bool armOk = false;
+        for (int retry = 0;; ++retry)
+        {
+            ArmStateSpace::copyFromArm(ik.q, s);
+            armOk = !inCollision(*scene_, td.collision, ik.q, preshape) && si_->isValid(s);
+            if (armOk || retry >= options_.ikCollisionRetries)
+                break;
+            // the slide is paid for: another IK solution (another elbow / redundancy branch) may be clear
+            t0 = std::chrono::steady_clock::now();
+            const bool again = solveIk(model, td.robot, req, td.rng, ik);
+            local.timeIk += detail::secondsSince(t0);
+            if (!again)
+                break;
+        }
         if (!armOk)
         {
-            si_->freeState(s);
             ++local.armInCollision;
             return false;
         }
-        GraspEvaluation ev;
+        GraspEvaluation &ev = td.evaluation;
         t0 = std::chrono::steady_clock::now();
         const bool accepted = checker_->evaluate(ik.q, cand.spread, ev);
         local.timeScoring += detail::secondsSince(t0);
-        if (accepted && static_cast<int>(ev.contacts.size()) < options_.preferredMinContacts && !fallbackActive_.load())
+        const bool passOver =
+            accepted && static_cast<int>(ev.contacts.size()) < options_.preferredMinContacts && !fallbackActive_.load();
+        if (passOver)
         {
-            si_->freeState(s);
             ++local.graspRejected;
             // a fixed text: assigning it reuses the string's capacity (no formatting per rejected attempt)
             local.lastRejection = "fewer contacts than preferredMinContacts (passed over until the fallback)";
-            return false;
+            if (options_.fallbackPinches <= 0)
+                return false;
+            // otherwise checked to the end and kept in reserve for the fallback (findGrasp)
         }
         if (!accepted)
         {
-            si_->freeState(s);
             ++local.graspRejected;
             local.lastRejection = ev.reason;
             return false;
@@ -365,6 +508,7 @@ namespace ompl_grasp
         preReq.X_WF = preGraspPose(X_WG);
         preReq.seed = &ik.q;
         preReq.maxAttempts = 2;
+        preReq.reach = &reach_;
         IkResult pre;
         t0 = std::chrono::steady_clock::now();
         const bool preOk = solveIk(model, td.robot, preReq, td.rng, pre);
@@ -374,7 +518,7 @@ namespace ompl_grasp
         {
             // The arm travels with the planning hand (the validity checker's); at the pre-grasp the spread
             // turns to the preshape, then the hand approaches along G z with the preshape.
-            ompl::base::State *p = si_->allocState();
+            ompl::base::State *p = td.preState;
             ArmStateSpace::copyFromArm(pre.q, p);
             approachOk = si_->isValid(p);
             // A hand shifted onto the knuckle circle moves the planning hand (spread 0) off the palm axis too:
@@ -382,7 +526,6 @@ namespace ompl_grasp
             // path and its checks use it).
             if (approachOk && centred)
                 approachOk = si_->checkMotion(p, s);
-            si_->freeState(p);
             const int spreadSteps = std::max(1, static_cast<int>(std::ceil(std::abs(cand.spread) / 0.1)));
             for (int k = 1; k <= spreadSteps && approachOk; ++k)
                 approachOk = !inCollision(*scene_, td.collision, pre.q,
@@ -394,10 +537,10 @@ namespace ompl_grasp
                 approachOk = !inCollision(*scene_, td.collision, qk, preshape);
             }
         }
-        si_->freeState(s);
         if (!approachOk)
         {
-            ++local.preGraspFailed;
+            if (!passOver)
+                ++local.preGraspFailed;
             return false;
         }
         grasp.q = ik.q;
@@ -414,6 +557,11 @@ namespace ompl_grasp
         grasp.internalForceMargin = ev.internalForceMargin;
         grasp.rule = cand.rule;
         grasp.approachDistance = options_.approach.standoff;
+        if (passOver)
+        {
+            passedOver = true;
+            return false;
+        }
         ++local.found;
         return true;
     }
@@ -427,11 +575,31 @@ namespace ompl_grasp
         ThreadData &td = data_.local();
         GraspGoalStatistics local;
         bool ok = false;
+        // passed-over grasps (all checks passed but preferredMinContacts): the best is kept for the fallback, and
+        // fallbackPinches of them activate it
+        long pinchesNeeded = std::numeric_limits<long>::max();
+        if (options_.fallbackPinches > 0)
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            pinchesNeeded = options_.fallbackPinches - passedOverCount_;
+        }
+        bool haveReserve = false;
+        long passedHere = 0;
         for (int a = 0; a < options_.attemptsPerSample && !ok; ++a)
         {
             if (interrupted && interrupted())
                 break;
-            ok = attempt(td, grasp, local);
+            bool passed = false;
+            ok = attempt(td, grasp, local, passed);
+            if (passed)
+            {
+                ++passedHere;
+                if (!haveReserve || grasp.quality > td.reserve.quality)
+                    td.reserve = grasp;
+                haveReserve = true;
+                if (passedHere >= pinchesNeeded)
+                    break;
+            }
         }
         local.timeTotal = detail::secondsSince(t0);
         if (out)
@@ -458,19 +626,40 @@ namespace ompl_grasp
             stats_.closestIkError = local.closestIkError;
         if (!local.lastRejection.empty())
             stats_.lastRejection = local.lastRejection;
+        if (haveReserve)
+        {
+            if (!haveReserve_ || td.reserve.quality > reserve_.quality)
+                reserve_ = td.reserve;
+            haveReserve_ = true;
+            passedOverCount_ += passedHere;
+        }
         if (ok)
         {
             grasps_.push_back(grasp);
             attemptsAtLastGrasp_ = stats_.attempts;
         }
-        else if (grasps_.empty() && stats_.attempts >= options_.maxFailedAttempts)
-            exhausted_ = true;
-        // the fallbacks: after so many consecutive attempts without a grasp (latched until clear())
+        // the fallbacks (latched until clear()): after so many consecutive attempts without a grasp, or (pinches)
+        // after fallbackPinches passed-over grasps
         const long sinceLastGrasp = stats_.attempts - attemptsAtLastGrasp_;
-        if (sinceLastGrasp >= options_.fallbackAttempts)
+        if (sinceLastGrasp >= options_.fallbackAttempts ||
+            (options_.fallbackPinches > 0 && passedOverCount_ >= options_.fallbackPinches))
             fallbackActive_ = true;
         if (sinceLastGrasp >= options_.circleFallbackAttempts)
             circleFallbackActive_ = true;
+        if (!ok && fallbackActive_ && haveReserve_)
+        {
+            // the pinch fallback is on: the best passed-over grasp is a grasp now
+            grasp = reserve_;
+            haveReserve_ = false;
+            ok = true;
+            grasps_.push_back(grasp);
+            attemptsAtLastGrasp_ = stats_.attempts;
+            ++stats_.found;
+            if (out)
+                ++out->found;
+        }
+        if (!ok && grasps_.empty() && stats_.attempts >= options_.maxFailedAttempts)
+            exhausted_ = true;
         return ok;
     }
 
@@ -623,6 +812,8 @@ namespace ompl_grasp
         fallbackActive_ = false;
         circleFallbackActive_ = false;
         attemptsAtLastGrasp_ = 0;
+        haveReserve_ = false;
+        passedOverCount_ = 0;
     }
 
     GraspGoalStatistics GraspGoalRegion::statistics() const

@@ -61,6 +61,27 @@ namespace ompl_grasp
                     ++k;
             }
         }
+
+        /** The same with the blended duration of the whole path (not additive over segments). */
+        void dropWaypointsBlended(std::vector<ArmVector> &path, const TrajectoryLimits &limits, double minGain,
+                                  MotionChecker &check, std::vector<ArmVector> &candidate)
+        {
+            std::size_t k = 1;
+            double current = blendedPathDuration(path, limits);
+            while (k + 1 < path.size())
+            {
+                candidate = path;
+                candidate.erase(candidate.begin() + static_cast<std::ptrdiff_t>(k));
+                const double after = blendedPathDuration(candidate, limits);
+                if (after < current - minGain && check(path[k - 1], path[k + 1]))
+                {
+                    path.swap(candidate);
+                    current = after;
+                }
+                else
+                    ++k;
+            }
+        }
     }  // namespace
 
     std::vector<ArmVector> shortcutForDuration(const ompl::base::SpaceInformationPtr &si,
@@ -82,8 +103,11 @@ namespace ompl_grasp
         if (path.size() < 3)
             return path;
         MotionChecker check(si);
-        dropWaypoints(path, limits, options.minGain, check);
         std::vector<ArmVector> candidate;
+        if (options.blended)
+            dropWaypointsBlended(path, limits, options.minGain, check, candidate);
+        else
+            dropWaypoints(path, limits, options.minGain, check);
         for (int attempt = 0; attempt < options.attempts && path.size() >= 3; ++attempt)
         {
             const int segments = static_cast<int>(path.size()) - 1;
@@ -97,6 +121,18 @@ namespace ompl_grasp
             const double s2 = rng.uniform01();
             const ArmVector p = path[i] + s1 * (path[i + 1] - path[i]);
             const ArmVector q = path[j] + s2 * (path[j + 1] - path[j]);
+            if (options.blended)
+            {
+                candidate.assign(path.begin(), path.begin() + i + 1);
+                candidate.push_back(p);
+                candidate.push_back(q);
+                candidate.insert(candidate.end(), path.begin() + j + 1, path.end());
+                if (!(blendedPathDuration(candidate, limits) < blendedPathDuration(path, limits) - options.minGain) ||
+                    !check(p, q))
+                    continue;
+                path.swap(candidate);
+                continue;
+            }
             double before = 0.0;
             for (int k = i; k <= j; ++k)
                 before += segmentDuration(path[k], path[k + 1], limits);
@@ -110,7 +146,10 @@ namespace ompl_grasp
             candidate.insert(candidate.end(), path.begin() + j + 1, path.end());
             path.swap(candidate);
         }
-        dropWaypoints(path, limits, options.minGain, check);
+        if (options.blended)
+            dropWaypointsBlended(path, limits, options.minGain, check, candidate);
+        else
+            dropWaypoints(path, limits, options.minGain, check);
         path.front() = waypoints.front();
         path.back() = waypoints.back();
         return path;

@@ -128,18 +128,18 @@ namespace ompl_grasp
             return vertices;
         }
 
-        TrajectoryPiece makePiece(double t0, double t1, const ArmVector &q0, const ArmVector &q1,
-                                  const ArmVector &direction, double sd0, double sdd, const Eigen::VectorXd &hand0,
-                                  const Eigen::VectorXd &hand1)
+        TrajectoryPiece makePiece(double t0, double t1, const ArmVector &q0, const ArmVector &q1, const ArmVector &v0,
+                                  const ArmVector &acc, const Eigen::VectorXd &hand0, const Eigen::VectorXd &hand1,
+                                  bool blend = false)
         {
             TrajectoryPiece p;
             p.t0 = t0;
             p.t1 = t1;
             p.q0 = q0;
             p.q1 = q1;
-            p.direction = direction;
-            p.sd0 = sd0;
-            p.sdd = sdd;
+            p.v0 = v0;
+            p.acc = acc;
+            p.blend = blend;
             p.hand0 = hand0;
             p.hand1 = hand1;
             return p;
@@ -182,18 +182,315 @@ namespace ompl_grasp
                 const double peak = std::sqrt(length * as);
                 ta = peak / as;
                 const ArmVector mid = P + 0.5 * delta;
-                pieces.push_back(makePiece(t, t + ta, P, mid, u, 0.0, as, hand, hand));
-                pieces.push_back(makePiece(t + ta, t + 2.0 * ta, mid, Q, u, peak, -as, hand, hand));
+                pieces.push_back(makePiece(t, t + ta, P, mid, ArmVector::Zero(), u * as, hand, hand));
+                pieces.push_back(makePiece(t + ta, t + 2.0 * ta, mid, Q, u * peak, -u * as, hand, hand));
                 t += 2.0 * ta;
                 return;
             }
             const double tc = (length - 2.0 * da) / vs;
             const ArmVector A = P + delta * (da / length);
             const ArmVector B = Q - delta * (da / length);
-            pieces.push_back(makePiece(t, t + ta, P, A, u, 0.0, as, hand, hand));
-            pieces.push_back(makePiece(t + ta, t + ta + tc, A, B, u, vs, 0.0, hand, hand));
-            pieces.push_back(makePiece(t + ta + tc, t + 2.0 * ta + tc, B, Q, u, vs, -as, hand, hand));
+            pieces.push_back(makePiece(t, t + ta, P, A, ArmVector::Zero(), u * as, hand, hand));
+            pieces.push_back(makePiece(t + ta, t + ta + tc, A, B, u * vs, ArmVector::Zero(), hand, hand));
+            pieces.push_back(makePiece(t + ta + tc, t + 2.0 * ta + tc, B, Q, u * vs, -u * as, hand, hand));
             t += 2.0 * ta + tc;
+        }
+
+        /* Duration (s) of a blend that changes the joint velocities from a to b at the acceleration limits:
+           max_j |b_j - a_j| / amax_j. */
+        double blendDuration(const ArmVector &a, const ArmVector &b, const ArmVector &amax)
+        {
+            double tb = 0.0;
+            for (int j = 0; j < kArmDof; ++j)
+                tb = std::max(tb, std::abs(b[j] - a[j]) / amax[j]);
+            return tb;
+        }
+
+        /* Growth factor of a segment's time per blend shrink (CornerBlending::maxShrinks). */
+        constexpr double kShrinkFactor = 1.5;
+        /* Sweeps of the overlap repair before giving up on blending (then every corner stops). */
+        constexpr int kMaxRepairSweeps = 200;
+
+        /* The blended execution of a polyline w[0..n] (Craig's linear segments with parabolic blends): per
+           segment i its time T[i] between the waypoint times of w[i] and w[i+1] and its velocity v[i] =
+           (w[i+1] - w[i]) / T[i]; per vertex k the blend durations tbIn[k] (arriving) and tbOut[k] (leaving).
+           At a blended corner tbIn = tbOut is one blend centred on the waypoint time; at a stop (always the
+           first and last vertex) the arm brakes to rest at w[k] in tbIn and starts again in tbOut, which adds
+           (tbIn + tbOut) / 2 to the time. Segment i is feasible when tbOut[i] / 2 + tbIn[i + 1] / 2 <= T[i]. */
+        class BlendPlan
+        {
+        public:
+            BlendPlan(const std::vector<ArmVector> &w, const TrajectoryLimits &limits)
+              : w_(&w), limits_(&limits), n_(w.size() - 1), base_(n_), T_(n_), v_(n_), stop_(n_ + 1, 0),
+                level_(n_ + 1, 0), floorBefore_(n_ + 1, 0.0), floorAfter_(n_ + 1, 0.0), tbIn_(n_ + 1, 0.0),
+                tbOut_(n_ + 1, 0.0)
+            {
+                stop_.front() = stop_.back() = 1;
+                for (std::size_t i = 0; i < n_; ++i)
+                    base_[i] = ((*w_)[i + 1] - (*w_)[i]).cwiseAbs().cwiseQuotient(limits_->maxVelocity).maxCoeff();
+            }
+
+            /* Segment times from the velocity limits and the corners' shrinks (time floors of their two
+               segments), overlaps repaired; blend times. */
+            void schedule()
+            {
+                for (std::size_t i = 0; i < n_; ++i)
+                {
+                    T_[i] = std::max(base_[i], std::max(floorAfter_[i], floorBefore_[i + 1]));
+                    v_[i] = ((*w_)[i + 1] - (*w_)[i]) / T_[i];
+                }
+                bool feasible = false;
+                for (int sweep = 0; sweep < kMaxRepairSweeps && !feasible; ++sweep)
+                {
+                    feasible = true;
+                    for (std::size_t i = 0; i < n_; ++i)
+                        if (need(i, T_[i]) > T_[i])
+                        {
+                            repair(i);
+                            feasible = false;
+                        }
+                }
+                if (!feasible)
+                {
+                    // never seen; a stop at every corner is always feasible after one repair per segment
+                    std::fill(stop_.begin(), stop_.end(), 1);
+                    for (std::size_t i = 0; i < n_; ++i)
+                        if (need(i, T_[i]) > T_[i])
+                            repair(i);
+                }
+                for (std::size_t k = 0; k <= n_; ++k)
+                {
+                    const ArmVector before = k > 0 ? v_[k - 1] : ArmVector::Zero();
+                    const ArmVector after = k < n_ ? v_[k] : ArmVector::Zero();
+                    if (stop_[k])
+                    {
+                        tbIn_[k] = blendDuration(before, ArmVector::Zero(), limits_->maxAcceleration);
+                        tbOut_[k] = blendDuration(ArmVector::Zero(), after, limits_->maxAcceleration);
+                    }
+                    else
+                        tbIn_[k] = tbOut_[k] = blendDuration(before, after, limits_->maxAcceleration);
+                }
+            }
+
+            /* Total time (s) of the last schedule(). */
+            double duration() const
+            {
+                double t = 0.0;
+                for (std::size_t i = 0; i < n_; ++i)
+                    t += T_[i];
+                for (std::size_t k = 0; k <= n_; ++k)
+                    if (stop_[k])
+                        t += 0.5 * (tbIn_[k] + tbOut_[k]);
+                return t;
+            }
+
+            /* The blend of interior corner k of the last schedule(): q(s) = q0 + v_k-1 s + acc s^2 / 2 for s in
+               [0, tb]. */
+            void blendAt(std::size_t k, ArmVector &q0, ArmVector &v0, ArmVector &acc, double &tb) const
+            {
+                tb = tbIn_[k];
+                v0 = v_[k - 1];
+                q0 = (*w_)[k] - v_[k - 1] * (0.5 * tb);
+                acc = tb > 0.0 ? ArmVector((v_[k] - v_[k - 1]) / tb) : ArmVector::Zero();
+            }
+
+            /* Append the pieces from time t (advanced to the end). */
+            void append(const Eigen::VectorXd &hand, double &t, std::vector<TrajectoryPiece> &pieces) const
+            {
+                const ArmVector zero = ArmVector::Zero();
+                auto push = [&](double span, const ArmVector &q0, const ArmVector &q1, const ArmVector &v0,
+                                const ArmVector &acc, bool blend) {
+                    if (!(span > 0.0))
+                        return;
+                    pieces.push_back(makePiece(t, t + span, q0, q1, v0, acc, hand, hand, blend));
+                    t += span;
+                };
+                for (std::size_t k = 0; k <= n_; ++k)
+                {
+                    if (stop_[k])
+                    {
+                        if (k > 0 && tbIn_[k] > 0.0)
+                            push(tbIn_[k], (*w_)[k] - v_[k - 1] * (0.5 * tbIn_[k]), (*w_)[k], v_[k - 1],
+                                 -v_[k - 1] / tbIn_[k], false);
+                        if (k < n_ && tbOut_[k] > 0.0)
+                            push(tbOut_[k], (*w_)[k], (*w_)[k] + v_[k] * (0.5 * tbOut_[k]), zero, v_[k] / tbOut_[k], false);
+                    }
+                    else if (tbIn_[k] > 0.0)
+                        push(tbIn_[k], (*w_)[k] - v_[k - 1] * (0.5 * tbIn_[k]), (*w_)[k] + v_[k] * (0.5 * tbIn_[k]),
+                             v_[k - 1], (v_[k] - v_[k - 1]) / tbIn_[k], true);
+                    if (k < n_)
+                    {
+                        const double hs = 0.5 * tbOut_[k], he = 0.5 * tbIn_[k + 1];
+                        push(T_[k] - hs - he, (*w_)[k] + v_[k] * hs, (*w_)[k + 1] - v_[k] * he, v_[k], zero, false);
+                    }
+                }
+            }
+
+            std::size_t corners() const
+            {
+                return n_ - 1;
+            }
+            bool stopped(std::size_t k) const
+            {
+                return stop_[k] != 0;
+            }
+            int level(std::size_t k) const
+            {
+                return level_[k];
+            }
+            /* Corner k becomes a stop; its shrinks are undone. */
+            void setStop(std::size_t k)
+            {
+                stop_[k] = 1;
+                floorBefore_[k] = floorAfter_[k] = 0.0;
+            }
+            /* Shrink the blend at corner k: its two segments at least kShrinkFactor times slower than in the
+               last schedule(). */
+            void shrink(std::size_t k)
+            {
+                ++level_[k];
+                floorBefore_[k] = kShrinkFactor * T_[k - 1];
+                floorAfter_[k] = kShrinkFactor * T_[k];
+            }
+            /* Largest per-joint speed (rad/s) in the blend at corner k. */
+            double blendSpeed(std::size_t k) const
+            {
+                return v_[k - 1].cwiseAbs().cwiseMax(v_[k].cwiseAbs()).maxCoeff();
+            }
+
+        private:
+            /* Blend time the segment i needs at time T (its neighbours' velocities fixed): half its start and
+               half its end blend. */
+            double need(std::size_t i, double T) const
+            {
+                const ArmVector vi = ((*w_)[i + 1] - (*w_)[i]) / T;
+                const ArmVector zero = ArmVector::Zero();
+                const ArmVector &before = stop_[i] ? zero : v_[i - 1];
+                const ArmVector &after = stop_[i + 1] ? zero : v_[i + 1];
+                return 0.5 * (blendDuration(before, vi, limits_->maxAcceleration) +
+                              blendDuration(vi, after, limits_->maxAcceleration));
+            }
+
+            /* Slow segment i to (nearly) the shortest time at which its blends fit: double until they do, then
+               bisect; ends on the feasible side. */
+            void repair(std::size_t i)
+            {
+                double lo = T_[i], hi = 2.0 * T_[i];
+                for (int k = 0; k < 200 && need(i, hi) > hi; ++k)
+                {
+                    lo = hi;
+                    hi *= 2.0;
+                }
+                for (int k = 0; k < 60 && hi - lo > 1e-12 * hi; ++k)
+                {
+                    const double mid = 0.5 * (lo + hi);
+                    if (need(i, mid) > mid)
+                        lo = mid;
+                    else
+                        hi = mid;
+                }
+                T_[i] = hi;
+                v_[i] = ((*w_)[i + 1] - (*w_)[i]) / hi;
+            }
+
+            const std::vector<ArmVector> *w_;
+            const TrajectoryLimits *limits_;
+            std::size_t n_;
+            std::vector<double> base_, T_;
+            std::vector<ArmVector> v_;
+            std::vector<char> stop_;
+            std::vector<int> level_;
+            std::vector<double> floorBefore_, floorAfter_;  // per corner: time floors of its two segments (s)
+            std::vector<double> tbIn_, tbOut_;
+        };
+
+        /* A blend as checked: start, initial velocity, acceleration, duration. */
+        struct CheckedBlend
+        {
+            ArmVector q0 = ArmVector::Zero(), v0 = ArmVector::Zero(), acc = ArmVector::Zero();
+            double tb = -1.0;
+            bool valid = false;
+        };
+
+        /* The blend at corner k of \a plan passes blending.isValid at states no more than blending.resolution rad
+           apart in every joint (both ends included). \a cache holds the last blend checked at this corner: an
+           identical blend is not checked again. */
+        bool blendValid(const BlendPlan &plan, std::size_t k, const CornerBlending &blending, CheckedBlend &cache)
+        {
+            ArmVector q0, v0, acc;
+            double tb;
+            plan.blendAt(k, q0, v0, acc, tb);
+            if (!(tb > 0.0))
+                return true;
+            if (tb == cache.tb && q0 == cache.q0 && v0 == cache.v0 && acc == cache.acc)
+                return cache.valid;
+            cache.q0 = q0;
+            cache.v0 = v0;
+            cache.acc = acc;
+            cache.tb = tb;
+            // the joint speeds change linearly in the blend: no joint moves faster than at its ends
+            const double travel = plan.blendSpeed(k) * tb;
+            const int steps = std::max(1, static_cast<int>(std::ceil(travel / blending.resolution)));
+            ArmVector q;
+            cache.valid = true;
+            for (int m = 0; m <= steps && cache.valid; ++m)
+            {
+                const double s = tb * m / steps;
+                q = q0 + v0 * s + (0.5 * s * s) * acc;
+                cache.valid = blending.isValid(q);
+            }
+            return cache.valid;
+        }
+
+        /* The blended execution of the polyline \a vertices (real corners only): every corner blended, then,
+           while a blend is rejected, that corner shrunk (if faster than stopping) or stopped. Appends the pieces
+           from t; counts blended and stopped corners. */
+        void appendBlended(const std::vector<ArmVector> &vertices, const Eigen::VectorXd &hand,
+                           const TrajectoryLimits &limits, const CornerBlending &blending, double &t,
+                           std::vector<TrajectoryPiece> &pieces, int &blended, int &stopped)
+        {
+            BlendPlan plan(vertices, limits);
+            plan.schedule();
+            std::vector<CheckedBlend> cache(vertices.size());
+            const std::size_t corners = plan.corners();
+            // each round escalates one corner by one step: at most (maxShrinks + 1) rounds per corner
+            for (std::size_t round = 0; round <= corners * static_cast<std::size_t>(blending.maxShrinks + 1); ++round)
+            {
+                std::size_t rejected = 0;
+                for (std::size_t k = 1; k <= corners && rejected == 0; ++k)
+                    if (!plan.stopped(k) && !blendValid(plan, k, blending, cache[k]))
+                        rejected = k;
+                if (rejected == 0)
+                    break;
+                BlendPlan stopPlan = plan;
+                stopPlan.setStop(rejected);
+                stopPlan.schedule();
+                bool shrunk = false;
+                if (plan.level(rejected) < blending.maxShrinks)
+                {
+                    BlendPlan shrinkPlan = plan;
+                    shrinkPlan.shrink(rejected);
+                    shrinkPlan.schedule();
+                    if (shrinkPlan.duration() < stopPlan.duration())
+                    {
+                        plan = std::move(shrinkPlan);
+                        shrunk = true;
+                    }
+                }
+                if (!shrunk)
+                    plan = std::move(stopPlan);
+            }
+            // greedy choices can in rare cases end slower than stopping everywhere: never slower than that
+            BlendPlan allStops(vertices, limits);
+            for (std::size_t k = 1; k <= corners; ++k)
+                allStops.setStop(k);
+            allStops.schedule();
+            if (allStops.duration() < plan.duration())
+                plan = std::move(allStops);
+            blended = stopped = 0;
+            for (std::size_t k = 1; k <= corners; ++k)
+                ++(plan.stopped(k) ? stopped : blended);
+            plan.append(hand, t, pieces);
         }
 
         /* State on one piece at time t (clamped into the piece). */
@@ -203,9 +500,9 @@ namespace ompl_grasp
             const double tau = std::min(std::max(t - p.t0, 0.0), span);
             const bool atEnd = !(tau < span);
             if (q)
-                *q = atEnd ? p.q1 : ArmVector(p.q0 + p.direction * (p.sd0 * tau + 0.5 * p.sdd * tau * tau));
+                *q = atEnd ? p.q1 : ArmVector(p.q0 + p.v0 * tau + (0.5 * tau * tau) * p.acc);
             if (qd)
-                *qd = p.direction * (p.sd0 + p.sdd * tau);
+                *qd = p.v0 + p.acc * tau;
             if (hand)
             {
                 if (atEnd)
@@ -280,6 +577,37 @@ namespace ompl_grasp
         if (length >= vs * vs / as)
             return length / vs + vs / as;
         return 2.0 * std::sqrt(length / as);
+    }
+
+    double blendedPathDuration(const std::vector<ArmVector> &waypoints, const TrajectoryLimits &limits)
+    {
+        limits.validate();
+        for (std::size_t i = 0; i < waypoints.size(); ++i)
+            for (int j = 0; j < kArmDof; ++j)
+                if (!std::isfinite(waypoints[i][j]))
+                    throwError("blendedPathDuration: waypoints[", i, "][", j, "]: expected a finite joint value (rad), got ",
+                               waypoints[i][j]);
+        if (waypoints.size() < 2)
+            return 0.0;
+        const std::vector<ArmVector> vertices =
+            straightSegments(waypoints, std::max(limits.pathTolerance, kRoundingTolerance));
+        if (vertices.size() < 2)
+            return 0.0;
+        if (vertices.size() == 2)
+            return segmentDuration(vertices[0], vertices[1], limits);
+        BlendPlan plan(vertices, limits);
+        plan.schedule();
+        return plan.duration();
+    }
+
+    void CornerBlending::validate() const
+    {
+        if (!std::isfinite(resolution) || !(resolution > 0.0))
+            throwError("CornerBlending.resolution: expected a finite check resolution > 0 (rad), got ", resolution);
+        if (maxShrinks < 0 || maxShrinks > 20)
+            throwError("CornerBlending.maxShrinks: expected 0 .. 20, got ", maxShrinks);
+        if (enabled && !isValid)
+            throwError("CornerBlending.isValid: empty validity callback (required when blending is enabled)");
     }
 
     ArmVector wamConservativeVelocity()
@@ -426,9 +754,17 @@ namespace ompl_grasp
     }
 
     void TrajectoryBuilder::addArmPath(const std::vector<ArmVector> &waypoints, const Eigen::VectorXd &hand,
-                                       const std::string &phase)
+                                       const std::string &phase, const CornerBlending &blending)
     {
         const std::string prefix = phasePrefix(phase);
+        try
+        {
+            blending.validate();
+        }
+        catch (const Error &e)
+        {
+            throwError(prefix, e.what());
+        }
         if (waypoints.empty())
             throwError(prefix, "waypoints: empty path (expected at least 1 waypoint)");
         for (std::size_t i = 0; i < waypoints.size(); ++i)
@@ -466,11 +802,15 @@ namespace ompl_grasp
         const std::size_t before = pieces_.size();
         const std::vector<ArmVector> vertices =
             straightSegments(path, std::max(limits_.pathTolerance, kRoundingTolerance));
-        for (std::size_t i = 0; i + 1 < vertices.size(); ++i)
-            appendSegment(vertices[i], vertices[i + 1], hand_, limits_, time_, pieces_);
+        int blended = 0, stopped = 0;
+        if (blending.enabled && vertices.size() >= 3)
+            appendBlended(vertices, hand_, limits_, blending, time_, pieces_, blended, stopped);
+        else
+            for (std::size_t i = 0; i + 1 < vertices.size(); ++i)
+                appendSegment(vertices[i], vertices[i + 1], hand_, limits_, time_, pieces_);
         if (pieces_.size() == before)
-            pieces_.push_back(makePiece(time_, time_, path.back(), path.back(), ArmVector::Zero(), 0.0, 0.0, hand_,
-                                        hand_));
+            pieces_.push_back(makePiece(time_, time_, path.back(), path.back(), ArmVector::Zero(), ArmVector::Zero(),
+                                        hand_, hand_));
 
         TrajectoryPhase record;
         record.name = phase;
@@ -478,6 +818,8 @@ namespace ompl_grasp
         record.end = time_;
         record.armMotion = true;
         record.lowerBound = lowerBound;
+        record.blendedCorners = blended;
+        record.stoppedCorners = stopped;
         phases_.push_back(record);
         armMotionDuration_ += time_ - start;
         lowerBound_ += lowerBound;
@@ -508,7 +850,8 @@ namespace ompl_grasp
         const double travel = maxAbsDifference(to, hand_);
         const double span = travel / handSpeed;
         const double start = time_;
-        pieces_.push_back(makePiece(start, start + span, arm_, arm_, ArmVector::Zero(), 0.0, 0.0, hand_, to));
+        pieces_.push_back(
+            makePiece(start, start + span, arm_, arm_, ArmVector::Zero(), ArmVector::Zero(), hand_, to));
         time_ = start + span;
         hand_ = to;
 

@@ -26,6 +26,9 @@ namespace ompl_grasp
             app.add_option("--param", values.params, paramHelp);
             app.add_option("--scorer", p.scorer, "grasp scorer: epsilon, lp or harada (default epsilon)");
             app.add_flag("--validate-physics", values.validatePhysics, physicsHelp);
+            app.add_flag("--no-blend", values.noBlend,
+                         "stop at every corner of the transfer (default: parabolic corner blends, each checked for "
+                         "collisions; a rejected one becomes a stop)");
             app.add_flag("--verbose", values.verbose, "show OMPL's informational messages");
         }
 
@@ -60,6 +63,7 @@ namespace ompl_grasp
                 values.plan.basePose = BasePose{values.base[0], values.base[1], values.base[2], values.base[3]};
             if (!values.start.empty())
                 values.plan.start = values.start;
+            values.execution.blendCorners = !values.noBlend;
         }
     }  // namespace tools
 }  // namespace ompl_grasp

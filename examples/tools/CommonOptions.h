@@ -1,5 +1,5 @@
 /* ompl_grasp tools: the command-line options ompl_grasp_plan and ompl_grasp_benchmark share (robot, scene,
-   target, base, start, time, seed, param, scorer, validate-physics, verbose) and their handling. */
+   target, base, start, time, seed, param, scorer, validate-physics, no-blend, verbose) and their handling. */
 #ifndef OMPL_GRASP_EXAMPLES_TOOLS_COMMON_OPTIONS_H
 #define OMPL_GRASP_EXAMPLES_TOOLS_COMMON_OPTIONS_H
 
@@ -23,11 +23,15 @@ namespace ompl_grasp
             std::vector<std::string> params;  ///< --param texts, unparsed (the tools read them differently)
             unsigned int seed = 1;            ///< --seed, >= 1
             bool validatePhysics = false;     ///< --validate-physics
+            bool noBlend = false;             ///< --no-blend
             bool verbose = false;             ///< --verbose
+            /** \brief Execution options for computeExecution() / runPlan(): the defaults, with
+                blendCorners = !noBlend after applyCommonOptions(). */
+            ExecutionOptions execution;
         };
 
         /** \brief Add --robot, --scene, --target, --base, --start, --time, --seed, --param, --scorer,
-            --validate-physics and --verbose to \a app, storing into \a values. \a paramHelp is the help text of
+            --validate-physics, --no-blend and --verbose to \a app, storing into \a values. \a paramHelp is the help text of
             --param (its form differs: key=value or PLANNER.key=value); \a physicsHelp that of
             --validate-physics. */
         void addCommonOptions(CLI::App &app, CommonOptions &values, const std::string &paramHelp,
@@ -40,8 +44,8 @@ namespace ompl_grasp
         /** \brief Check the shared values and set the process up: throws ompl_grasp::Error for seed 0
             ("--seed must be >= 1"), --validate-physics in a build without MuJoCo (message
             physicsUnavailableMessage()); then ompl::RNG::setSeed(seed) (call before anything random is created),
-            OMPL's log level (warnings, or information with --verbose), and copies base and start into
-            values.plan. */
+            OMPL's log level (warnings, or information with --verbose), copies base and start into
+            values.plan and sets values.execution.blendCorners = !noBlend. */
         void applyCommonOptions(CommonOptions &values);
     }  // namespace tools
 }  // namespace ompl_grasp

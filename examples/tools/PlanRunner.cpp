@@ -259,12 +259,14 @@ namespace ompl_grasp
                 }
             }
 
-            /** Turn the hand linearly in time from \a from to \a to over [0, T] (the transfer phase): pieces and
-                samples in that interval get the interpolated hand. */
-            void blendHand(Trajectory &t, double T, const Eigen::VectorXd &from, const Eigen::VectorXd &to)
+            /** Turn the hand linearly in time from \a from to \a to over [t0, t1] within the transfer phase [0, T]
+                (held at \a from before t0, at \a to after t1): pieces and samples of [0, T] get that hand (a piece
+                across t0 or t1 moves its hand linearly between its ends: continuous, never faster). */
+            void blendHand(Trajectory &t, double T, double t0, double t1, const Eigen::VectorXd &from,
+                           const Eigen::VectorXd &to)
             {
                 auto at = [&](double time) -> Eigen::VectorXd {
-                    const double s = std::min(1.0, std::max(0.0, time / T));
+                    const double s = t1 > t0 ? std::min(1.0, std::max(0.0, (time - t0) / (t1 - t0))) : 1.0;
                     return from + (to - from) * s;
                 };
                 for (TrajectoryPiece &p : t.pieces)
@@ -427,6 +429,8 @@ namespace ompl_grasp
                 throwError("ExecutionOptions.spreadSpeed must be finite and > 0, got ", options.spreadSpeed);
             if (!(options.liftTolerance > 0.0) || !std::isfinite(options.liftTolerance))
                 throwError("ExecutionOptions.liftTolerance must be finite and > 0, got ", options.liftTolerance);
+            if (!(options.blendResolution > 0.0) || !std::isfinite(options.blendResolution))
+                throwError("ExecutionOptions.blendResolution must be finite and > 0, got ", options.blendResolution);
             const auto t0 = Clock::now();
             Execution ex;
             const auto si = problem.spaceInformation();
@@ -459,6 +463,7 @@ namespace ompl_grasp
                 shortcutLimits.maxVelocity = model.armVelocity();
                 shortcutLimits.maxAcceleration = wamDefaultAcceleration();
                 ompl::RNG shortcutRng(ompl::RNG::getSeed());  // same seed, same path
+                // rest-to-rest objective also with blending: DurationShortcutOptions::blended measured no better
                 prefix = shortcutForDuration(si, prefix, shortcutLimits, shortcutRng);
             }
             ex.path = prefix;
@@ -546,10 +551,26 @@ namespace ompl_grasp
             const double closeTime = closeDuration(model, grasp.preshape, grasp.handJoints, options.handSpeed);
             const double closeSpeed = closeTime > 0.0 && closeTravel > 0.0 ? closeTravel / closeTime : options.handSpeed;
             const double spreadTime = (grasp.preshape - travelHand).cwiseAbs().maxCoeff() / options.spreadSpeed;
-            auto build = [&](bool overlap) {
+            // corner blends of the transfer leave the validated polyline: each is checked with the hand(s) it may
+            // carry (overlap: the travel hand and the preshape; the exact moving hand is checked afterwards by
+            // transferValid), else it shrinks or becomes a stop
+            const CollisionScene &scene = *problem.collisionScene();
+            CollisionData blendData(scene);
+            auto blending = [&](bool overlap) {
+                CornerBlending b;
+                b.enabled = options.blendCorners;
+                b.resolution = options.blendResolution;
+                b.isValid = [&, overlap](const ArmVector &q) {
+                    return model.withinArmLimits(q) && !inCollision(scene, blendData, q, travelHand) &&
+                           (!overlap || !inCollision(scene, blendData, q, grasp.preshape));
+                };
+                return b;
+            };
+            auto build = [&](bool overlap, bool blend) {
                 TrajectoryBuilder builder(limits, options.dt);
                 // overlap: the arm path is built with the preshape; the hand is blended in below
-                builder.addArmPath(prefix, overlap ? grasp.preshape : travelHand, "transfer");
+                builder.addArmPath(prefix, overlap ? grasp.preshape : travelHand, "transfer",
+                                   blend ? blending(overlap) : CornerBlending());
                 builder.addHandMotion(overlap ? grasp.preshape : travelHand, grasp.preshape, options.spreadSpeed,
                                       "preshape");
                 builder.addArmPath({prefix.back(), qGrasp}, grasp.preshape, "approach");
@@ -560,21 +581,32 @@ namespace ompl_grasp
             bool overlapped = false;
             if (options.overlapPreshape && spreadTime > 0.0)
             {
-                Trajectory t = build(true);
-                const TrajectoryPhase *transfer = t.findPhase("transfer");
-                const double T = transfer ? transfer->end - transfer->start : 0.0;
-                if (T >= spreadTime)
+                // blended first (if asked), then with stops at the corners
+                for (int attempt = options.blendCorners ? 0 : 1; attempt < 2 && !overlapped; ++attempt)
                 {
-                    blendHand(t, T, travelHand, grasp.preshape);
-                    if (transferValid(*problem.collisionScene(), model, t, T))
+                    Trajectory t = build(true, attempt == 0);
+                    const TrajectoryPhase *transfer = t.findPhase("transfer");
+                    const double T = transfer ? transfer->end - transfer->start : 0.0;
+                    if (T >= spreadTime)
                     {
-                        ex.trajectory = std::move(t);
-                        overlapped = true;
+                        // the hand turns over the whole transfer, else over its first or its last spreadTime
+                        // seconds (far from the object, or where the arm already moves slowly)
+                        const double windows[3][2] = {{0.0, T}, {0.0, spreadTime}, {T - spreadTime, T}};
+                        for (int w = 0; w < 3 && !overlapped; ++w)
+                        {
+                            Trajectory candidate = t;
+                            blendHand(candidate, T, windows[w][0], windows[w][1], travelHand, grasp.preshape);
+                            if (transferValid(scene, model, candidate, T))
+                            {
+                                ex.trajectory = std::move(candidate);
+                                overlapped = true;
+                            }
+                        }
                     }
                 }
             }
             if (!overlapped)
-                ex.trajectory = build(false);
+                ex.trajectory = build(false, options.blendCorners);
             for (const TrajectoryPhase &p : ex.trajectory.phases)
                 if (p.armMotion && (p.name == "transfer" || p.name == "approach"))
                 {
@@ -854,7 +886,12 @@ namespace ompl_grasp
             os << "\n";
             os << "arm motion: " << fixed(r.armMotionDuration, 3) << " s, velocity-limited lower bound "
                << fixed(r.executionLowerBound, 3) << " s (ratio "
-               << fixed(r.executionLowerBound > 0.0 ? r.armMotionDuration / r.executionLowerBound : 1.0, 3) << ")\n";
+               << fixed(r.executionLowerBound > 0.0 ? r.armMotionDuration / r.executionLowerBound : 1.0, 3) << ")";
+            if (const TrajectoryPhase *transfer = r.trajectory.findPhase("transfer"))
+                if (transfer->blendedCorners + transfer->stoppedCorners > 0)
+                    os << "; transfer corners: " << transfer->blendedCorners << " blended, " << transfer->stoppedCorners
+                       << " stopped";
+            os << "\n";
             os << "post-processing " << fixed(r.postTime, 4) << " s; plan + post-processing + execution "
                << fixed(r.planTime + r.postTime + r.executionDuration, 3) << " s\n";
             if (!r.executionNote.empty())

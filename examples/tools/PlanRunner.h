@@ -86,15 +86,24 @@ namespace ompl_grasp
                 the finger speed; Barrett publishes only the closing time). */
             double spreadSpeed = kBarrettHandCloseSpeed;
             bool simplify = true;                       ///< shortcut the path before the pre-grasp
-            /** \brief Turn the spread to the grasp's preshape during the transfer (linearly over its whole
-                duration, if that is at least the turn's time at spreadSpeed), checked for collisions along the
-                exact trajectory every 4 ms; otherwise (or if that check fails) the turn is a separate "preshape"
-                phase at the pre-grasp. */
+            /** \brief Turn the spread to the grasp's preshape during the transfer (if it lasts at least the turn's
+                time at spreadSpeed): linearly over its whole duration, else over its first, else over its last
+                turn-time seconds, the first of these whose exact trajectory is collision-free (checked every 4 ms
+                with the hand where it is then); if none is (or the transfer is too short) the turn is a separate
+                "preshape" phase at the pre-grasp. */
             bool overlapPreshape = true;
             /** \brief The lift is solved by IK in 10 equal height steps (each seeded from the previous one); of
                 these waypoints only those are kept that are needed for every straight joint-space segment to keep
                 the grasp frame within this distance of the vertical line (m, or 20x this in rad of orientation). */
             double liftTolerance = 5e-3;
+            /** \brief Pass the real corners of the transfer in parabolic blends (CornerBlending) instead of
+                stopping at each: every blend is checked against the collision scene with the travel hand and,
+                when the preshape turns during the transfer, also with the preshape (the exact trajectory with the
+                moving hand is then checked as for overlapPreshape); a rejected blend shrinks or becomes a stop.
+                The approach and the lift stay straight. false: every corner is a full stop (--no-blend). */
+            bool blendCorners = true;
+            /** \brief rad, largest per-joint step between the checked states of a blend; finite, > 0. */
+            double blendResolution = 0.01;
         };
 
         /** \brief The executable motion of a solution. */
@@ -119,9 +128,9 @@ namespace ompl_grasp
             (PathSimplifier reduceVertices / shortcutPath / collapseCloseVertices, then a greedy farthest-visible
             pass; every motion re-checked, else the unsimplified part is kept; the approach segment is never
             changed), then a TrajectoryBuilder at the URDF velocity limits and wamDefaultAcceleration(), phases
-            "transfer" (to the pre-grasp; the spread turns from the travel hand to the grasp's preshape during it
-            when ExecutionOptions::overlapPreshape allows), "preshape" (the spread turn at the pre-grasp, zero
-            length when done during the transfer), "approach" (straight stand-off to the grasp state), "close"
+            "transfer" (to the pre-grasp, corners blended when ExecutionOptions::blendCorners; the spread turns from
+            the travel hand to the grasp's preshape during it when ExecutionOptions::overlapPreshape allows),
+            "preshape" (the spread turn at the pre-grasp, zero length when done during the transfer), "approach" (straight stand-off to the grasp state), "close"
             (hand from the preshape to \a grasp.handJoints; duration from the finger motor: per finger proximal
             travel plus the distal's travel after breakaway, at handSpeed), "lift" (liftHeight up along world z,
             IK waypoints from the grasp state, checked against the other objects with the closed hand).

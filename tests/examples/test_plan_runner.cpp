@@ -288,6 +288,67 @@ TEST_F(Execution_, WithoutOverlapThePreshapeIsASeparatePhase)
               1e-12);
 }
 
+TEST_F(Execution_, TransferCornersBlendedSafelyOrSwitchedOff)
+{
+    GraspProblem problem(tableConfig("motion_bench_maker/box"));
+    const GraspResult grasp = solve(problem);
+    ASSERT_TRUE(grasp.valid) << grasp.reason;
+    const Execution blended = computeExecution(problem, grasp);
+    ASSERT_TRUE(blended.ok) << blended.reason;
+    const TrajectoryPhase *bt = blended.trajectory.findPhase("transfer");
+    ASSERT_NE(bt, nullptr);
+    // the same polyline with a stop at every corner
+    const std::vector<ArmVector> transfer(blended.path.begin(), blended.path.end() - 1);
+    TrajectoryLimits limits;
+    limits.maxVelocity = problem.robotModel()->armVelocity();
+    const Trajectory stops = timeParameterize(transfer, limits);
+    const int corners = static_cast<int>(transfer.size()) - 2;
+    ASSERT_GE(corners, 1);
+    EXPECT_EQ(bt->blendedCorners + bt->stoppedCorners, corners);
+    EXPECT_GE(bt->blendedCorners, 1);  // seed 2 on the box: the blends are free
+    EXPECT_LT(bt->end - bt->start, stops.duration - 0.05);
+    EXPECT_GE(blended.armMotionDuration, blended.lowerBound - 1e-12);
+    for (const TrajectoryPiece &p : blended.trajectory.pieces)
+        if (p.blend)
+        {
+            EXPECT_LE(p.t1, bt->end);  // the approach and the lift stay straight
+        }
+
+    // limits at every sample, exact ends, and no collision (with the hand the trajectory has) along the transfer
+    const Trajectory &t = blended.trajectory;
+    const ArmVector &v = problem.robotModel()->armVelocity();
+    for (const TrajectoryPoint &p : t.points)
+        for (int j = 0; j < kArmDof; ++j)
+            ASSERT_LE(std::abs(p.qd[j]), v[j] * (1.0 + 1e-9)) << "t = " << p.t << " joint " << j;
+    EXPECT_EQ(t.sample(0.0), transfer.front());
+    EXPECT_EQ(t.sample(bt->end), transfer.back());
+    CollisionData cd(*problem.collisionScene());
+    for (double time = 0.0; time <= bt->end; time += 0.002)
+    {
+        CollisionReport report;
+        ASSERT_TRUE(problem.robotModel()->withinArmLimits(t.sample(time))) << "t = " << time;
+        ASSERT_FALSE(inCollision(*problem.collisionScene(), cd, t.sample(time), t.sampleHand(time), &report))
+            << "t = " << time << ": " << report.describe(*problem.collisionScene());
+    }
+
+    // switched off: every corner stops, as before blending existed
+    ExecutionOptions off;
+    off.blendCorners = false;
+    const Execution plain = computeExecution(problem, grasp, off);
+    ASSERT_TRUE(plain.ok);
+    const TrajectoryPhase *pt = plain.trajectory.findPhase("transfer");
+    EXPECT_EQ(pt->blendedCorners + pt->stoppedCorners, 0);
+    for (const TrajectoryPiece &p : plain.trajectory.pieces)
+        EXPECT_FALSE(p.blend);
+
+    ExecutionOptions bad;
+    for (double value : {0.0, -0.01, std::nan("")})
+    {
+        bad.blendResolution = value;
+        EXPECT_ERROR_MATCHES(computeExecution(problem, grasp, bad), "ExecutionOptions.blendResolution");
+    }
+}
+
 TEST_F(PlanRunnerTest, RunPlanFillsTheRecord)
 {
     const PlanRecord r = runPlan(tableOptions());
@@ -524,7 +585,9 @@ TEST_F(CommonOptionsTest, ParsesAndAppliesTheSharedOptions)
     EXPECT_EQ(v.plan.scorer, "harada");
     EXPECT_EQ(v.params, (std::vector<std::string>{"range=1", "scorer=lp"}));
     EXPECT_FALSE(v.validatePhysics);
+    EXPECT_FALSE(v.noBlend);
     applyCommonOptions(v);
+    EXPECT_TRUE(v.execution.blendCorners);
     EXPECT_EQ(ompl::RNG::getSeed(), 7u);
     ASSERT_TRUE(v.plan.basePose && v.plan.start);
     EXPECT_DOUBLE_EQ(v.plan.basePose->yaw, 0.4);
@@ -546,6 +609,11 @@ TEST_F(CommonOptionsTest, BadCommandLinesAreRejected)
                           physics),
               -1);
     EXPECT_TRUE(physics.validatePhysics);
+    CommonOptions noBlend;
+    ASSERT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--no-blend"}, noBlend), -1);
+    EXPECT_TRUE(noBlend.noBlend);
+    applyCommonOptions(noBlend);
+    EXPECT_FALSE(noBlend.execution.blendCorners);
     if (physicsAvailable())
         EXPECT_NO_THROW(applyCommonOptions(physics));
     else

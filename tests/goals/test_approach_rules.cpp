@@ -180,12 +180,32 @@ namespace
     {
         const double h = 0.12, r = 0.03;
         const ApproachRules rules(std::make_shared<CylinderPrimitive>(h, r));
-        ASSERT_EQ(rules.rules().size(), 3u);
+        ASSERT_EQ(rules.rules().size(), 5u);
         EXPECT_EQ(rules.rules()[0].name, "cylinder_side");
         EXPECT_EQ(rules.rules()[1].name, "cylinder_bottom_cap");
         EXPECT_EQ(rules.rules()[2].name, "cylinder_top_cap");
+        EXPECT_EQ(rules.rules()[3].name, "cylinder_bottom_cap_pinch");
+        EXPECT_EQ(rules.rules()[4].name, "cylinder_top_cap_pinch");
         EXPECT_EQ(rules.rules()[0].candidateCount, 8u * 3u * 2u);
         EXPECT_EQ(rules.rules()[1].candidateCount, 4u);
+        // the cap pinches: the caps' approaches with the spread-0 hand, any roll, low weight
+        for (std::size_t k : {3u, 4u})
+        {
+            EXPECT_EQ(rules.rules()[k].spread, spread::twoOpposingOne);
+            EXPECT_TRUE(rules.rules()[k].anyRoll);
+            EXPECT_TRUE(rules.rules()[k].feasible);
+            EXPECT_EQ(rules.rules()[k].weight, 0.2);
+            EXPECT_EQ(rules.rules()[k].candidateCount, 4u);
+        }
+        ApproachOptions noPinch;
+        noPinch.capPinchWeight = 0.0;
+        const ApproachRules without(std::make_shared<CylinderPrimitive>(h, r), noPinch);
+        EXPECT_EQ(without.rules()[4].weight, 0.0);
+        ompl::RNG pinchRng(5);
+        for (int i = 0; i < 300; ++i)
+            EXPECT_LT(without.sample(pinchRng).rule, 3);
+        // cones and frusta have no cap pinch (their slanted sides squeeze out of a top pinch)
+        EXPECT_EQ(ApproachRules(std::make_shared<ConePrimitive>(0.1, 0.04)).rules().size(), 3u);
         std::set<long> heights;
         for (const auto &c : rules.candidates())
         {
@@ -204,10 +224,12 @@ namespace
             }
             else
             {
+                // caps: 1 bottom, 2 top (circle preshape); 3 bottom, 4 top (cap pinch, spread 0)
+                const bool bottom = c.rule == 1 || c.rule == 3;
                 EXPECT_NEAR(std::abs(R(2, 2)), 1.0, 1e-12);
-                EXPECT_EQ(c.spread, spread::circle);
-                EXPECT_NEAR(o.z(), c.rule == 1 ? -0.5 * h - 0.08 : 0.5 * h + 0.08, 1e-12);
-                EXPECT_NEAR(R(2, 2), c.rule == 1 ? 1.0 : -1.0, 1e-12);
+                EXPECT_EQ(c.spread, c.rule <= 2 ? spread::circle : spread::twoOpposingOne);
+                EXPECT_NEAR(o.z(), bottom ? -0.5 * h - 0.08 : 0.5 * h + 0.08, 1e-12);
+                EXPECT_NEAR(R(2, 2), bottom ? 1.0 : -1.0, 1e-12);
             }
         }
         EXPECT_EQ(heights.size(), 3u);
@@ -472,7 +494,7 @@ namespace
     TEST(ApproachRulesShapes, RuleWeightsAndZeroStandoff)
     {
         ApproachOptions o;
-        o.ruleWeights = {1.0, 0.0, 0.0};
+        o.ruleWeights = {1.0, 0.0, 0.0, 0.0, 0.0};
         o.standoff = 0.0;
         const auto p = std::make_shared<CylinderPrimitive>(0.12, 0.03);
         const ApproachRules rules(p, o);
@@ -514,14 +536,18 @@ namespace
         expectBad([](ApproachOptions &o) { o.maxTilt = 0.5 * kPi; }, "ApproachOptions.maxTilt must be < pi/2");
         expectBad([](ApproachOptions &o) { o.maxTilt = -0.1; }, "ApproachOptions.maxTilt");
         expectBad([](ApproachOptions &o) { o.maxRoll = 4.0; }, "ApproachOptions.maxRoll must be <= pi");
-        expectBad([&](ApproachOptions &o) { o.ruleWeights = {1.0, nan, 1.0}; }, "ApproachOptions.ruleWeights\\[1\\]");
-        expectBad([](ApproachOptions &o) { o.ruleWeights = {1.0, -1.0, 1.0}; }, "ApproachOptions.ruleWeights\\[1\\]");
+        expectBad([&](ApproachOptions &o) { o.ruleWeights = {1.0, nan, 1.0, 1.0, 1.0}; },
+                  "ApproachOptions.ruleWeights\\[1\\]");
+        expectBad([](ApproachOptions &o) { o.ruleWeights = {1.0, -1.0, 1.0, 1.0, 1.0}; },
+                  "ApproachOptions.ruleWeights\\[1\\]");
+        expectBad([](ApproachOptions &o) { o.capPinchWeight = -0.5; }, "ApproachOptions.capPinchWeight");
+        expectBad([&](ApproachOptions &o) { o.capPinchWeight = nan; }, "ApproachOptions.capPinchWeight");
 
         ApproachOptions wrongSize;
         wrongSize.ruleWeights = {1.0, 1.0};
-        EXPECT_ERROR_MATCHES(ApproachRules(p, wrongSize), "cylinder has 3 rules, got 2 weights");
+        EXPECT_ERROR_MATCHES(ApproachRules(p, wrongSize), "cylinder has 5 rules, got 2 weights");
         ApproachOptions zero;
-        zero.ruleWeights = {0.0, 0.0, 0.0};
+        zero.ruleWeights = {0.0, 0.0, 0.0, 0.0, 0.0};
         EXPECT_ERROR_MATCHES(ApproachRules(p, zero), "every feasible rule of the cylinder has weight 0");
         // zero weights are fine when only an infeasible rule would have had weight
         ApproachOptions wideZero;
@@ -536,10 +562,12 @@ TEST(ApproachRulesShapes, CirclePreshapeWeightScalesTheCircleRules)
 {
     const auto can = Primitive::create({ShapeType::Cylinder, {0.12, 0.03}});
     const ApproachRules byDefault(can);
-    ASSERT_EQ(byDefault.rules().size(), 3u);
+    ASSERT_EQ(byDefault.rules().size(), 5u);
     EXPECT_EQ(byDefault.rules()[0].weight, 2.0);  // side
     EXPECT_EQ(byDefault.rules()[1].weight, 0.0);  // caps: circle preshape, a spread-0 rule is feasible
     EXPECT_EQ(byDefault.rules()[2].weight, 0.0);
+    EXPECT_EQ(byDefault.rules()[3].weight, 0.2);  // cap pinches: spread 0, not scaled
+    EXPECT_EQ(byDefault.rules()[4].weight, 0.2);
     EXPECT_EQ(byDefault.rules()[1].candidateCount, 4u);  // candidates() still lists them
     ompl::RNG rng(3);
     for (int i = 0; i < 200; ++i)
@@ -560,7 +588,7 @@ TEST(ApproachRulesShapes, CirclePreshapeWeightScalesTheCircleRules)
     EXPECT_FALSE(apexOnly.empty());
     // explicit weights are used as given
     ApproachOptions explicitWeights;
-    explicitWeights.ruleWeights = {1.0, 1.0, 1.0};
+    explicitWeights.ruleWeights = {1.0, 1.0, 1.0, 1.0, 1.0};
     EXPECT_EQ(ApproachRules(can, explicitWeights).rules()[2].weight, 1.0);
     ApproachOptions bad;
     bad.circlePreshapeWeight = -1.0;

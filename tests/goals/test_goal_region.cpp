@@ -171,7 +171,7 @@ TEST(GraspGoalRegion, CirclePreshapeIsCentredOnTheKnuckles)
         GraspProblem problem(cfg);
         const auto &region = problem.goalRegion();
         const auto &rules = region->approachRules().rules();
-        ASSERT_EQ(rules.size(), 3u);
+        ASSERT_EQ(rules.size(), 5u);
         for (std::size_t r = 0; r < rules.size(); ++r)
         {
             const Eigen::Vector3d off = region->approachOffset(static_cast<int>(r));
@@ -229,8 +229,11 @@ TEST(GraspGoalRegion, CirclePreshapeFallbackWhenNothingElseWorks)
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(3);
     {
-        // a can in an open box: the side approaches are blocked, only top (circle-preshape) grasps exist
-        GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/box"));
+        // a can in an open box: the side approaches are blocked, only top grasps exist; without the spread-0
+        // cap pinches (capPinchWeight 0) only circle-preshape ones
+        auto boxCfg = ompl_grasp_test::sceneConfig("motion_bench_maker/box");
+        boxCfg.goal.approach.capPinchWeight = 0.0;
+        GraspProblem problem(boxCfg);
         const auto &region = problem.goalRegion();
         EXPECT_FALSE(region->usingFallbackRules());
         Grasp g;
@@ -302,4 +305,139 @@ TEST(GraspGoalRegion, EnclosingGraspsArePreferredOverPinches)
     {
         EXPECT_TRUE(region->acceptingPinches());
     }
+}
+
+TEST(GraspGoalRegion, SlideSkippingGivesTheSameGrasps)
+{
+    // slideSkipsClearPairs only skips pair tests whose answer is known (apart): the same candidates, slides,
+    // grasps and counters as checking every pair at every step
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    for (const char *scene : {"motion_bench_maker/table", "motion_bench_maker/box", "shape_sphere", "shape_cone",
+                              "shape_truncated_cone", "shape_ellipsoid"})
+    {
+        std::vector<Grasp> grasps[2];
+        GraspGoalStatistics stats[2];
+        for (int skip = 0; skip < 2; ++skip)
+        {
+            ompl::RNG::setSeed(11);
+            auto cfg = ompl_grasp_test::sceneConfig(scene);
+            cfg.goal.slideSkipsClearPairs = skip == 1;
+            GraspProblem problem(cfg);
+            const auto &region = problem.goalRegion();
+            Grasp g;
+            for (int k = 0; k < 200 && grasps[skip].size() < 4; ++k)
+                if (region->findGrasp(g))
+                    grasps[skip].push_back(g);
+            stats[skip] = region->statistics();
+        }
+        ASSERT_EQ(grasps[0].size(), grasps[1].size()) << scene;
+        EXPECT_GE(grasps[1].size(), 1u) << scene;
+        for (std::size_t i = 0; i < grasps[0].size(); ++i)
+        {
+            EXPECT_EQ(grasps[0][i].q, grasps[1][i].q) << scene;
+            EXPECT_EQ(grasps[0][i].X_WG.matrix(), grasps[1][i].X_WG.matrix()) << scene;
+            EXPECT_EQ(grasps[0][i].contacts.size(), grasps[1][i].contacts.size()) << scene;
+        }
+        EXPECT_EQ(stats[0].attempts, stats[1].attempts) << scene;
+        EXPECT_EQ(stats[0].handBlocked, stats[1].handBlocked) << scene;
+        EXPECT_EQ(stats[0].ikFailed, stats[1].ikFailed) << scene;
+        EXPECT_EQ(stats[0].armInCollision, stats[1].armInCollision) << scene;
+    }
+}
+
+TEST(GraspGoalRegion, CapPinchGivesACanInABoxTopGraspsWithoutAFallback)
+{
+    // a can in an open box admits only top grasps: the spread-0 cap pinch finds them before any fallback
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(3);
+    GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/box"));
+    const auto &region = problem.goalRegion();
+    Grasp g;
+    bool found = false;
+    for (int k = 0; k < 10 && !found; ++k)
+        found = region->findGrasp(g);
+    ASSERT_TRUE(found) << region->failureReason();
+    EXPECT_FALSE(region->usingFallbackRules());
+    EXPECT_FALSE(region->acceptingPinches());
+    EXPECT_EQ(region->approachRules().rules()[static_cast<std::size_t>(g.rule)].name, "cylinder_top_cap_pinch");
+    EXPECT_EQ(g.spread, spread::twoOpposingOne);
+    EXPECT_GE(static_cast<int>(g.contacts.size()), region->options().preferredMinContacts);
+    EXPECT_TRUE(problem.validityChecker()->isValid(g.q));
+}
+
+TEST(GraspGoalRegion, IkRetriesOnArmCollision)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    // the table scene: the can among boxes, where many IK solutions put the elbow into a box
+    long collided[2] = {0, 0}, found[2] = {0, 0};
+    for (int retries : {0, 2})
+    {
+        ompl::RNG::setSeed(5);
+        auto cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/table");
+        cfg.goal.ikCollisionRetries = retries;
+        GraspProblem problem(cfg);
+        const auto &region = problem.goalRegion();
+        Grasp g;
+        for (int k = 0; k < 10; ++k)
+            region->findGrasp(g);
+        const GraspGoalStatistics st = region->statistics();
+        collided[retries > 0] = st.armInCollision;
+        found[retries > 0] = st.found;
+        for (std::size_t i = 0; i < region->graspCount(); ++i)
+            EXPECT_TRUE(problem.validityChecker()->isValid(region->grasp(i).q));
+    }
+    EXPECT_GT(collided[0], 0);
+    EXPECT_GE(found[1], 1);
+    auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
+    cfg.goal.ikCollisionRetries = -1;
+    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "ikCollisionRetries must be >= 0, got -1");
+}
+
+TEST(GraspGoalRegion, PassedOverPinchesAreKeptForTheFallback)
+{
+    // a ball on the table: nearly every grasp is a three-fingertip pinch. With fallbackPinches the pinches seen
+    // while enclosing grasps were preferred are kept; the third activates the fallback and the best one is
+    // returned at once, long before fallbackAttempts failed attempts
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    long attempts[2] = {0, 0};
+    for (int pinches : {3, 0})
+    {
+        ompl::RNG::setSeed(8);
+        auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
+        cfg.goal.fallbackPinches = pinches;
+        GraspProblem problem(cfg);
+        const auto &region = problem.goalRegion();
+        Grasp g;
+        bool found = false;
+        for (int k = 0; k < 50 && !found; ++k)
+            found = region->findGrasp(g);
+        ASSERT_TRUE(found) << region->failureReason();
+        attempts[pinches == 0] = region->statistics().attempts;
+        EXPECT_EQ(region->statistics().found, 1);
+        ASSERT_EQ(region->graspCount(), 1u);
+        const Grasp stored = region->grasp(0);
+        EXPECT_EQ(stored.q, g.q);
+        // a complete grasp: valid state, valid pre-grasp, force closure, and (for this ball) a pinch
+        EXPECT_TRUE(problem.validityChecker()->isValid(g.q));
+        EXPECT_TRUE(problem.validityChecker()->isValid(g.preGrasp));
+        EXPECT_TRUE(g.forceClosure);
+        ompl::base::ScopedState<> state(problem.spaceInformation());
+        ArmStateSpace::copyFromArm(g.q, state.get());
+        EXPECT_TRUE(region->isSatisfied(state.get()));
+        if (g.contacts.size() < 4u)
+        {
+            EXPECT_TRUE(region->acceptingPinches());
+            if (pinches == 0)
+            {
+                EXPECT_GE(region->statistics().attempts, region->options().fallbackAttempts);
+            }
+        }
+        region->clear();
+        EXPECT_FALSE(region->acceptingPinches());
+        EXPECT_EQ(region->graspCount(), 0u);
+    }
+    EXPECT_LT(attempts[0], attempts[1]);
+    auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
+    cfg.goal.fallbackPinches = -1;
+    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "fallbackPinches must be >= 0, got -1");
 }

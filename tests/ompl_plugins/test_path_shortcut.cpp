@@ -119,3 +119,24 @@ TEST(ShortcutForDuration, ShortPathsUnchangedAndBadInputThrows)
     limits.maxVelocity[1] = 0.0;
     EXPECT_ERROR_MATCHES(shortcutForDuration(si, detour(), limits, rng), "TrajectoryLimits.maxVelocity\\[1\\]");
 }
+
+TEST(ShortcutForDuration, BlendedObjectiveShortensTheBlendedDuration)
+{
+    auto si = blockedSpace();
+    const TrajectoryLimits limits;
+    const std::vector<ArmVector> in = detour();
+    DurationShortcutOptions o;
+    o.blended = true;
+    ompl::RNG rng(7), again(7);
+    const std::vector<ArmVector> out = shortcutForDuration(si, in, limits, rng, o);
+    EXPECT_TRUE(pathValid(si, out));
+    EXPECT_EQ(out.front(), in.front());
+    EXPECT_EQ(out.back(), in.back());
+    EXPECT_LT(blendedPathDuration(out, limits), 0.9 * blendedPathDuration(in, limits));
+    // the blended duration never exceeds the rest-to-rest one; same seed, same path
+    EXPECT_LE(blendedPathDuration(out, limits), polylineDuration(out, limits) + 1e-12);
+    const std::vector<ArmVector> same = shortcutForDuration(si, in, limits, again, o);
+    ASSERT_EQ(same.size(), out.size());
+    for (std::size_t i = 0; i < out.size(); ++i)
+        EXPECT_EQ(same[i], out[i]);
+}

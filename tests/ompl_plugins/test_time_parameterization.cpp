@@ -678,3 +678,312 @@ TEST(TimeParameterizeErrors, BadBuilderInput)
     EXPECT_ERROR_MATCHES(none.sample(0.0), "Trajectory::sample: empty trajectory");
     EXPECT_ERROR_MATCHES(traj.sample(kNaN), "t: expected a time, got NaN");
 }
+
+namespace
+{
+    /* The corners used by the blending tests: a planner-like tour with real corners of various angles, one
+       reversal and a short segment. */
+    std::vector<ArmVector> blendTour()
+    {
+        return {arm(0, -1.9, 0, 3.0, 0, 0, 0),        arm(0, -0.5, 0, 1.5, 0, 0.5, 0),
+                arm(0.9, 0.4, -0.6, 1.1, 0.7, -0.8, 1.4), arm(0.95, 0.35, -0.55, 1.1, 0.7, -0.8, 1.4),
+                arm(-1.2, 0.2, 0.8, 0.9, -1.0, 0.6, -0.4), arm(0.0, -0.2, 0.2, 1.2, 0, 0, 0)};
+    }
+
+    CornerBlending acceptAll()
+    {
+        CornerBlending b;
+        b.enabled = true;
+        b.isValid = [](const ArmVector &) { return true; };
+        return b;
+    }
+
+    Trajectory blended(const std::vector<ArmVector> &path, const CornerBlending &blending,
+                       const TrajectoryLimits &limits = TrajectoryLimits(), double dt = 0.01)
+    {
+        TrajectoryBuilder builder(limits, dt);
+        builder.addArmPath(path, Eigen::VectorXd(), "transfer", blending);
+        return builder.build();
+    }
+
+    /* Exact checks on the pieces: contiguous in time, continuous in position and velocity, joint velocities
+       (at both ends of each piece: they are linear in between) and accelerations within the limits. */
+    void expectExactLimitsAndContinuity(const Trajectory &traj, const TrajectoryLimits &limits)
+    {
+        ASSERT_FALSE(traj.pieces.empty());
+        EXPECT_EQ(traj.pieces.front().t0, 0.0);
+        EXPECT_NEAR(traj.pieces.back().t1, traj.duration, 1e-12);
+        for (std::size_t i = 0; i < traj.pieces.size(); ++i)
+        {
+            const TrajectoryPiece &p = traj.pieces[i];
+            const double span = p.t1 - p.t0;
+            ASSERT_GE(span, 0.0) << "piece " << i;
+            const ArmVector qEnd = p.q0 + p.v0 * span + 0.5 * span * span * p.acc;
+            const ArmVector vEnd = p.v0 + p.acc * span;
+            EXPECT_LE((qEnd - p.q1).norm(), 1e-9) << "piece " << i;
+            for (int j = 0; j < kArmDof; ++j)
+            {
+                EXPECT_LE(std::abs(p.v0[j]), limits.maxVelocity[j] * (1 + 1e-9)) << "piece " << i << " joint " << j;
+                EXPECT_LE(std::abs(vEnd[j]), limits.maxVelocity[j] * (1 + 1e-9)) << "piece " << i << " joint " << j;
+                EXPECT_LE(std::abs(p.acc[j]), limits.maxAcceleration[j] * (1 + 1e-9))
+                    << "piece " << i << " joint " << j;
+            }
+            if (i + 1 < traj.pieces.size())
+            {
+                const TrajectoryPiece &n = traj.pieces[i + 1];
+                EXPECT_EQ(n.t0, p.t1) << "piece " << i;
+                EXPECT_LE((n.q0 - p.q1).norm(), 1e-9) << "piece " << i;
+                EXPECT_LE((n.v0 - vEnd).norm(), 1e-9) << "piece " << i;
+            }
+        }
+        // and by dense sampling of the exact trajectory
+        for (double t = 0.0; t <= traj.duration; t += 1e-3)
+        {
+            const ArmVector v = traj.sampleVelocity(t);
+            for (int j = 0; j < kArmDof; ++j)
+                ASSERT_LE(std::abs(v[j]), limits.maxVelocity[j] * (1 + 1e-9)) << "t " << t << " joint " << j;
+        }
+    }
+
+    /* Largest distance of the points of piece p from the triangle (q0, corner, q1), by sampling. */
+    double distanceFromTriangle(const TrajectoryPiece &p, const ArmVector &corner)
+    {
+        const ArmVector e1 = corner - p.q0, e2 = p.q1 - p.q0;
+        Eigen::Matrix2d g;
+        g << e1.dot(e1), e1.dot(e2), e1.dot(e2), e2.dot(e2);
+        double worst = 0.0;
+        for (int m = 0; m <= 50; ++m)
+        {
+            const double s = (p.t1 - p.t0) * m / 50.0;
+            const ArmVector r = p.v0 * s + 0.5 * s * s * p.acc;  // q - q0
+            const Eigen::Vector2d ab = g.ldlt().solve(Eigen::Vector2d(e1.dot(r), e2.dot(r)));
+            const double a = std::max(0.0, ab[0]), b = std::max(0.0, ab[1]);
+            const double sum = a + b;
+            const Eigen::Vector2d inside = sum > 1.0 ? Eigen::Vector2d(a / sum, b / sum) : Eigen::Vector2d(a, b);
+            worst = std::max(worst, (r - inside[0] * e1 - inside[1] * e2).norm());
+        }
+        return worst;
+    }
+}  // namespace
+
+TEST(CornerBlending, LimitsContinuityExactEndsAndFaster)
+{
+    const TrajectoryLimits limits;
+    const std::vector<ArmVector> path = blendTour();
+    const Trajectory stops = timeParameterize(path, limits);
+    const Trajectory traj = blended(path, acceptAll(), limits);
+    expectExactLimitsAndContinuity(traj, limits);
+    expectLimitsRespected(traj, limits);
+    expectRestAtEnds(traj, path.front(), path.back());
+    EXPECT_EQ(traj.sample(0.0), path.front());
+    EXPECT_EQ(traj.sample(traj.duration), path.back());
+    EXPECT_EQ(traj.sampleVelocity(0.0).norm(), 0.0);
+
+    const TrajectoryPhase &phase = traj.phases.front();
+    EXPECT_EQ(phase.blendedCorners, 4);
+    EXPECT_EQ(phase.stoppedCorners, 0);
+    EXPECT_EQ(stops.phases.front().blendedCorners + stops.phases.front().stoppedCorners, 0);
+    EXPECT_GE(traj.duration, traj.lowerBound);
+    EXPECT_LT(traj.duration, stops.duration - 0.3);
+    EXPECT_NEAR(blendedPathDuration(path, limits), traj.duration, 1e-9);
+    std::cout << "[ blend    ] tour: stops " << stops.duration << " s, blended " << traj.duration
+              << " s, lower bound " << traj.lowerBound << " s\n";
+
+    // the start and end blends run along the first and last segment
+    int blends = 0;
+    for (const TrajectoryPiece &p : traj.pieces)
+        if (!p.blend)
+            EXPECT_LE(distanceToPolyline(0.5 * (p.q0 + p.q1), path), 1e-9);
+        else
+            ++blends;
+    EXPECT_EQ(blends, 4);
+}
+
+TEST(CornerBlending, BlendIsTheBezierInsideTheTriangle)
+{
+    const TrajectoryLimits limits;
+    const std::vector<ArmVector> path = blendTour();
+    const Trajectory traj = blended(path, acceptAll(), limits);
+    std::size_t corner = 1;
+    for (const TrajectoryPiece &p : traj.pieces)
+    {
+        if (!p.blend)
+            continue;
+        ASSERT_LT(corner + 1, path.size());
+        const ArmVector &w = path[corner++];
+        EXPECT_LE(distanceFromTriangle(p, w), 1e-9);
+        // q0 on the incoming segment, q1 on the outgoing one; mid-blend deviation |dv| tb / 8
+        EXPECT_LE(distanceToSegment(p.q0, path[corner - 2], w), 1e-9);
+        EXPECT_LE(distanceToSegment(p.q1, w, path[corner]), 1e-9);
+        const double tb = p.t1 - p.t0;
+        const ArmVector dv = p.acc * tb;
+        const ArmVector mid = p.q0 + p.v0 * (0.5 * tb) + 0.125 * tb * tb * p.acc;
+        EXPECT_NEAR((mid - w).norm(), dv.norm() * tb / 8.0, 1e-9);
+        EXPECT_GT((mid - w).norm(), 1e-4);  // it does cut the corner
+        // tb = max_j |dv_j| / a_j: one joint at its acceleration limit
+        EXPECT_NEAR(p.acc.cwiseAbs().cwiseQuotient(limits.maxAcceleration).maxCoeff(), 1.0, 1e-9);
+    }
+    EXPECT_EQ(corner, path.size() - 1);
+}
+
+TEST(CornerBlending, OverlappingBlendsSlowTheShortSegments)
+{
+    const TrajectoryLimits limits;
+    const ArmVector ready = arm(0, -0.5, 0, 1.5, 0, 0.5, 0);
+    const std::vector<ArmVector> hops{ready, ready + arm(0.05, 0, 0, 0, 0, 0, 0),
+                                      ready + arm(0.05, 0.05, 0, 0, 0, 0, 0), ready + arm(0.05, 0.05, 0.05, 0, 0, 0, 0),
+                                      ready + arm(-0.5, 0.05, 0.05, 0, 0, 0, 0)};
+    const Trajectory traj = blended(hops, acceptAll(), limits);
+    expectExactLimitsAndContinuity(traj, limits);
+    expectLimitsRespected(traj, limits);
+    expectRestAtEnds(traj, hops.front(), hops.back());
+    EXPECT_LT(traj.duration, timeParameterize(hops, limits).duration);
+    // the same with a reversal (a -> b -> a)
+    const ArmVector b = ready + arm(1.0, 0, 0, 0, 0, 0, 0);
+    const Trajectory back = blended({ready, b, ready}, acceptAll(), limits);
+    expectExactLimitsAndContinuity(back, limits);
+    expectRestAtEnds(back, ready, ready);
+    EXPECT_LE(back.duration, timeParameterize({ready, b, ready}, limits).duration + 1e-9);
+}
+
+TEST(CornerBlending, RejectedBlendFallsBackToAStop)
+{
+    const TrajectoryLimits limits;
+    const std::vector<ArmVector> path = blendTour();
+    const Trajectory stops = timeParameterize(path, limits);
+
+    // nothing off the polyline is valid: every corner stops, as without blending
+    CornerBlending onPath = acceptAll();
+    onPath.isValid = [&](const ArmVector &q) { return distanceToPolyline(q, path) <= 1e-9; };
+    const Trajectory none = blended(path, onPath, limits);
+    EXPECT_EQ(none.phases.front().blendedCorners, 0);
+    EXPECT_EQ(none.phases.front().stoppedCorners, 4);
+    EXPECT_NEAR(none.duration, stops.duration, 1e-9);
+    expectOnPath(none, path, 1e-9);
+    for (std::size_t k = 0; k < stops.points.size(); ++k)
+        ASSERT_LE((none.points[k].q - stops.points[k].q).norm(), 1e-9) << k;
+
+    // only near corner 1 (states off the path within 0.3 rad of it) rejected: that corner stops (its segments
+    // are long, so a stop is cheaper than shrinking), the others blend
+    CornerBlending nearCorner = acceptAll();
+    int calls = 0;
+    nearCorner.isValid = [&](const ArmVector &q) {
+        ++calls;
+        return (q - path[1]).norm() > 0.3 || distanceToPolyline(q, path) <= 1e-9;
+    };
+    const Trajectory one = blended(path, nearCorner, limits);
+    EXPECT_GT(calls, 0);
+    EXPECT_EQ(one.phases.front().stoppedCorners, 1);
+    EXPECT_EQ(one.phases.front().blendedCorners, 3);
+    expectExactLimitsAndContinuity(one, limits);
+    for (double t = 0.0; t <= one.duration; t += 1e-3)
+        ASSERT_TRUE(nearCorner.isValid(one.sample(t))) << "t " << t;
+    bool stoppedAtCorner = false;
+    for (const TrajectoryPiece &p : one.pieces)
+        if ((p.q1 - path[1]).norm() < 1e-12 && (p.v0 + p.acc * (p.t1 - p.t0)).norm() < 1e-12)
+            stoppedAtCorner = true;
+    EXPECT_TRUE(stoppedAtCorner);
+    EXPECT_GT(one.duration, blended(path, acceptAll(), limits).duration);
+    EXPECT_LT(one.duration, stops.duration);
+
+    // a tolerance on the deviation from the polyline (half the largest deviation of the full blends): shrunk
+    // blends (slower segments) where that is faster than a stop, never a state beyond the tolerance, never
+    // slower than stopping at every corner
+    const ArmVector ready = arm(0, -0.5, 0, 1.5, 0, 0.5, 0);
+    std::vector<ArmVector> zigzag{ready};
+    for (int k = 1; k <= 6; ++k)
+        zigzag.push_back(zigzag.back() + (k % 2 ? arm(0.06, 0, 0, 0, 0, 0, 0) : arm(0, 0.06, 0, 0, 0, 0, 0)));
+    const Trajectory all = blended(zigzag, acceptAll(), limits);
+    double deviation = 0.0;
+    for (double t = 0.0; t <= all.duration; t += 1e-3)
+        deviation = std::max(deviation, distanceToPolyline(all.sample(t), zigzag));
+    const double stopped = timeParameterize(zigzag, limits).duration;
+    for (int shrinks : {0, 1, 5})
+    {
+        CornerBlending tolerant = acceptAll();
+        tolerant.maxShrinks = shrinks;
+        tolerant.isValid = [&](const ArmVector &q) { return distanceToPolyline(q, zigzag) <= 0.5 * deviation; };
+        const Trajectory t = blended(zigzag, tolerant, limits);
+        expectExactLimitsAndContinuity(t, limits);
+        for (double time = 0.0; time <= t.duration; time += 1e-3)
+            ASSERT_TRUE(tolerant.isValid(t.sample(time))) << "shrinks " << shrinks << " t " << time;
+        EXPECT_EQ(t.phases.front().blendedCorners + t.phases.front().stoppedCorners, 5);
+        EXPECT_GE(t.duration, all.duration - 1e-9);
+        EXPECT_LE(t.duration, stopped + 1e-9);
+        if (shrinks == 0)
+        {
+            EXPECT_EQ(t.phases.front().stoppedCorners, 5);
+        }
+
+        std::cout << "[ blend    ] zigzag 0.06 rad, tolerance " << 0.5 * deviation << " rad, " << shrinks
+                  << " shrinks: " << t.duration << " s (" << t.phases.front().blendedCorners << " blended; all blended "
+                  << all.duration << " s, all stopped " << stopped << " s)\n";
+    }
+}
+
+TEST(CornerBlending, DeterministicAndOffByDefault)
+{
+    const TrajectoryLimits limits;
+    const std::vector<ArmVector> path = densify(blendTour(), 0.05);
+    const Trajectory a = blended(path, acceptAll(), limits);
+    const Trajectory b = blended(path, acceptAll(), limits);
+    ASSERT_EQ(a.points.size(), b.points.size());
+    for (std::size_t k = 0; k < a.points.size(); ++k)
+    {
+        ASSERT_EQ(a.points[k].q, b.points[k].q);
+        ASSERT_EQ(a.points[k].qd, b.points[k].qd);
+    }
+    EXPECT_EQ(a.phases.front().blendedCorners, 4);  // the densified points are merged first
+
+    // disabled (the default): the same as the three-argument call, an empty callback is fine
+    TrajectoryBuilder plain(limits, 0.01), off(limits, 0.01);
+    plain.addArmPath(path, Eigen::VectorXd(), "transfer");
+    off.addArmPath(path, Eigen::VectorXd(), "transfer", CornerBlending());
+    const Trajectory p = plain.build(), o = off.build();
+    EXPECT_EQ(p.duration, o.duration);
+    ASSERT_EQ(p.points.size(), o.points.size());
+    for (std::size_t k = 0; k < p.points.size(); ++k)
+        ASSERT_EQ(p.points[k].q, o.points[k].q);
+    EXPECT_NEAR(p.duration, timeParameterize(blendTour(), limits).duration, 1e-9);
+
+    // a single segment has no corner: the rest-to-rest profile
+    const Trajectory single = blended({path.front(), path.back()}, acceptAll(), limits);
+    EXPECT_NEAR(single.duration, timeParameterize({path.front(), path.back()}, limits).duration, 1e-12);
+    EXPECT_NEAR(blendedPathDuration({path.front(), path.back()}, limits), single.duration, 1e-12);
+    EXPECT_EQ(blendedPathDuration({path.front()}, limits), 0.0);
+}
+
+TEST(CornerBlending, BadInput)
+{
+    const std::vector<ArmVector> path = blendTour();
+    TrajectoryBuilder builder(TrajectoryLimits(), 0.01);
+    CornerBlending b = acceptAll();
+    for (double value : {0.0, -0.01, kNaN, kInf})
+    {
+        b.resolution = value;
+        EXPECT_ERROR_MATCHES(builder.addArmPath(path, Eigen::VectorXd(), "transfer", b),
+                             "phase 'transfer': CornerBlending.resolution: expected a finite check resolution > 0");
+    }
+    b = acceptAll();
+    for (int shrinks : {-1, 21})
+    {
+        b.maxShrinks = shrinks;
+        EXPECT_ERROR_MATCHES(builder.addArmPath(path, Eigen::VectorXd(), "transfer", b),
+                             "CornerBlending.maxShrinks: expected 0 .. 20");
+    }
+    b = acceptAll();
+    b.isValid = nullptr;
+    EXPECT_ERROR_MATCHES(builder.addArmPath(path, Eigen::VectorXd(), "transfer", b),
+                         "CornerBlending.isValid: empty validity callback \\(required when blending is enabled\\)");
+    std::vector<ArmVector> bad = path;
+    bad[3][1] = kNaN;
+    EXPECT_ERROR_MATCHES(builder.addArmPath(bad, Eigen::VectorXd(), "transfer", acceptAll()),
+                         "waypoints\\[3\\]\\[1\\]: expected a finite joint value");
+    EXPECT_ERROR_MATCHES(blendedPathDuration(bad, TrajectoryLimits()),
+                         "blendedPathDuration: waypoints\\[3\\]\\[1\\]: expected a finite joint value");
+    TrajectoryLimits badLimits;
+    badLimits.maxAcceleration[0] = 0.0;
+    EXPECT_ERROR_MATCHES(blendedPathDuration(path, badLimits), "TrajectoryLimits.maxAcceleration\\[0\\]");
+    // the failed calls added nothing
+    EXPECT_ERROR_MATCHES(builder.build(), "nothing to build");
+}

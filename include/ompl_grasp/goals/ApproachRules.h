@@ -96,6 +96,14 @@ namespace ompl_grasp
             Miller's weights. */
         double circlePreshapeWeight = 0.0;
 
+        /** \brief Default weight (>= 0, finite) of the cylinder's cap-pinch rules (cylinder_bottom_cap_pinch,
+            cylinder_top_cap_pinch): the caps approached with the two-opposing-one preshape, F1/F2 and F3 closing
+            on the side next to the cap. They give a standing can a top grasp without the circle preshape (a can
+            in an open box or among boxes on a table: 1.1-3.7 ms to the first grasp instead of 10-17 ms behind
+            the circle fallback), and held 11 of 11 in MuJoCo (bench/physics_rate). Low by default (0.2 against
+            2 for the side) so that side grasps stay the usual choice where they are free. 0 disables them. */
+        double capPinchWeight = 0.2;
+
         /** \brief Throws ompl_grasp::Error naming the field if a value is out of range. */
         void validate() const;
     };
@@ -169,6 +177,8 @@ namespace ompl_grasp
           points of the side, G y parallel to the axis (both signs), spread 0; width = diameter.
           1 "cylinder_bottom_cap", 2 "cylinder_top_cap" [0.5 each]: along +z / -z onto the cap centres,
           circle preshape, base rolls 0, 90, 180, 270 deg, any roll; width = diameter.
+          3 "cylinder_bottom_cap_pinch", 4 "cylinder_top_cap_pinch" [ApproachOptions::capPinchWeight, 0.2]: the
+          same approaches with the two-opposing-one preshape (spread 0), any roll.
         - cone: 0 "cone_side" [2]: against the normal of the slanted surface (tilted toward the base), toward
           the axis, G y along the generatrix toward the apex (both signs), spread 0; width = local diameter
           (levels restricted to where it fits). 1 "cone_base" [0.5]: along +z onto the base centre, circle

@@ -48,8 +48,17 @@ namespace ompl_grasp
         int attemptsPerSample = 40;        ///< approach candidates tried per sampleGoal() call
         int maxFailedAttempts = 4000;      ///< with no grasp found yet, give up after this many attempts
         double slideStep = 0.004;          ///< m, step of the open-hand slide toward the object
+        /** \brief During the slide, skip the (hand geometry, object) pairs that cheap bounds prove apart at a step
+            (bounding sphere against the object's box, and the target primitive's exact distance: a pure
+            translation by d keeps a pair at distance d apart). The result is the same as checking every pair at
+            every step (false, for verification), at about half the cost. Default true. */
+        bool slideSkipsClearPairs = true;
         double contactGap = 1e-3;          ///< m, the grasp pose stops this far before first contact
         int ikAttempts = 4;                ///< IK restarts per candidate pose
+        /** \brief When the IK solution of a slid grasp pose puts the arm in collision, solve IK again (from random
+            restarts) up to this many times (>= 0) for another solution before giving the candidate up: the slide
+            is the expensive part of an attempt, and the WAM's redundancy often leaves a clear elbow. Default 2. */
+        int ikCollisionRetries = 2;
         /** \brief Centre circle-preshape grasps on the fingers (default true). The three knuckles of the
             BH8-280 are not equidistant from the palm axis (F3's is 0.05 m away, F1's and F2's, whose spread pivots
             sit Aw = 25 mm off the axis, about 0.072 m at spread 60 deg), so an object centred on the palm axis is touched by F3 long before F1/F2
@@ -85,6 +94,15 @@ namespace ompl_grasp
             to accepting grasps with fewer than preferredMinContacts contacts. Default 50 (200 planned the table and box
             scenes 2-3x slower for the same physics pass rate, measured with bench/physics_rate). */
         int fallbackAttempts = 50;
+        /** \brief Passed-over grasps (>= 0; 0 disables) after which the pinch fallback activates as well: a grasp
+            with fewer than preferredMinContacts contacts is then checked to the end (pre-grasp and approach) and
+            kept in reserve, the best (highest score) of them is returned the moment the fallback activates, and
+            fallbackPinches of them activate it. Objects that only admit pinches (a ball on a table: about 1
+            enclosing grasp in 10) then get their first grasp after about fallbackPinches pinches instead of
+            fallbackAttempts failed attempts plus one more pinch (sphere scene: about 35 instead of 90 attempts);
+            where enclosing grasps are common the preference stays (with equal rates, a pinch is chosen with
+            probability 1/2^fallbackPinches). Default 3. */
+        int fallbackPinches = 3;
         /** \brief Consecutive attempts without a grasp (>= 0) after which the region also samples (until
             clear()) the approach rules with Miller's weights for the circle-preshape rules
             (ApproachOptions::circlePreshapeWeight = 1; fallbackApproachRules()): the circle preshape is
@@ -251,7 +269,15 @@ namespace ompl_grasp
     private:
         struct ThreadData
         {
-            ThreadData(const CollisionScene &scene, std::uint_fast32_t seed);
+            ThreadData(const CollisionScene &scene, std::uint_fast32_t seed, ompl::base::SpaceInformationPtr si);
+            ~ThreadData();
+            ThreadData(const ThreadData &) = delete;
+            ThreadData &operator=(const ThreadData &) = delete;
+            ompl::base::SpaceInformationPtr si;     ///< owns the two scratch states below
+            ompl::base::State *state = nullptr;     ///< scratch: the candidate grasp state
+            ompl::base::State *preState = nullptr;  ///< scratch: the candidate pre-grasp state
+            GraspEvaluation evaluation;             ///< scratch: hand closing and scoring (reuses its capacity)
+            Grasp reserve;                          ///< scratch: best passed-over grasp of one findGrasp() call
             RobotData robot;
             CollisionData collision;
             ompl::RNG rng;
@@ -259,15 +285,19 @@ namespace ompl_grasp
             double cachedSpread = -1.0;
             std::vector<Eigen::Isometry3d> X_GL_plan;  ///< hand link poses in G for the planning hand vector
             Eigen::VectorXd cachedPlanHand;            ///< the planning hand vector X_GL_plan is for
+            std::vector<double> slideFreeUntil;  ///< per (hand geometry, object): slide position proven free until
         };
 
-        bool attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local) const;
+        bool attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local, bool &passedOver) const;
         void makeChecker();
         void prepareHand(ThreadData &td, double spread) const;
         bool handBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, bool &hitsTarget) const;
+        bool slideStepBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, double s, bool &hitsTarget) const;
         bool handTouchesTarget(ThreadData &td, const Eigen::Isometry3d &X_WG,
                                const std::vector<Eigen::Isometry3d> &X_GL) const;
         bool planningHandClear(ThreadData &td, const Eigen::Isometry3d &X_WG) const;
+        /** Longest open-hand slide from the stand-off (m). */
+        double slideTravel() const;
 
         CollisionScenePtr scene_;
         std::string target_;
@@ -280,6 +310,7 @@ namespace ompl_grasp
         GraspValidityCheckerPtr checker_;
         std::vector<int> handGeoms_;
         std::vector<Eigen::Vector3d> ruleOffsets_G_;  ///< approachOffset() per rule
+        ArmReach reach_;  ///< reachability prefilter of the robot's grasp frame (computeArmReach)
 
         mutable std::mutex mutex_;  ///< protects grasps_, stats_, seedRng_
         mutable std::vector<Grasp> grasps_;
@@ -289,6 +320,9 @@ namespace ompl_grasp
         mutable std::atomic<bool> fallbackActive_{false};
         mutable std::atomic<bool> circleFallbackActive_{false};
         mutable long attemptsAtLastGrasp_ = 0;  ///< stats_.attempts when the last grasp was found (mutex_)
+        mutable Grasp reserve_;                 ///< best passed-over grasp (mutex_), valid when haveReserve_
+        mutable bool haveReserve_ = false;      ///< (mutex_)
+        mutable long passedOverCount_ = 0;      ///< passed-over grasps since clear() (mutex_)
         detail::PerThread<ThreadData> data_;
     };
 }  // namespace ompl_grasp

@@ -22,11 +22,15 @@ namespace ompl_grasp
         int attempts = 150;
         /** \brief A shortcut is taken only if it saves more than this (s, >= 0). */
         double minGain = 1e-4;
+        /** \brief Minimise blendedPathDuration() (the duration with every corner blended, CornerBlending)
+            instead of the rest-to-rest polylineDuration(). */
+        bool blended = false;
     };
 
     /** \brief Shorten a joint-space path for execution time: repeatedly pick two random points on the polyline
         (on segments i <= j, uniform in the segment parameter), and replace the part between them by the straight
-        motion when si->checkMotion() accepts it and polylineDuration() drops by more than options.minGain. Also
+        motion when si->checkMotion() accepts it and polylineDuration() (or, with options.blended,
+        blendedPathDuration()) drops by more than options.minGain. Also
         tries to drop each interior waypoint. The end points are kept exactly; every new waypoint lies on the
         input path (so it is valid), every new segment passed checkMotion(). Unlike OMPL's PathSimplifier
         (which shortens the state-space length) this minimises the rest-to-rest duration at the joints'

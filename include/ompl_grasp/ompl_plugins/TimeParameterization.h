@@ -1,8 +1,9 @@
-/* ompl_grasp: time parameterisation of joint-space paths (approach, hand close, lift) under joint velocity and
-   acceleration limits, sampled at a fixed period. */
+/* ompl_grasp: time parameterisation of joint-space paths (transfer, approach, hand close, lift) under joint
+   velocity and acceleration limits, optionally with parabolic corner blends, sampled at a fixed period. */
 #ifndef OMPL_GRASP_OMPL_PLUGINS_TIME_PARAMETERIZATION_H
 #define OMPL_GRASP_OMPL_PLUGINS_TIME_PARAMETERIZATION_H
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -80,22 +81,29 @@ namespace ompl_grasp
         /** \brief For arm paths: the velocity-limited lower bound (s) of this phase's path (see
             Trajectory::lowerBound); 0 for hand motions. */
         double lowerBound = 0.0;
+        /** \brief For arm paths built with CornerBlending::enabled: real corners passed in a parabolic blend; the
+            other real corners (blend rejected by the validity callback) are full stops. 0 otherwise. */
+        int blendedCorners = 0;
+        /** \brief For arm paths built with CornerBlending::enabled: real corners executed as a full stop. */
+        int stoppedCorners = 0;
     };
 
-    /** \brief One piece of the exact, continuous trajectory over [t0, t1]: the arm moves along a straight
-        joint-space line at constant path acceleration and the hand moves linearly.
+    /** \brief One piece of the exact, continuous trajectory over [t0, t1]: the arm moves at constant joint
+        acceleration and the hand moves linearly.
 
-        With tau = t - t0 in [0, t1 - t0]: q(tau) = q0 + direction (sd0 tau + sdd tau^2 / 2), ending exactly
-        at q1; qd(tau) = direction (sd0 + sdd tau); hand(tau) = hand0 + (hand1 - hand0) tau / (t1 - t0).
-        For a hand motion or a hold, direction is zero. */
+        With tau = t - t0 in [0, t1 - t0]: q(tau) = q0 + v0 tau + acc tau^2 / 2, ending exactly at q1;
+        qd(tau) = v0 + acc tau; hand(tau) = hand0 + (hand1 - hand0) tau / (t1 - t0). On a straight segment v0
+        and acc are parallel to the segment (acceleration, cruise or braking); in a corner blend (CornerBlending)
+        they are not, and q traces a parabola (a quadratic Bezier curve whose control point is the corner). For a
+        hand motion or a hold both are zero. */
     struct TrajectoryPiece
     {
         double t0 = 0.0, t1 = 0.0;                 ///< s
         ArmVector q0 = ArmVector::Zero();          ///< arm at t0 (rad)
         ArmVector q1 = ArmVector::Zero();          ///< arm at t1 (rad)
-        ArmVector direction = ArmVector::Zero();   ///< unit joint-space direction of motion (or zero)
-        double sd0 = 0.0;                          ///< path speed at t0 (rad/s, along direction)
-        double sdd = 0.0;                          ///< path acceleration (rad/s^2, along direction)
+        ArmVector v0 = ArmVector::Zero();          ///< joint velocities at t0 (rad/s)
+        ArmVector acc = ArmVector::Zero();         ///< constant joint accelerations (rad/s^2)
+        bool blend = false;                        ///< a corner blend (leaves the straight segments)
         Eigen::VectorXd hand0, hand1;              ///< hand at t0 and t1 (rad)
     };
 
@@ -149,6 +157,49 @@ namespace ompl_grasp
         same profile TrajectoryBuilder gives a segment between two real corners. Allocates nothing. */
     double segmentDuration(const ArmVector &a, const ArmVector &b, const TrajectoryLimits &limits);
 
+    /** \brief Duration (s) of the blended motion through the polyline \a waypoints (rad) under \a limits when
+        every real corner is blended (CornerBlending, no validity callback): the velocity-limited segment times
+        (slowed where neighbouring blends would overlap) plus half the start and end blends. Waypoints are merged
+        as TrajectoryBuilder does (TrajectoryLimits::pathTolerance). 0 for fewer than 2 distinct waypoints.
+        Throws ompl_grasp::Error for invalid limits or non-finite waypoints. */
+    double blendedPathDuration(const std::vector<ArmVector> &waypoints, const TrajectoryLimits &limits);
+
+    /** \brief Corner blending of one arm path (TrajectoryBuilder::addArmPath), off by default.
+
+        With blending, segments run at their velocity-limited speed with all joints synchronised
+        (T_i = max_j |d_ij| / v_j for the segment vector d_i, slower where needed) and each real corner k is
+        passed in a parabolic blend (linear segments with parabolic blends, Craig) of duration
+        tb_k = max_j |v_k,j - v_k-1,j| / a_j centred on the corner's time: the joint velocities change linearly
+        from v_k-1 to v_k at accelerations within the limits. The blend is the quadratic Bezier curve from
+        w_k - v_k-1 tb_k / 2 over the control point w_k to w_k + v_k tb_k / 2, so it stays inside that
+        triangle (and inside any joint box holding the polyline), deviating from the corner by
+        |v_k - v_k-1| tb_k / 8 (rad) at mid-blend. The start and end blend from and to rest along the first and
+        last segment (the path starts and ends exactly at its end points, at rest). Where the blends of
+        neighbouring corners would overlap, the segment between them is slowed until they fit.
+
+        Every blend is checked at states no more than \a resolution rad apart in any joint; when the callback
+        rejects one, that corner's blend is shrunk by slowing its two segments (by 1.5x per step, at most
+        maxShrinks steps, and only while that is faster than stopping), and in the end the corner becomes a
+        full stop (as without blending). The straight parts are on the given polyline, so they are not checked:
+        the caller validated it. */
+    struct CornerBlending
+    {
+        /** \brief Blend the corners of this path; false: a full stop at every real corner. */
+        bool enabled = false;
+        /** \brief Validity of an arm configuration (rad) on a blend; required (non-empty) when enabled. Called
+            only from addArmPath, in the caller's thread. */
+        std::function<bool(const ArmVector &)> isValid;
+        /** \brief Largest per-joint step (rad) between checked states of a blend; finite and > 0. */
+        double resolution = 0.01;
+        /** \brief Blend shrinks (segment slow-downs by 1.5x) tried at a rejected corner before it becomes a
+            stop; 0 .. 20. */
+        int maxShrinks = 2;
+
+        /** \brief Throws ompl_grasp::Error naming the field ("CornerBlending.resolution") if enabled and
+            isValid is empty, resolution is not finite and > 0, or maxShrinks is outside 0 .. 20. */
+        void validate() const;
+    };
+
     /** \brief Builds a trajectory phase by phase: arm paths, hand motions, arm paths, ...
 
         Arm paths are time-optimally parameterised under the per-joint velocity and acceleration limits
@@ -169,6 +220,11 @@ namespace ompl_grasp
           armMotionDuration / lowerBound grows with the number of real corners and short segments; a long
           single J1 move of 1.5 rad with the WAM defaults takes 1.125x the bound.
 
+        With CornerBlending (addArmPath's last argument) the corners of a path are passed in parabolic blends
+        instead (see CornerBlending): the duration drops to about the velocity-limited lower bound plus half a
+        start and an end blend, at the price of leaving the polyline near the corners by up to
+        |dv| tb / 8 rad; rejected blends fall back to stops.
+
         Hand motions hold the arm and move every hand joint linearly from \a from to \a to in the time the
         largest joint travel takes at \a handSpeed (the BarrettHand's one motor drives all fingers at
         constant speed).
@@ -188,8 +244,11 @@ namespace ompl_grasp
 
             A single waypoint adds a zero-duration phase and sets the arm configuration (the way to start
             with a hand motion). Throws ompl_grasp::Error if \a waypoints is empty, a value is not finite,
-            the hand size differs from the current hand, or the path does not start at the current state. */
-        void addArmPath(const std::vector<ArmVector> &waypoints, const Eigen::VectorXd &hand, const std::string &phase);
+            the hand size differs from the current hand, the path does not start at the current state, or
+            \a blending is invalid (CornerBlending::validate). \a blending defaults to off (every real corner
+            a full stop, the path followed exactly). */
+        void addArmPath(const std::vector<ArmVector> &waypoints, const Eigen::VectorXd &hand, const std::string &phase,
+                        const CornerBlending &blending = CornerBlending());
 
         /** \brief Append a hand motion from \a from to \a to (rad) at \a handSpeed (rad/s, the speed of the
             joint with the largest travel), the arm held at its current configuration. Duration

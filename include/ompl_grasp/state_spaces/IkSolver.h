@@ -8,6 +8,48 @@
 
 namespace ompl_grasp
 {
+    /** \brief A necessary reachability condition of an arm with a spherical shoulder and a spherical wrist
+        (the WAM: the first three arm joint axes meet in the shoulder centre S, the last three in the wrist
+        centre C).
+
+        S is fixed in the world (it lies on every shoulder axis), C is fixed in the tool frame F, and the
+        distance |C - S| depends on the middle (elbow) joint only. Over that joint's range it lies in
+        [minDistance, maxDistance]; a pose X_WF whose wrist centre X_WF p_FC is farther from S than that (plus
+        the IK tolerances) has no IK solution, whatever the other joints do. The test costs a few flops,
+        against about a hundred FK + Jacobian iterations per restart for solveIk to find out the same.
+        Computed once per model by computeArmReach(); immutable, shared across threads. */
+    struct ArmReach
+    {
+        /** \brief False when the chain has no such structure (kArmDof != 7 or axes that do not meet); then
+            mayReach() is always true. */
+        bool valid = false;
+        Eigen::Vector3d p_WS = Eigen::Vector3d::Zero();  ///< shoulder centre in the world (m)
+        Eigen::Vector3d p_FC = Eigen::Vector3d::Zero();  ///< wrist centre in the tool frame F (m)
+        double minDistance = 0.0;                        ///< m, smallest |C - S| over the elbow range
+        double maxDistance = 0.0;                        ///< m, largest |C - S|
+        FrameIndex frame = -1;                           ///< the tool frame F it was computed for
+
+        /** \brief How far (m, >= 0) the wrist centre of X_WF lies outside [minDistance, maxDistance] from S;
+            0 when inside or when !valid. */
+        double violation(const Eigen::Isometry3d &X_WF) const;
+        /** \brief False only when no configuration can put F within \a positionTolerance (m) and
+            \a orientationTolerance (rad) of X_WF (a necessary condition: true does not promise a solution). */
+        bool mayReach(const Eigen::Isometry3d &X_WF, double positionTolerance, double orientationTolerance) const;
+        /** \brief The smallest violation() over the straight slide X_WF translated by s z_F, s in [0, travel]
+            (m). */
+        double violationAlong(const Eigen::Isometry3d &X_WF, double travel) const;
+        /** \brief The same as mayReach() for every pose of the straight slide X_WF translated by s z_F, s in [0, travel] (m):
+            false only when none of them can be reached. */
+        bool mayReachAlong(const Eigen::Isometry3d &X_WF, double travel, double positionTolerance,
+                           double orientationTolerance) const;
+    };
+
+    /** \brief ArmReach of \a model for \a frame (-1: the grasp frame): finds S and C from the joint axes
+        (checked at several configurations to 1e-9 m) and the distance range by sampling the elbow joint
+        densely (the largest change between neighbouring samples is added as margin). Returns an invalid
+        ArmReach (never throws) when the chain lacks the structure. */
+    ArmReach computeArmReach(const RobotModel &model, FrameIndex frame = -1);
+
     /** \brief An IK query: reach X_WF (world pose of \a frame) within the tolerances. */
     struct IkRequest
     {
@@ -22,6 +64,10 @@ namespace ompl_grasp
         int maxAttempts = 12;                ///< 1 seeded/random attempt + random restarts
         double damping = 0.02;               ///< DLS damping lambda (m-equivalent)
         double maxStep = 0.4;                ///< rad, cap on |dq|_inf per iteration
+        /** \brief Optional reachability prefilter for the same model and frame (computeArmReach): a pose it
+            proves unreachable fails at once (positionError = its violation, q = the seed or the lower limits,
+            no RNG draws) instead of after maxAttempts restarts. */
+        const ArmReach *reach = nullptr;
     };
 
     /** \brief IK outcome. Unreachable targets come back with success = false, never an exception. */
