@@ -1,4 +1,5 @@
-// Google Benchmark: hand closing, grasp evaluation and goal sampling per primitive (not a test).
+// Google Benchmark: hand closing, grasp evaluation and goal sampling per primitive, time to the first grasp per
+// bundled scene (not a test).
 #include <benchmark/benchmark.h>
 #include <ompl/util/Console.h>
 
@@ -90,5 +91,52 @@ static void BM_SampleGoal(benchmark::State &st)
     st.SetLabel(shape);
 }
 BENCHMARK(BM_SampleGoal)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);
+
+namespace
+{
+    const char *kScenes[] = {"motion_bench_maker/table", "motion_bench_maker/box", "motion_bench_maker/bookshelf_small",
+                             "shape_sphere",             "shape_ellipsoid",        "shape_box",
+                             "shape_cylinder",           "shape_capsule",          "shape_cone",
+                             "shape_truncated_cone"};
+
+    GraspProblem &problemForScene(const std::string &scene)
+    {
+        static std::map<std::string, std::unique_ptr<GraspProblem>> cache;
+        auto &p = cache[scene];
+        if (!p)
+        {
+            ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+            GraspProblem::Config cfg;
+            cfg.robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/robots/wam7_bh280.urdf";
+            cfg.scene = std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/" + scene + ".yaml";
+            p = std::make_unique<GraspProblem>(cfg);
+        }
+        return *p;
+    }
+}  // namespace
+
+/** Time to the first grasp on each bundled scene (what a planner's first goal root costs): every iteration
+    clears the region (statistics, fallbacks) and searches until one grasp is found. */
+static void BM_FirstGrasp(benchmark::State &st)
+{
+    const std::string scene = kScenes[st.range(0)];
+    GraspProblem &p = problemForScene(scene);
+    auto goal = p.goalRegion();
+    Grasp g;
+    long attempts = 0, pinches = 0;
+    for (auto _ : st)
+    {
+        goal->clear();
+        while (!goal->findGrasp(g))
+        {
+        }
+        attempts += goal->statistics().attempts;
+        pinches += g.contacts.size() < 4u ? 1 : 0;
+    }
+    st.counters["attempts"] = static_cast<double>(attempts) / st.iterations();
+    st.counters["pinch_share"] = static_cast<double>(pinches) / st.iterations();
+    st.SetLabel(scene);
+}
+BENCHMARK(BM_FirstGrasp)->DenseRange(0, 9)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 BENCHMARK_MAIN();
