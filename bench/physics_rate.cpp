@@ -288,6 +288,21 @@ int main(int argc, char **argv)
                         else
                             std::cout << "-";
                     }
+                    // planning-time contact geometry: height above the centre of mass (mm) and elevation of the
+                    // inward normal (deg, > 0: the contact pushes the object up) per contact
+                    {
+                        const Eigen::Vector3d com = problem.goalRegion()->graspChecker().center();
+                        std::cout << ", geometry [";
+                        for (std::size_t k = 0; k < g.contacts.size(); ++k)
+                        {
+                            const auto &c = g.contacts[k];
+                            const Eigen::Vector3d n = c.normal.normalized();
+                            std::cout << (k ? " " : "") << std::setprecision(3) << 1e3 * (c.position.z() - com.z())
+                                      << "/" << std::setprecision(2)
+                                      << std::asin(std::max(-1.0, std::min(1.0, n.z()))) * 180.0 / M_PI;
+                        }
+                        std::cout << "]";
+                    }
                     if (!r.pass)
                         std::cout << " -- " << r.reason;
                     // full-precision replay line: scene, pre-grasp, grasp, preshape, closed hand
@@ -301,6 +316,21 @@ int main(int argc, char **argv)
                         rep << " " << g.preshape[k];
                     for (int k = 0; k < g.handJoints.size(); ++k)
                         rep << " " << g.handJoints[k];
+                    // full planning-time contact set (world frame): centre of mass, then per contact link name,
+                    // p_WC and the inward unit normal
+                    {
+                        const Eigen::Vector3d com = problem.goalRegion()->graspChecker().center();
+                        rep << "\n   contacts " << scene << " com " << com.x() << " " << com.y() << " " << com.z();
+                        for (const auto &c : g.contacts)
+                        {
+                            const Eigen::Vector3d n = c.normal.normalized();
+                            rep << " | "
+                                << (c.link >= 0 ? problem.robotModel()->links()[static_cast<std::size_t>(c.link)].name
+                                                : std::string("?"))
+                                << " " << c.position.x() << " " << c.position.y() << " " << c.position.z() << " "
+                                << n.x() << " " << n.y() << " " << n.z() << " " << c.mu;
+                        }
+                    }
                     std::cout << rep.str() << "\n";
                     std::cout.flush();
                 }

@@ -453,6 +453,7 @@ namespace ompl_grasp
             throwError("ApproachOptions.maxRoll must be <= pi, got ", maxRoll);
         checkFinite("circlePreshapeWeight", circlePreshapeWeight, 0.0, true);
         checkFinite("capPinchWeight", capPinchWeight, 0.0, true);
+        checkFinite("apexWeight", apexWeight, 0.0, true);
         for (std::size_t i = 0; i < ruleWeights.size(); ++i)
             if (!std::isfinite(ruleWeights[i]) || ruleWeights[i] < 0.0)
                 throwError("ApproachOptions.ruleWeights[", i, "] must be finite and >= 0, got ", ruleWeights[i]);
@@ -571,6 +572,9 @@ namespace ompl_grasp
             info.weight = o.ruleWeights.empty() ? rule.defaultWeight() : o.ruleWeights[i];
             if (o.ruleWeights.empty() && twoOpposingOneFeasible && rule.spread() == spread::circle)
                 info.weight *= o.circlePreshapeWeight;
+            const bool apex = info.name.size() >= 5 && info.name.compare(info.name.size() - 5, 5, "_apex") == 0;
+            if (o.ruleWeights.empty() && twoOpposingOneFeasible && apex)
+                info.weight *= o.apexWeight;
             info.spread = rule.spread();
             info.anyRoll = rule.anyRoll();
             info.feasible = rule.feasible();

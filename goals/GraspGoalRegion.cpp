@@ -56,13 +56,14 @@ namespace ompl_grasp
 
     }  // namespace
 
-    GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, std::uint_fast32_t seed,
-                                            ompl::base::SpaceInformationPtr spaceInformation)
+    GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, const CollisionScene &liftScene,
+                                            std::uint_fast32_t seed, ompl::base::SpaceInformationPtr spaceInformation)
       : si(std::move(spaceInformation))
       , state(si->allocState())
       , preState(si->allocState())
       , robot(*scene.robot())
       , collision(scene)
+      , liftCollision(liftScene)
       , rng(seed)
       , X_GL(scene.robot()->links().size())
     {
@@ -96,12 +97,14 @@ namespace ompl_grasp
               std::lock_guard<std::mutex> lock(mutex_);
               seed = static_cast<std::uint_fast32_t>(seedRng_.uniformInt(1, std::numeric_limits<int>::max()));
           }
-          return std::make_unique<ThreadData>(*scene_, seed, si_);
+          return std::make_unique<ThreadData>(*scene_, *liftScene_, seed, si_);
       })
     {
         setThreshold(options_.threshold);
         if (options_.attemptsPerSample < 1)
             throwError("GraspGoalRegion: attemptsPerSample must be >= 1, got ", options_.attemptsPerSample);
+        if (!(options_.liftCheckHeight >= 0.0) || !std::isfinite(options_.liftCheckHeight))
+            throwError("GraspGoalRegion: liftCheckHeight must be finite and >= 0 (m), got ", options_.liftCheckHeight);
         if (options_.fallbackPinches < 0)
             throwError("GraspGoalRegion: fallbackPinches must be >= 0, got ", options_.fallbackPinches);
         if (options_.ikCollisionRetries < 0)
@@ -129,6 +132,7 @@ namespace ompl_grasp
             if (scene_->robotGeometries()[g].isHand)
                 handGeoms_.push_back(static_cast<int>(g));
         reach_ = computeArmReach(*scene_->robot());
+        liftScene_ = scene_->withObjectMode(target_, ObjectMode::Ignored);
     }
 
     void GraspGoalRegion::setAcceptance(const std::string &scorer, double minQuality, int minContacts)
@@ -484,7 +488,12 @@ namespace ompl_grasp
         }
         GraspEvaluation &ev = td.evaluation;
         t0 = std::chrono::steady_clock::now();
-        const bool accepted = checker_->evaluate(ik.q, cand.spread, ev);
+        bool accepted = checker_->evaluate(ik.q, cand.spread, ev);
+        if (accepted && !checker_->squeezeHolds(ev.contacts))
+        {
+            accepted = false;
+            ev.reason = "the fingers' squeeze cannot hold the object's weight (squeezeBalance)";
+        }
         local.timeScoring += detail::secondsSince(t0);
         const bool passOver =
             accepted && static_cast<int>(ev.contacts.size()) < options_.preferredMinContacts && !fallbackActive_.load();
@@ -543,6 +552,12 @@ namespace ompl_grasp
                 ++local.preGraspFailed;
             return false;
         }
+        if (options_.liftCheckHeight > 0.0 && !liftFeasible(td, ik.q, ev.qHand))
+        {
+            if (!passOver)
+                ++local.liftFailed;
+            return false;
+        }
         grasp.q = ik.q;
         grasp.preGrasp = pre.q;
         armForwardKinematics(model, td.robot, ik.q);
@@ -563,6 +578,38 @@ namespace ompl_grasp
             return false;
         }
         ++local.found;
+        return true;
+    }
+
+    bool GraspGoalRegion::liftFeasible(ThreadData &td, const ArmVector &q, const Eigen::VectorXd &qHand) const
+    {
+        constexpr int kSteps = 5;
+        constexpr double kResolution = 0.01;  // rad between checked states
+        const RobotModel &model = *scene_->robot();
+        armForwardKinematics(model, td.robot, q);
+        const Eigen::Isometry3d X_WG0 = td.robot.X_WL[model.graspFrame()];
+        ArmVector prev = q;
+        for (int k = 1; k <= kSteps; ++k)
+        {
+            IkRequest req;
+            req.X_WF = X_WG0;
+            req.X_WF.translation().z() += options_.liftCheckHeight * k / kSteps;
+            req.seed = &prev;
+            req.maxAttempts = 1;  // from the previous step only: the arm stays on its IK branch
+            req.reach = &reach_;
+            IkResult res;
+            if (!solveIk(model, td.robot, req, td.rng, res))
+                return false;
+            const ArmVector d = res.q - prev;
+            const int n = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().maxCoeff() / kResolution)));
+            for (int i = 1; i <= n; ++i)
+            {
+                const ArmVector qi = prev + d * (static_cast<double>(i) / n);
+                if (!model.withinArmLimits(qi) || inCollision(*liftScene_, td.liftCollision, qi, qHand))
+                    return false;
+            }
+            prev = res.q;
+        }
         return true;
     }
 
@@ -618,6 +665,7 @@ namespace ompl_grasp
         stats_.armInCollision += local.armInCollision;
         stats_.graspRejected += local.graspRejected;
         stats_.preGraspFailed += local.preGraspFailed;
+        stats_.liftFailed += local.liftFailed;
         stats_.found += local.found;
         stats_.timeIk += local.timeIk;
         stats_.timeScoring += local.timeScoring;
@@ -842,7 +890,8 @@ namespace ompl_grasp
         {
             os << "no grasp of " << target_ << " after " << s.attempts << " attempts (hand blocked " << s.handBlocked
                << ", IK failed " << s.ikFailed << ", arm in collision " << s.armInCollision << ", grasp rejected "
-               << s.graspRejected << ", pre-grasp failed " << s.preGraspFailed << ")";
+               << s.graspRejected << ", pre-grasp failed " << s.preGraspFailed << ", lift infeasible " << s.liftFailed
+               << ")";
             if (s.closestIkError >= 0.0)
                 os << "; closest IK error " << s.closestIkError << " m";
             if (!s.lastRejection.empty())

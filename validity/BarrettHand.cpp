@@ -82,6 +82,14 @@ namespace ompl_grasp
             throwError("BarrettHand: target '", scene_->objects()[target_].id, "' has no primitives");
     }
 
+    int BarrettHand::fingerOfLink(int link) const
+    {
+        for (int f = 0; f < 3; ++f)
+            if (link >= 0 && (fingers_[f].proximalLink == link || fingers_[f].distalLink == link))
+                return f;
+        return -1;
+    }
+
     bool BarrettHand::isHandLink(int link) const
     {
         if (link == palmLink_)

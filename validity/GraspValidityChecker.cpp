@@ -53,6 +53,38 @@ namespace ompl_grasp
         if (!std::isfinite(options_.frictionSafetyFactor) || options_.frictionSafetyFactor < 1.0)
             throwError("GraspValidityChecker: frictionSafetyFactor must be finite and >= 1, got ",
                        options_.frictionSafetyFactor);
+        if (options_.squeezeCheckBelowContacts < 0)
+            throwError("GraspValidityChecker: squeezeCheckBelowContacts must be >= 0, got ",
+                       options_.squeezeCheckBelowContacts);
+        if (options_.squeezeCheckBelowContacts > 0)
+        {
+            // validates every squeeze option (the contacts of a dummy grasp are valid)
+            SqueezeBalanceOptions so = options_.squeeze;
+            so.center = center_;
+            so.frictionSafetyFactor = options_.frictionSafetyFactor;
+            try
+            {
+                squeezeBalance({}, {}, so);
+            }
+            catch (const Error &e)
+            {
+                throwError("GraspValidityChecker: squeeze: ", e.what());
+            }
+        }
+    }
+
+    bool GraspValidityChecker::squeezeHolds(const std::vector<Contact> &contacts) const
+    {
+        if (static_cast<int>(contacts.size()) >= options_.squeezeCheckBelowContacts)
+            return true;
+        thread_local std::vector<char> active;
+        active.resize(contacts.size());
+        for (std::size_t i = 0; i < contacts.size(); ++i)
+            active[i] = hand_.fingerOfLink(contacts[i].link) >= 0 ? 1 : 0;
+        SqueezeBalanceOptions so = options_.squeeze;
+        so.center = center_;
+        so.frictionSafetyFactor = options_.frictionSafetyFactor;
+        return squeezeBalance(contacts, active, so);
     }
 
     bool GraspValidityChecker::evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out) const

@@ -1,12 +1,14 @@
 /* ompl_grasp: the seed's force-closure test (rank of G, LP2, LP3): fast exact path with Clp as reference/fallback. */
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include <ClpSimplex.hpp>
 #include <ClpPrimalColumnDantzig.hpp>
 #include <CoinError.hpp>
 #include <CoinFinite.hpp>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include "ompl_grasp/Error.h"
@@ -550,5 +552,128 @@ namespace ompl_grasp
                                             GraspQualityWorkspace &workspace)
     {
         return run(contacts, options, workspace, false);
+    }
+    namespace
+    {
+        const char *const kSqueeze = "squeezeBalance";
+
+        void checkSqueezeOptions(const SqueezeBalanceOptions &o)
+        {
+            auto finitePositive = [](double v) { return std::isfinite(v) && v > 0.0; };
+            if (!finitePositive(o.objectMass))
+                throwError(kSqueeze, ": options.objectMass: must be finite and > 0 (kg), got ", o.objectMass);
+            if (!finitePositive(o.gravity))
+                throwError(kSqueeze, ": options.gravity: must be finite and > 0 (m/s^2), got ", o.gravity);
+            if (!std::isfinite(o.acceleration) || o.acceleration < 0.0 || o.acceleration >= o.gravity)
+                throwError(kSqueeze, ": options.acceleration: must be in [0, gravity) (m/s^2), got ", o.acceleration);
+            if (!o.up.allFinite() || o.up.norm() < 1e-9)
+                throwError(kSqueeze, ": options.up: must be a finite non-zero vector");
+            detail::checkCenter(o.center, kSqueeze, "options.center");
+            if (!finitePositive(o.fingerForce))
+                throwError(kSqueeze, ": options.fingerForce: must be finite and > 0 (N), got ", o.fingerForce);
+            if (!std::isfinite(o.forceRatio) || o.forceRatio < 1.0)
+                throwError(kSqueeze, ": options.forceRatio: must be finite and >= 1, got ", o.forceRatio);
+            if (!std::isfinite(o.frictionSafetyFactor) || o.frictionSafetyFactor < 1.0)
+                throwError(kSqueeze, ": options.frictionSafetyFactor: must be finite and >= 1, got ",
+                           o.frictionSafetyFactor);
+        }
+
+        /** Scratch of one squeezeBalance() LP (per thread, reused). */
+        struct SqueezeScratch
+        {
+            std::vector<detail::ContactFrameData> frames;
+            std::vector<int> colStart, rowIndex;
+            std::vector<double> values, colLower, colUpper, objective, rowLower, rowUpper;
+            std::unique_ptr<ClpSimplex> clp;
+        };
+    }  // namespace
+
+    bool squeezeBalance(const std::vector<Contact> &contacts, const std::vector<char> &active,
+                        const SqueezeBalanceOptions &options)
+    {
+        checkSqueezeOptions(options);
+        if (active.size() != contacts.size())
+            throwError(kSqueeze, ": active has ", active.size(), " entries for ", contacts.size(), " contacts");
+        thread_local SqueezeScratch ws;
+        detail::prepareContacts(contacts, kSqueeze, ws.frames);
+        const int nc = static_cast<int>(ws.frames.size());
+        if (nc == 0)
+            return false;
+        // columns per contact: f_n, f_t+, f_t-, f_o+, f_o-; rows: 6 equilibrium rows, then one pyramid row per contact
+        const Eigen::Vector3d up = options.up.normalized();
+        const int cols = 5 * nc, rows = 6 + nc;
+        ws.colStart.clear();
+        ws.rowIndex.clear();
+        ws.values.clear();
+        ws.colLower.assign(static_cast<std::size_t>(cols), 0.0);
+        ws.colUpper.assign(static_cast<std::size_t>(cols), COIN_DBL_MAX);
+        ws.objective.assign(static_cast<std::size_t>(cols), 0.0);
+        ws.rowLower.assign(static_cast<std::size_t>(rows), 0.0);
+        ws.rowUpper.assign(static_cast<std::size_t>(rows), 0.0);
+        for (int i = 0; i < nc; ++i)
+        {
+            const detail::ContactFrameData &c = ws.frames[static_cast<std::size_t>(i)];
+            const double mu = c.mu / options.frictionSafetyFactor;
+            const Eigen::Vector3d r = c.p - options.center;
+            const Eigen::Vector3d dirs[5] = {c.n, c.t, -c.t, c.o, -c.o};
+            for (int k = 0; k < 5; ++k)
+            {
+                ws.colStart.push_back(static_cast<int>(ws.rowIndex.size()));
+                const Eigen::Vector3d f = dirs[k];
+                const Eigen::Vector3d m = r.cross(f);
+                for (int j = 0; j < 3; ++j)
+                {
+                    ws.rowIndex.push_back(j);
+                    ws.values.push_back(f[j]);
+                }
+                for (int j = 0; j < 3; ++j)
+                {
+                    ws.rowIndex.push_back(3 + j);
+                    ws.values.push_back(m[j]);
+                }
+                ws.rowIndex.push_back(6 + i);
+                ws.values.push_back(k == 0 ? -mu : 1.0);
+            }
+            if (active[static_cast<std::size_t>(i)])
+            {
+                ws.colLower[static_cast<std::size_t>(5 * i)] = options.fingerForce;
+                ws.colUpper[static_cast<std::size_t>(5 * i)] = options.fingerForce * options.forceRatio;
+            }
+            ws.rowLower[static_cast<std::size_t>(6 + i)] = -COIN_DBL_MAX;  // sum of tangential parts <= mu f_n
+        }
+        ws.colStart.push_back(static_cast<int>(ws.rowIndex.size()));
+        const double loads[2] = {options.objectMass * (options.gravity + options.acceleration),
+                                 options.objectMass * (options.gravity - options.acceleration)};
+        for (double load : loads)
+        {
+            // the contact forces carry the weight: sum f = load * up, zero torque about the centre of mass
+            for (int j = 0; j < 3; ++j)
+                ws.rowLower[static_cast<std::size_t>(j)] = ws.rowUpper[static_cast<std::size_t>(j)] = load * up[j];
+            if (!ws.clp)
+                ws.clp.reset(new ClpSimplex);
+            ClpSimplex &clp = *ws.clp;
+            int status = -1;
+            try
+            {
+                clp.setLogLevel(0);
+                clp.loadProblem(cols, rows, ws.colStart.data(), ws.rowIndex.data(), ws.values.data(),
+                                ws.colLower.data(), ws.colUpper.data(), ws.objective.data(), ws.rowLower.data(),
+                                ws.rowUpper.data());
+                clp.setLogLevel(0);
+                clp.setMaximumIterations(1000);
+                clp.primal(0);
+                status = clp.status();
+            }
+            catch (const CoinError &)
+            {
+                status = -1;
+            }
+            if (status != 0)
+            {
+                ws.clp.reset();  // nothing of an infeasible or failed solve is kept
+                return false;
+            }
+        }
+        return true;
     }
 }  // namespace ompl_grasp

@@ -808,7 +808,7 @@ namespace ompl_grasp
                            << " without a feasible approach, " << after.handBlocked << " hand blocked, "
                            << after.ikFailed << " IK failed, " << after.armInCollision << " arm in collision, "
                            << after.graspRejected << " grasps rejected, " << after.preGraspFailed
-                           << " pre-grasp failed)";
+                           << " pre-grasp failed, " << after.liftFailed << " lift infeasible)";
                     else if (b.graspAttempts > 0)
                         os << " (" << b.graspAttempts << " approach trajectories scored, none accepted)";
                 }

@@ -619,3 +619,41 @@ TEST_F(CommonOptionsTest, BadCommandLinesAreRejected)
     else
         EXPECT_ERROR_MATCHES(applyCommonOptions(physics), "built without MuJoCo");
 }
+
+TEST_F(Execution_, GraspsOfTheRegionCanBeLifted)
+{
+    // GraspGoalOptions::liftCheckHeight (0.1 m by default) rejects grasps whose vertical lift is infeasible (on
+    // the table scene the elbow could meet a box): every planned grasp then lifts.
+    for (unsigned seed = 1; seed <= 6; ++seed)
+    {
+        GraspProblem problem(tableConfig());
+        auto &ss = problem.simpleSetup();
+        ss.setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+        ASSERT_TRUE(ss.solve(10.0));
+        const GraspResult grasp = problem.graspResult();
+        ASSERT_TRUE(grasp.valid) << grasp.reason;
+        const Execution ex = computeExecution(problem, grasp);
+        ASSERT_TRUE(ex.ok) << ex.reason;
+        EXPECT_TRUE(ex.liftOk) << "run " << seed << ": " << ex.reason;
+    }
+    // the region counts the grasps it rejected for their lift (on the bookshelf about one in four: the shelf
+    // above); without the check there are none
+    long rejected[2] = {0, 0};
+    for (double height : {0.1, 0.0})
+    {
+        auto cfg = tableConfig("motion_bench_maker/bookshelf_small");
+        cfg.goal.liftCheckHeight = height;
+        GraspProblem problem(cfg);
+        Grasp g;
+        for (int k = 0; k < 40 && problem.goalRegion()->graspCount() < 10; ++k)
+            problem.goalRegion()->findGrasp(g);
+        rejected[height > 0.0 ? 0 : 1] = problem.goalRegion()->statistics().liftFailed;
+    }
+    EXPECT_GT(rejected[0], 0);
+    EXPECT_EQ(rejected[1], 0);
+    auto bad = tableConfig();
+    bad.goal.liftCheckHeight = -0.1;
+    EXPECT_ERROR_MATCHES(GraspProblem problem(bad), "liftCheckHeight must be finite and >= 0");
+    bad.goal.liftCheckHeight = std::nan("");
+    EXPECT_ERROR_MATCHES(GraspProblem problem(bad), "liftCheckHeight must be finite and >= 0");
+}

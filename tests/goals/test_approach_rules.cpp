@@ -594,3 +594,27 @@ TEST(ApproachRulesShapes, CirclePreshapeWeightScalesTheCircleRules)
     bad.circlePreshapeWeight = -1.0;
     EXPECT_ERROR_MATCHES(ApproachRules(can, bad), "ApproachOptions.circlePreshapeWeight must be finite and >= 0");
 }
+
+TEST(ApproachRulesShapes, ApexWeightKeepsConeTipsOutOfTheFallback)
+{
+    const auto cone = Primitive::create({ShapeType::Cone, {0.1, 0.04}});
+    ApproachOptions miller;
+    miller.circlePreshapeWeight = 1.0;  // what GraspGoalRegion's circle fallback samples with
+    const ApproachRules fallback(cone, miller);
+    ASSERT_EQ(fallback.rules()[2].name, "cone_apex");
+    EXPECT_EQ(fallback.rules()[1].weight, 0.5);  // cone_base: circle preshape, restored
+    EXPECT_EQ(fallback.rules()[2].weight, 0.0);  // cone_apex: apexWeight 0 while the side is feasible
+    miller.apexWeight = 1.0;
+    EXPECT_EQ(ApproachRules(cone, miller).rules()[2].weight, 0.5);
+    // the apex alone (nothing else fits the hand) keeps its weight
+    ApproachOptions tiny;
+    tiny.maxAperture = 0.001;
+    EXPECT_EQ(ApproachRules(cone, tiny).rules()[2].weight, 0.5);
+    const auto frustumApex = Primitive::create({ShapeType::TruncatedCone, {0.1, 0.04, 0.0}});
+    EXPECT_EQ(ApproachRules(frustumApex, miller).rules()[2].weight, 0.5);
+    miller.apexWeight = 0.0;
+    EXPECT_EQ(ApproachRules(frustumApex, miller).rules()[2].weight, 0.0);
+    ApproachOptions bad;
+    bad.apexWeight = -1.0;
+    EXPECT_ERROR_MATCHES(ApproachRules(cone, bad), "ApproachOptions.apexWeight");
+}

@@ -16,6 +16,7 @@
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/validity/grasp_quality.h"
+#include "../test_common.h"
 
 using namespace ompl_grasp;
 
@@ -839,4 +840,90 @@ TEST(BadInput, NonUnitNormalsAreNormalised)
         c.normal *= 7.5;
     EXPECT_NEAR(epsilonQuality(cs, Eigen::Vector3d::Zero(), 0.05), eps, 1e-12);
     EXPECT_NEAR(checkForceClosure(cs).formClosureMargin, fc.formClosureMargin, 1e-12);
+}
+
+namespace
+{
+    /** Three fingertip contacts on a ball of radius 0.04 m centred at the origin, 120 deg apart, at latitude
+        \a latitude (rad; > 0 above the equator); inward normals, mu 0.5. */
+    std::vector<Contact> ballPinch(double latitude)
+    {
+        std::vector<Contact> cs;
+        for (int k = 0; k < 3; ++k)
+        {
+            const double a = 2.0 * M_PI * k / 3.0;
+            Contact c;
+            c.position = 0.04 * Eigen::Vector3d(std::cos(latitude) * std::cos(a), std::cos(latitude) * std::sin(a),
+                                                std::sin(latitude));
+            c.normal = -c.position.normalized();
+            c.mu = 0.5;
+            cs.push_back(c);
+        }
+        return cs;
+    }
+}  // namespace
+
+TEST(SqueezeBalance, BallPinchHoldsAtAndBelowTheEquatorOnly)
+{
+    const std::vector<char> fingers(3, 1);
+    SqueezeBalanceOptions o;
+    o.frictionSafetyFactor = 1.25;
+    EXPECT_TRUE(squeezeBalance(ballPinch(0.0), fingers, o));
+    EXPECT_TRUE(squeezeBalance(ballPinch(-20.0 * M_PI / 180.0), fingers, o));  // the squeeze lifts, friction limits it
+    // 35 deg above the equator every finger pushes the ball down with 0.57 f_n, friction holds at most 0.4 f_n
+    EXPECT_FALSE(squeezeBalance(ballPinch(35.0 * M_PI / 180.0), fingers, o));
+    // passive (palm-like) contacts below the equator cradle the ball; above it they can only push it down
+    EXPECT_TRUE(squeezeBalance(ballPinch(-35.0 * M_PI / 180.0), std::vector<char>(3, 0), o));
+    EXPECT_FALSE(squeezeBalance(ballPinch(35.0 * M_PI / 180.0), std::vector<char>(3, 0), o));
+    // a heavier object is not held at the equator by the bounded squeeze (3 x 2 x 5 N x 0.4 = 12 N < 3 kg x 9.81)
+    o.objectMass = 3.0;
+    EXPECT_FALSE(squeezeBalance(ballPinch(0.0), fingers, o));
+    EXPECT_FALSE(squeezeBalance({}, {}, SqueezeBalanceOptions{}));  // no contacts hold nothing
+}
+
+TEST(SqueezeBalance, FrameFollowsUpAndCentre)
+{
+    // the ball pinched 35 deg below its equator with "up" reversed is the pinch above the equator
+    SqueezeBalanceOptions o;
+    o.frictionSafetyFactor = 1.25;
+    o.up = -Eigen::Vector3d::UnitZ();
+    EXPECT_FALSE(squeezeBalance(ballPinch(-35.0 * M_PI / 180.0), std::vector<char>(3, 1), o));
+    // translating contacts and centre together changes nothing
+    std::vector<Contact> moved = ballPinch(0.0);
+    for (Contact &c : moved)
+        c.position += Eigen::Vector3d(0.6, -0.2, 0.8);
+    SqueezeBalanceOptions m;
+    m.center = Eigen::Vector3d(0.6, -0.2, 0.8);
+    EXPECT_TRUE(squeezeBalance(moved, std::vector<char>(3, 1), m));
+}
+
+TEST(SqueezeBalance, BadInputIsRejected)
+{
+    const std::vector<Contact> cs = ballPinch(0.0);
+    const std::vector<char> act(3, 1);
+    auto expectBad = [&](const std::function<void(SqueezeBalanceOptions &)> &edit, const std::string &field) {
+        SqueezeBalanceOptions o;
+        edit(o);
+        EXPECT_ERROR_MATCHES(squeezeBalance(cs, act, o), field);
+    };
+    const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+    for (double bad : {0.0, -1.0, nan, inf})
+        expectBad([bad](SqueezeBalanceOptions &o) { o.objectMass = bad; }, "options.objectMass");
+    for (double bad : {0.0, nan})
+        expectBad([bad](SqueezeBalanceOptions &o) { o.gravity = bad; }, "options.gravity");
+    for (double bad : {-0.1, 9.81, nan})
+        expectBad([bad](SqueezeBalanceOptions &o) { o.acceleration = bad; }, "options.acceleration");
+    expectBad([](SqueezeBalanceOptions &o) { o.up = Eigen::Vector3d::Zero(); }, "options.up");
+    expectBad([nan](SqueezeBalanceOptions &o) { o.center.x() = nan; }, "options.center");
+    for (double bad : {0.0, -5.0, inf})
+        expectBad([bad](SqueezeBalanceOptions &o) { o.fingerForce = bad; }, "options.fingerForce");
+    for (double bad : {0.5, nan})
+        expectBad([bad](SqueezeBalanceOptions &o) { o.forceRatio = bad; }, "options.forceRatio");
+    for (double bad : {0.9, inf})
+        expectBad([bad](SqueezeBalanceOptions &o) { o.frictionSafetyFactor = bad; }, "options.frictionSafetyFactor");
+    EXPECT_ERROR_MATCHES(squeezeBalance(cs, std::vector<char>(2, 1), SqueezeBalanceOptions{}),
+                         "active has 2 entries for 3 contacts");
+    std::vector<Contact> badMu = cs;
+    badMu[1].mu = -1.0;
+    EXPECT_ERROR_MATCHES(squeezeBalance(badMu, act, SqueezeBalanceOptions{}), "contacts\\[1\\]");
 }

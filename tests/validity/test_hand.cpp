@@ -220,3 +220,54 @@ TEST(GraspValidityChecker, FrictionSafetyFactor)
                              "frictionSafetyFactor must be finite and >= 1");
     }
 }
+
+TEST(GraspValidityChecker, SqueezeCheckOptions)
+{
+    HandFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("can", {ShapeType::Cylinder, {0.12, 0.03}}, f.sideCylinderPose())});
+    const Eigen::Vector3d c = f.X_WG.translation();
+    GraspValidityOptions o;
+    EXPECT_EQ(o.squeezeCheckBelowContacts, 4);
+    EXPECT_EQ(o.squeeze.fingerForce, 5.0);
+    EXPECT_EQ(o.squeeze.forceRatio, 2.0);
+    GraspEvaluation ev;
+    // every grasp is checked (more than the six contacts of this enveloping side grasp): a 50 kg can is too heavy
+    // for the bounded squeeze
+    o.squeezeCheckBelowContacts = 100;
+    o.squeeze.objectMass = 50.0;
+    GraspValidityChecker heavy(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
+    EXPECT_TRUE(heavy.evaluate(f.q, 0.0, ev)) << ev.reason;  // evaluate() itself does not apply the squeeze test
+    EXPECT_FALSE(heavy.squeezeHolds(ev.contacts));
+    o.squeezeCheckBelowContacts = 0;  // off: the same grasp holds
+    GraspValidityChecker off(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
+    EXPECT_TRUE(off.evaluate(f.q, 0.0, ev)) << ev.reason;
+    EXPECT_TRUE(off.squeezeHolds(ev.contacts));
+
+    o = GraspValidityOptions{};
+    o.squeezeCheckBelowContacts = -1;
+    EXPECT_ERROR_MATCHES(GraspValidityChecker(scene, "can", createGraspScorer("epsilon"), c, 0.067, o),
+                         "squeezeCheckBelowContacts must be >= 0");
+    o = GraspValidityOptions{};
+    o.squeeze.fingerForce = 0.0;
+    EXPECT_ERROR_MATCHES(GraspValidityChecker(scene, "can", createGraspScorer("epsilon"), c, 0.067, o),
+                         "squeeze: squeezeBalance: options.fingerForce");
+    o.squeeze = SqueezeBalanceOptions{};
+    o.squeeze.acceleration = 20.0;
+    EXPECT_ERROR_MATCHES(GraspValidityChecker(scene, "can", createGraspScorer("epsilon"), c, 0.067, o),
+                         "options.acceleration");
+}
+
+TEST(BarrettHand, FingerOfLink)
+{
+    HandFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("can", {ShapeType::Cylinder, {0.12, 0.03}}, f.sideCylinderPose())});
+    BarrettHand hand(scene, 0);
+    const char *names[] = {"bh_f1_prox", "bh_f1_dist", "bh_f2_prox", "bh_f2_dist", "bh_f3_prox", "bh_f3_dist"};
+    for (int k = 0; k < 6; ++k)
+        EXPECT_EQ(hand.fingerOfLink(f.model->linkIndex(names[k])), k / 2) << names[k];
+    EXPECT_EQ(hand.fingerOfLink(f.model->linkIndex("bh_palm")), -1);
+    EXPECT_EQ(hand.fingerOfLink(-1), -1);
+    EXPECT_EQ(hand.fingerOfLink(100000), -1);
+}

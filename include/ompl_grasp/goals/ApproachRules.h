@@ -104,6 +104,14 @@ namespace ompl_grasp
             2 for the side) so that side grasps stay the usual choice where they are free. 0 disables them. */
         double capPinchWeight = 0.2;
 
+        /** \brief Factor (>= 0, finite) on the weight of the apex rules (cone_apex, truncated_cone_apex), on top
+            of circlePreshapeWeight, while a two-opposing-one rule of the same primitive is feasible; so it also
+            holds in GraspGoalRegion's circle fallback (circlePreshapeWeight 1). Default 0: the circle preshape
+            closing on the tip never lifted the cone in MuJoCo (bench/physics_rate: 0 of 13 apex grasps held).
+            Where the apex is the only feasible rule it keeps its weight; ruleWeights, when given, is used as
+            is. */
+        double apexWeight = 0.0;
+
         /** \brief Throws ompl_grasp::Error naming the field if a value is out of range. */
         void validate() const;
     };

@@ -83,6 +83,14 @@ namespace ompl_grasp
             top with the fingertips. Closing still rejects fingers that stop at the obstacle
             (GraspValidityOptions::rejectObstacleContact). */
         double obstacleStopDistance = 0.02;
+        /** \brief The grasp must be liftable (m, >= 0; 0 disables): the grasp frame raised vertically by this much
+            in 5 equal steps, each solved by IK from the previous step's configuration (no random restarts, the
+            orientation kept within 1e-2 rad), every step and the straight joint-space motion between steps
+            (checked every 0.01 rad) inside the joint limits and collision-free with the closed hand, the target
+            counted as held (ignored). Default 0.1 m, the lift ompl_grasp_plan executes. It rejects about one
+            grasp in four on the bookshelf scene (the shelf above) and one in twenty on the table scene (the elbow
+            meets a box), and costs about 0.1 ms per checked grasp. */
+        double liftCheckHeight = 0.1;
         /** \brief Grasps with fewer contacts than this are passed over until the fallback (fallbackAttempts) is
             active; <= grasp.minContacts disables the preference. Default 4: the physics check (bench/physics_rate,
             MuJoCo lift and shake) holds about 96 % of the grasps with >= 4 hand-link contacts (palm and/or
@@ -127,6 +135,7 @@ namespace ompl_grasp
         long armInCollision = 0;
         long graspRejected = 0;
         long preGraspFailed = 0;    ///< pre-grasp IK, validity or straight approach failed
+        long liftFailed = 0;        ///< the vertical lift (GraspGoalOptions::liftCheckHeight) is infeasible
         long found = 0;
         double closestIkError = -1.0;  ///< m, best position error among failed IK calls (-1: none)
         std::string lastRejection;     ///< last GraspValidityChecker reason
@@ -269,7 +278,8 @@ namespace ompl_grasp
     private:
         struct ThreadData
         {
-            ThreadData(const CollisionScene &scene, std::uint_fast32_t seed, ompl::base::SpaceInformationPtr si);
+            ThreadData(const CollisionScene &scene, const CollisionScene &liftScene, std::uint_fast32_t seed,
+                       ompl::base::SpaceInformationPtr si);
             ~ThreadData();
             ThreadData(const ThreadData &) = delete;
             ThreadData &operator=(const ThreadData &) = delete;
@@ -280,6 +290,7 @@ namespace ompl_grasp
             Grasp reserve;                          ///< scratch: best passed-over grasp of one findGrasp() call
             RobotData robot;
             CollisionData collision;
+            CollisionData liftCollision;  ///< for liftScene_
             ompl::RNG rng;
             std::vector<Eigen::Isometry3d> X_GL;  ///< hand link poses in G for the current preshape
             double cachedSpread = -1.0;
@@ -296,6 +307,8 @@ namespace ompl_grasp
         bool handTouchesTarget(ThreadData &td, const Eigen::Isometry3d &X_WG,
                                const std::vector<Eigen::Isometry3d> &X_GL) const;
         bool planningHandClear(ThreadData &td, const Eigen::Isometry3d &X_WG) const;
+        /** The vertical lift of liftCheckHeight from grasp state \a q with the closed hand \a qHand. */
+        bool liftFeasible(ThreadData &td, const ArmVector &q, const Eigen::VectorXd &qHand) const;
         /** Longest open-hand slide from the stand-off (m). */
         double slideTravel() const;
 
@@ -310,6 +323,7 @@ namespace ompl_grasp
         GraspValidityCheckerPtr checker_;
         std::vector<int> handGeoms_;
         std::vector<Eigen::Vector3d> ruleOffsets_G_;  ///< approachOffset() per rule
+        std::shared_ptr<const CollisionScene> liftScene_;  ///< the scene with the target held (ignored)
         ArmReach reach_;  ///< reachability prefilter of the robot's grasp frame (computeArmReach)
 
         mutable std::mutex mutex_;  ///< protects grasps_, stats_, seedRng_

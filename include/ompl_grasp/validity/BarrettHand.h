@@ -99,6 +99,10 @@ namespace ompl_grasp
             robot model (allocates; not for hot paths). */
         std::array<Eigen::Vector3d, 3> knuckles_G(double spread) const;
 
+        /** \brief Finger (0, 1, 2 for F1, F2, F3) that link index \a link belongs to; -1 for the palm and for links
+            that are not part of the hand. */
+        int fingerOfLink(int link) const;
+
         /** \brief True when \a link is a finger or palm link of this hand. */
         bool isHandLink(int link) const;
 

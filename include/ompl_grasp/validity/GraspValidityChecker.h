@@ -37,6 +37,22 @@ namespace ompl_grasp
             reject every grasp of the bundled cone, whose 18.4 deg half-angle needs mu >= tan 18.4 deg = 0.33 on
             its side). */
         double frictionSafetyFactor = 1.25;
+        /** \brief Grasps with fewer contacts than this (pinches) must also pass squeezeBalance() (0 disables; applied
+            by squeezeHolds(), which GraspGoalRegion calls for the grasps it samples): the
+            fingers' squeeze (each finger contact pressing with [fingerForce, forceRatio fingerForce], the palm
+            passive, mu / frictionSafetyFactor) must hold the object's weight under +-squeeze.acceleration, with the
+            centre of mass from the checker and gravity along -z of the world. Force closure alone lets any contact
+            carry an arbitrarily small force, but a BarrettHand pinch squeezes with every finger: when the contacts
+            lie above the widest section (a ball pinched above its equator) the squeeze pushes the object down and out
+            of the hand. Measured with bench/physics_rate (MuJoCo lift and shake, 360 grasps of the sphere, cone and
+            truncated cone): three-fingertip sphere pinches that pass this test held 66/67 (98.5 %) against 84/120
+            (70 %) without it; enclosing grasps (>= 4 contacts, palm and proximal links) are not affected. Default 4
+            (the goal region's preferredMinContacts). */
+        int squeezeCheckBelowContacts = 4;
+        /** \brief Load and squeeze of the squeezeBalance() test (center and frictionSafetyFactor are filled in per
+            grasp from the checker's centre and frictionSafetyFactor). Defaults: 0.3 kg (the physics check's object),
+            2 m/s^2 (the +-0.05 m, 1 Hz shake: 0.05 (2 pi)^2 = 1.97 m/s^2), fingerForce 5 N, forceRatio 2. */
+        SqueezeBalanceOptions squeeze;
         bool rejectObstacleContact = true;  ///< reject grasps where a finger stopped at an obstacle
         ForceClosureOptions forceClosure;   ///< center / torqueScale / handJacobian are filled in per grasp
         HandCloseOptions hand;
@@ -78,6 +94,13 @@ namespace ompl_grasp
         /** \brief Evaluate the grasp at arm state \a qArm with preshape \a spread (rad). Never throws for
             geometry; returns out.accepted. */
         bool evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out) const;
+
+        /** \brief The squeeze test of GraspValidityOptions::squeezeCheckBelowContacts for the contacts of an
+            evaluated grasp: true when there are at least that many contacts (or the test is off), else
+            squeezeBalance() with the checker's centre and frictionSafetyFactor. Not part of evaluate():
+            GraspGoalRegion applies it to the grasps it samples, while GraspRRT's approach grasps are accepted by
+            force closure and quality as in Vahrenkamp et al. 2010. Thread-safe. */
+        bool squeezeHolds(const std::vector<Contact> &contacts) const;
 
         const BarrettHand &hand() const
         {

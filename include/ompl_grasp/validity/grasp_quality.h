@@ -236,6 +236,39 @@ namespace ompl_grasp
     /** \brief haradaQuality() with explicit scratch memory (allocates nothing after warm-up). */
     double haradaQuality(const std::vector<Contact> &contacts, const Eigen::Vector3d &center, double torqueScale,
                          GraspQualityWorkspace &workspace);
+
+    /** \brief Request for squeezeBalance(): the object's load and the hand's squeeze.
+
+        Task-wrench test with bounded normal forces (the task wrench space idea of Li and Sastry, IEEE J. Robotics
+        and Automation 4(1), 1988, and Borst, Fischer and Hirzinger, ICRA 2004, with the normal-force bounds of
+        Kirkpatrick, Mishra and Yap, 1992), for a hand whose fingers squeeze rather than apply arbitrary forces:
+        every finger contact presses with a normal force in [fingerForce, forceRatio fingerForce] (the BarrettHand's
+        three motors close with equal torque, so no finger contact can be left unloaded), passive contacts (the palm)
+        with any normal force >= 0; tangential forces lie in the friction pyramid |f_t| + |f_o| <= mu' f_n with
+        mu' = mu / frictionSafetyFactor (inscribed in Coulomb's cone). The set must hold the object's weight scaled
+        by (g + a) / g and by (g - a) / g (a = the acceleration of the lift and shake) with zero net force and zero
+        net torque about the centre of mass. Forces in N, lengths in m; the contacts and centre are in the world
+        frame (or any frame in which \a up is given). */
+    struct SqueezeBalanceOptions
+    {
+        double objectMass = 0.3;            ///< kg (> 0)
+        double gravity = 9.81;              ///< m/s^2 (> 0)
+        double acceleration = 2.0;          ///< m/s^2, largest vertical acceleration of the transport, in [0, gravity)
+        Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  ///< direction opposite to gravity (non-zero; normalised)
+        Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< centre of mass (m)
+        /** \brief N (> 0), least normal force of every active (finger) contact. Default 5 N: a third of the BH8-280's
+            ~15 N fingertip force, so the 0.3 kg load (3.5 N with the shake) is not negligible against the squeeze. */
+        double fingerForce = 5.0;
+        double forceRatio = 2.0;            ///< >= 1: active normal forces lie in [fingerForce, forceRatio fingerForce]
+        double frictionSafetyFactor = 1.0;  ///< >= 1: every contact's mu is divided by it
+    };
+
+    /** \brief True when the squeeze of the contacts (active[i] != 0: a finger contact with a bounded normal force;
+        0: passive, e.g. the palm) can hold the load of \a options (see SqueezeBalanceOptions): two feasibility LPs
+        (COIN-OR Clp), one per load. \a active must have one entry per contact. Throws Error naming the field for
+        invalid contacts (see Contact) or options, or a size mismatch; returns false without contacts. */
+    bool squeezeBalance(const std::vector<Contact> &contacts, const std::vector<char> &active,
+                        const SqueezeBalanceOptions &options);
 }  // namespace ompl_grasp
 
 #endif
