@@ -11,19 +11,25 @@ namespace
 {
     const char *kShapes[] = {"sphere", "ellipsoid", "box", "cylinder", "capsule", "cone", "truncated_cone"};
 
-    GraspProblem &problemFor(const std::string &shape)
+    /** The problem of scenes/<scene>.yaml (built once). */
+    GraspProblem &problemForScene(const std::string &scene)
     {
         static std::map<std::string, std::unique_ptr<GraspProblem>> cache;
-        auto &p = cache[shape];
+        auto &p = cache[scene];
         if (!p)
         {
             ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
             GraspProblem::Config cfg;
             cfg.robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/robots/wam7_bh280.urdf";
-            cfg.scene = std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/shape_" + shape + ".yaml";
+            cfg.scene = std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/" + scene + ".yaml";
             p = std::make_unique<GraspProblem>(cfg);
         }
         return *p;
+    }
+
+    GraspProblem &problemFor(const std::string &shape)
+    {
+        return problemForScene("shape_" + shape);
     }
 
     /** A found grasp of the shape (searched once). */
@@ -98,21 +104,6 @@ namespace
                              "shape_sphere",             "shape_ellipsoid",        "shape_box",
                              "shape_cylinder",           "shape_capsule",          "shape_cone",
                              "shape_truncated_cone"};
-
-    GraspProblem &problemForScene(const std::string &scene)
-    {
-        static std::map<std::string, std::unique_ptr<GraspProblem>> cache;
-        auto &p = cache[scene];
-        if (!p)
-        {
-            ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-            GraspProblem::Config cfg;
-            cfg.robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/robots/wam7_bh280.urdf";
-            cfg.scene = std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/" + scene + ".yaml";
-            p = std::make_unique<GraspProblem>(cfg);
-        }
-        return *p;
-    }
 }  // namespace
 
 /** Time to the first grasp on each bundled scene (what a planner's first goal root costs): every iteration

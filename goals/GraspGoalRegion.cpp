@@ -180,38 +180,7 @@ namespace ompl_grasp
 
     bool GraspGoalRegion::handBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, bool &hitsTarget) const
     {
-        const auto &rg = scene_->robotGeometries();
-        const auto &og = scene_->objectGeometries();
-        CollisionData &cd = td.collision;
-        hitsTarget = false;
-        bool obstacle = false;
-        for (int g : handGeoms_)
-        {
-            const Eigen::Isometry3d X = X_WG * td.X_GL[rg[g].link] * rg[g].X_LS;
-            for (const ObjectGeometry &o : og)
-            {
-                const ObjectMode mode = scene_->objectMode(o.object);
-                const bool isTarget = o.object == targetIndex_;
-                if (!isTarget && mode != ObjectMode::Obstacle)
-                    continue;
-                if (isTarget && hitsTarget)
-                    continue;
-                if (!detail::sphereOverlapsBox(X.translation(), rg[g].radius, o.aabb))
-                    continue;
-                cd.result.clear();
-                fcl::collide(rg[g].geometry.get(), X, o.geometry.get(), o.X_WS, cd.request, cd.result);
-                if (cd.result.isCollision())
-                {
-                    if (isTarget)
-                        hitsTarget = true;
-                    else
-                        obstacle = true;
-                }
-            }
-            if (obstacle)
-                return true;
-        }
-        return false;
+        return slideStepBlocked(td, X_WG, -1.0, hitsTarget);
     }
 
     bool GraspGoalRegion::handTouchesTarget(ThreadData &td, const Eigen::Isometry3d &X_WG,
@@ -284,9 +253,11 @@ namespace ompl_grasp
     bool GraspGoalRegion::slideStepBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, double s,
                                            bool &hitsTarget) const
     {
-        // handBlocked() at slide position s, skipping the (hand geometry, object) pairs proven apart there:
-        // the slide is a pure translation along z, so a pair at distance d stays apart for the next d metres.
-        // Each skipped pair would have tested free, so the outcome equals handBlocked()'s at every step.
+        // The open hand at X_WG against the obstacles (true: blocked) and the target (hitsTarget). With s >= 0
+        // (slide position, m) the (hand geometry, object) pairs proven apart there are skipped: the slide is a
+        // pure translation along z, so a pair at distance d stays apart for the next d metres, and each skipped
+        // pair would have tested free, so the outcome is the same as with every pair tested (s < 0: handBlocked).
+        const bool skip = s >= 0.0;
         const auto &rg = scene_->robotGeometries();
         const auto &og = scene_->objectGeometries();
         CollisionData &cd = td.collision;
@@ -308,15 +279,17 @@ namespace ompl_grasp
                     continue;
                 if (isTarget && hitsTarget)
                     continue;
-                double &freeUntil = td.slideFreeUntil[gi * og.size() + oi];
-                if (s < freeUntil)
+                double unused = 0.0;
+                double &freeUntil = skip ? td.slideFreeUntil[gi * og.size() + oi] : unused;
+                if (skip && s < freeUntil)
                     continue;
                 if (!detail::sphereOverlapsBox(X.translation(), rg[g].radius, o.aabb))
                 {
-                    freeUntil = s + entryDistance(X.translation(), z, rg[g].radius, o.aabb) - margin;
+                    if (skip)
+                        freeUntil = s + entryDistance(X.translation(), z, rg[g].radius, o.aabb) - margin;
                     continue;
                 }
-                if (isTarget)
+                if (skip && isTarget)
                 {
                     // the primitive's exact distance bounds the distance to the target's collision geometry
                     // (the same shape, or for a frustum an inscribed polyhedron) from below
