@@ -598,10 +598,14 @@ namespace ompl_grasp
         // passed-over grasps (all checks passed but preferredMinContacts): the best is kept for the fallback, and
         // fallbackPinches of them activate it
         long pinchesNeeded = std::numeric_limits<long>::max();
-        if (options_.fallbackPinches > 0)
+        long failedBefore = 0;        // consecutive failed attempts before this call
+        bool reserveBefore = false;   // a passed-over grasp is already kept
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            pinchesNeeded = options_.fallbackPinches - passedOverCount_;
+            if (options_.fallbackPinches > 0)
+                pinchesNeeded = options_.fallbackPinches - passedOverCount_;
+            failedBefore = stats_.attempts - attemptsAtLastGrasp_;
+            reserveBefore = haveReserve_;
         }
         bool haveReserve = false;
         long passedHere = 0;
@@ -618,6 +622,17 @@ namespace ompl_grasp
                     td.reserve = grasp;
                 haveReserve = true;
                 if (passedHere >= pinchesNeeded)
+                    break;
+            }
+            // the attempt-count fallbacks take effect at once, not at the end of this call: the next attempts
+            // accept pinches (or sample the circle rules), and a kept pinch is returned right away
+            const long failed = failedBefore + local.attempts;
+            if (!ok && failed >= options_.circleFallbackAttempts)
+                circleFallbackActive_ = true;
+            if (!ok && failed >= options_.fallbackAttempts)
+            {
+                fallbackActive_ = true;
+                if (haveReserve || reserveBefore)
                     break;
             }
         }

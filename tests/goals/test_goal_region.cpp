@@ -441,3 +441,24 @@ TEST(GraspGoalRegion, PassedOverPinchesAreKeptForTheFallback)
     cfg.goal.fallbackPinches = -1;
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "fallbackPinches must be >= 0, got -1");
 }
+
+TEST(GraspGoalRegion, FallbacksTakeEffectWithinOneSearch)
+{
+    // one findGrasp() call of many attempts: once fallbackAttempts attempts have failed the same call accepts
+    // pinches (the ball on the table offers almost nothing else)
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(4);
+    auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
+    cfg.goal.attemptsPerSample = 2000;
+    cfg.goal.fallbackPinches = 0;  // no kept pinches: only the attempt count
+    cfg.goal.fallbackAttempts = 20;
+    cfg.goal.preferredMinContacts = 100;  // no grasp is preferred: only the fallback accepts any
+    GraspProblem problem(cfg);
+    const auto &region = problem.goalRegion();
+    Grasp g;
+    ASSERT_TRUE(region->findGrasp(g)) << region->failureReason();
+    EXPECT_TRUE(region->acceptingPinches());
+    EXPECT_GT(region->statistics().attempts, 20);
+    EXPECT_LT(region->statistics().attempts, 2000);
+    EXPECT_EQ(region->statistics().found, 1);
+}
