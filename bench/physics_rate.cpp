@@ -22,10 +22,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
+#include <exception>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -81,6 +83,44 @@ namespace
         return out;
     }
 
+    [[noreturn]] void badArgument(const std::string &option, const std::string &value, const char *expected)
+    {
+        std::cerr << "physics_rate: " << option << ": expected " << expected << ", got '" << value << "'\n";
+        std::exit(2);
+    }
+
+    /** The whole of \a value as an integer, else exit 2 naming the option. */
+    long intArg(const std::string &option, const std::string &value)
+    {
+        std::size_t used = 0;
+        try
+        {
+            const long v = std::stol(value, &used);
+            if (used == value.size())
+                return v;
+        }
+        catch (const std::exception &)
+        {
+        }
+        badArgument(option, value, "an integer");
+    }
+
+    /** The whole of \a value as a finite number, else exit 2 naming the option. */
+    double doubleArg(const std::string &option, const std::string &value)
+    {
+        std::size_t used = 0;
+        try
+        {
+            const double v = std::stod(value, &used);
+            if (used == value.size() && std::isfinite(v))
+                return v;
+        }
+        catch (const std::exception &)
+        {
+        }
+        badArgument(option, value, "a finite number");
+    }
+
     struct Cell
     {
         int planned = 0, notPlanned = 0, pass = 0;
@@ -89,20 +129,16 @@ namespace
     };
 }  // namespace
 
-int main(int argc, char **argv)
+int run(int argc, char **argv)
 {
     int runs = 20;
     double planTime = 10.0;
     unsigned long seed = 1;
     bool verbose = false;
-    int minContacts = 0;  // 0: the planner's default
-    double muSafety = -1.0;      // < 0: GraspValidityOptions' default
-    double obstacleStop = -2.0;  // < -1: GraspGoalOptions' default
     bool centre = true;
-    int preferContacts = -1;     // < 0: GraspGoalOptions' default
-    double circleWeight = -1.0;  // < 0: ApproachOptions' default
-    int fallback = -1, circleFallback = -1;  // < 0: GraspGoalOptions' defaults
-    int fallbackPinches = -1;                // < 0: GraspGoalOptions' default
+    // ablations: unset = the library's default; set values are passed on as given (the library rejects bad ones)
+    std::optional<int> minContacts, preferContacts, fallback, circleFallback, fallbackPinches;
+    std::optional<double> muSafety, obstacleStop, circleWeight;
     std::vector<std::string> scenes, scorers{"epsilon", "lp", "harada"};
     ompl_grasp::PhysicsOptions options;
     for (int i = 1; i < argc; ++i)
@@ -117,50 +153,56 @@ int main(int argc, char **argv)
             return argv[++i];
         };
         if (a == "--runs")
-            runs = std::atoi(next().c_str());
+            runs = static_cast<int>(intArg(a, next()));
         else if (a == "--time")
-            planTime = std::atof(next().c_str());
+            planTime = doubleArg(a, next());
         else if (a == "--seed")
-            seed = std::strtoul(next().c_str(), nullptr, 10);
+            {
+            const std::string v = next();
+            const long s0 = intArg(a, v);
+            if (s0 < 0)
+                badArgument(a, v, "a seed >= 0");
+            seed = static_cast<unsigned long>(s0);
+        }
         else if (a == "--scenes")
             scenes = splitList(next());
         else if (a == "--scorers")
             scorers = splitList(next());
         else if (a == "--mass")
-            options.objectMass = std::atof(next().c_str());
+            options.objectMass = doubleArg(a, next());
         else if (a == "--friction")
-            options.friction = std::atof(next().c_str());
+            options.friction = doubleArg(a, next());
         else if (a == "--torque")
-            options.fingerTorque = std::atof(next().c_str());
+            options.fingerTorque = doubleArg(a, next());
         else if (a == "--min-contacts")
-            minContacts = std::atoi(next().c_str());
+            minContacts = static_cast<int>(intArg(a, next()));
         else if (a == "--mu-safety")
-            muSafety = std::atof(next().c_str());
+            muSafety = doubleArg(a, next());
         else if (a == "--obstacle-stop")
-            obstacleStop = std::atof(next().c_str());
+            obstacleStop = doubleArg(a, next());
         else if (a == "--prefer-contacts")
-            preferContacts = std::atoi(next().c_str());
+            preferContacts = static_cast<int>(intArg(a, next()));
         else if (a == "--no-centre")
             centre = false;
         else if (a == "--fallback-pinches")
-            fallbackPinches = std::atoi(next().c_str());
+            fallbackPinches = static_cast<int>(intArg(a, next()));
         else if (a == "--circle-weight")
-            circleWeight = std::atof(next().c_str());
+            circleWeight = doubleArg(a, next());
         else if (a == "--fallbacks")
         {
             const std::vector<std::string> f = splitList(next());
             if (f.size() != 2)
             {
-                std::cerr << "--fallbacks needs two comma-separated counts (pinch,circle)\n";
+                std::cerr << "physics_rate: --fallbacks needs two comma-separated counts (pinch,circle)\n";
                 return 2;
             }
-            fallback = std::atoi(f[0].c_str());
-            circleFallback = std::atoi(f[1].c_str());
+            fallback = static_cast<int>(intArg(a, f[0]));
+            circleFallback = static_cast<int>(intArg(a, f[1]));
         }
         else if (a == "--lock")
             options.lockProximalOnBreakaway = true;
         else if (a == "--close-speed")
-            options.closeSpeed = std::atof(next().c_str());
+            options.closeSpeed = doubleArg(a, next());
         else if (a == "--verbose")
             verbose = true;
         else
@@ -172,6 +214,10 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if (runs < 1)
+        badArgument("--runs", std::to_string(runs), "a count >= 1");
+    if (!(planTime > 0.0))
+        badArgument("--time", std::to_string(planTime), "a time > 0 (s)");
     const std::string root = OMPL_GRASP_SOURCE_DIR;
     if (scenes.empty())
     {
@@ -191,7 +237,7 @@ int main(int argc, char **argv)
     std::map<std::string, std::pair<int, int>> byRule;                          // approach rule -> (n, pass)
     std::cout << "# physics_rate: " << runs << " BiGraspRRT runs (" << planTime
               << " s each) per scene and scorer, seed " << seed << ", min_contacts "
-              << (minContacts > 0 ? std::to_string(minContacts) : std::string("default")) << "; object "
+              << (minContacts ? std::to_string(*minContacts) : std::string("default")) << "; object "
               << options.objectMass << " kg, mu " << options.friction << ", finger torque " << options.fingerTorque
               << " N m" << (options.lockProximalOnBreakaway ? ", locked proximal" : "") << "\n";
     for (const auto &scene : scenes)
@@ -204,26 +250,20 @@ int main(int argc, char **argv)
                 cfg.robot = root + "/robots/wam7_bh280.urdf";
                 cfg.scene = root + "/scenes/" + scene + ".yaml";
                 cfg.goal.scorer = scorer;
-                if (muSafety >= 0.0)
-                    cfg.goal.grasp.frictionSafetyFactor = muSafety;
-                if (obstacleStop >= -1.0)
-                    cfg.goal.obstacleStopDistance = obstacleStop;
+                cfg.goal.grasp.frictionSafetyFactor = muSafety.value_or(cfg.goal.grasp.frictionSafetyFactor);
+                cfg.goal.obstacleStopDistance = obstacleStop.value_or(cfg.goal.obstacleStopDistance);
                 cfg.goal.centreCirclePreshape = centre;
-                if (preferContacts >= 0)
-                    cfg.goal.preferredMinContacts = preferContacts;
-                if (circleWeight >= 0.0)
-                    cfg.goal.approach.circlePreshapeWeight = circleWeight;
-                if (fallback >= 0)
-                    cfg.goal.fallbackAttempts = fallback;
-                if (circleFallback >= 0)
-                    cfg.goal.circleFallbackAttempts = circleFallback;
-                if (fallbackPinches >= 0)
-                    cfg.goal.fallbackPinches = fallbackPinches;
+                cfg.goal.preferredMinContacts = preferContacts.value_or(cfg.goal.preferredMinContacts);
+                cfg.goal.approach.circlePreshapeWeight =
+                    circleWeight.value_or(cfg.goal.approach.circlePreshapeWeight);
+                cfg.goal.fallbackAttempts = fallback.value_or(cfg.goal.fallbackAttempts);
+                cfg.goal.circleFallbackAttempts = circleFallback.value_or(cfg.goal.circleFallbackAttempts);
+                cfg.goal.fallbackPinches = fallbackPinches.value_or(cfg.goal.fallbackPinches);
                 ompl_grasp::GraspProblem problem(cfg);
                 auto planner = std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation());
                 planner->setScorer(scorer);  // the planner applies its own scorer parameter in solve()
-                if (minContacts > 0)
-                    planner->setMinContacts(minContacts);
+                if (minContacts)
+                    planner->setMinContacts(*minContacts);
                 problem.simpleSetup().setPlanner(planner);
                 const auto status = problem.simpleSetup().solve(planTime);
                 const ompl_grasp::GraspResult g = problem.graspResult();
@@ -387,4 +427,18 @@ int main(int argc, char **argv)
             std::cout << "  " << kv.second << " x " << kv.first << "\n";
     }
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    try
+    {
+        return run(argc, argv);
+    }
+    catch (const std::exception &e)
+    {
+        // bad option values (the library's ompl_grasp::Error names the field), unknown scenes or scorers
+        std::cerr << "physics_rate: " << e.what() << "\n";
+        return 2;
+    }
 }

@@ -394,7 +394,7 @@ namespace ompl_grasp
         const Eigen::Vector3d &offset = ruleOffsets_G_[static_cast<std::size_t>(cand.rule)];
         // Reachability first (a few flops): when no pose of the whole slide (or of its centred variants, at most
         // |offset| away) can be reached by the arm, neither the slide nor IK are worth running.
-        const IkRequest ikDefaults;
+        static const IkRequest ikDefaults;  // its tolerances
         if (!reach_.mayReachAlong(X_WGc, slideTravel(), ikDefaults.positionTolerance + offset.norm(),
                                   ikDefaults.orientationTolerance))
         {

@@ -104,10 +104,13 @@ namespace ompl_grasp
             return path;
         MotionChecker check(si);
         std::vector<ArmVector> candidate;
-        if (options.blended)
-            dropWaypointsBlended(path, limits, options.minGain, check, candidate);
-        else
-            dropWaypoints(path, limits, options.minGain, check);
+        auto drop = [&] {
+            if (options.blended)
+                dropWaypointsBlended(path, limits, options.minGain, check, candidate);
+            else
+                dropWaypoints(path, limits, options.minGain, check);
+        };
+        drop();
         for (int attempt = 0; attempt < options.attempts && path.size() >= 3; ++attempt)
         {
             const int segments = static_cast<int>(path.size()) - 1;
@@ -121,35 +124,27 @@ namespace ompl_grasp
             const double s2 = rng.uniform01();
             const ArmVector p = path[i] + s1 * (path[i + 1] - path[i]);
             const ArmVector q = path[j] + s2 * (path[j + 1] - path[j]);
-            if (options.blended)
-            {
-                candidate.assign(path.begin(), path.begin() + i + 1);
-                candidate.push_back(p);
-                candidate.push_back(q);
-                candidate.insert(candidate.end(), path.begin() + j + 1, path.end());
-                if (!(blendedPathDuration(candidate, limits) < blendedPathDuration(path, limits) - options.minGain) ||
-                    !check(p, q))
-                    continue;
-                path.swap(candidate);
-                continue;
-            }
-            double before = 0.0;
-            for (int k = i; k <= j; ++k)
-                before += segmentDuration(path[k], path[k + 1], limits);
-            const double after = segmentDuration(path[i], p, limits) + segmentDuration(p, q, limits) +
-                                 segmentDuration(q, path[j + 1], limits);
-            if (!(after < before - options.minGain) || !check(p, q))
-                continue;
             candidate.assign(path.begin(), path.begin() + i + 1);
             candidate.push_back(p);
             candidate.push_back(q);
             candidate.insert(candidate.end(), path.begin() + j + 1, path.end());
-            path.swap(candidate);
+            bool shorter;
+            if (options.blended)
+                shorter = blendedPathDuration(candidate, limits) < blendedPathDuration(path, limits) - options.minGain;
+            else
+            {
+                // rest-to-rest durations add up over segments: compare only the replaced part
+                double before = 0.0;
+                for (int k = i; k <= j; ++k)
+                    before += segmentDuration(path[k], path[k + 1], limits);
+                const double after = segmentDuration(path[i], p, limits) + segmentDuration(p, q, limits) +
+                                     segmentDuration(q, path[j + 1], limits);
+                shorter = after < before - options.minGain;
+            }
+            if (shorter && check(p, q))
+                path.swap(candidate);
         }
-        if (options.blended)
-            dropWaypointsBlended(path, limits, options.minGain, check, candidate);
-        else
-            dropWaypoints(path, limits, options.minGain, check);
+        drop();
         path.front() = waypoints.front();
         path.back() = waypoints.back();
         return path;

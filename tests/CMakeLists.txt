@@ -35,6 +35,12 @@ ompl_grasp_add_test(test_ompl_plugins
 add_test(NAME run_benchmarks_bad_arguments
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_run_benchmarks_args.sh ${PROJECT_SOURCE_DIR})
 
+# bench/physics_rate refuses bad options with exit 2 and a message naming them
+if(TARGET physics_rate)
+  add_test(NAME physics_rate_bad_arguments
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_physics_rate_args.sh $<TARGET_FILE:physics_rate>)
+endif()
+
 # the bundled URDF passes urdfdom's own checker
 find_program(CHECK_URDF check_urdf)
 if(CHECK_URDF)
