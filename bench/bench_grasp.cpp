@@ -115,17 +115,40 @@ static void BM_FirstGrasp(benchmark::State &st)
     auto goal = p.goalRegion();
     Grasp g;
     long attempts = 0, pinches = 0;
+    GraspGoalStatistics sum;  // where the attempts end, and the time in IK and scoring
     for (auto _ : st)
     {
         goal->clear();
         while (!goal->findGrasp(g))
         {
         }
-        attempts += goal->statistics().attempts;
+        const GraspGoalStatistics s = goal->statistics();
+        attempts += s.attempts;
+        sum.noCandidate += s.noCandidate;
+        sum.handBlocked += s.handBlocked;
+        sum.ikFailed += s.ikFailed;
+        sum.armInCollision += s.armInCollision;
+        sum.graspRejected += s.graspRejected;
+        sum.preGraspFailed += s.preGraspFailed;
+        sum.liftFailed += s.liftFailed;
+        sum.timeIk += s.timeIk;
+        sum.timeScoring += s.timeScoring;
+        sum.timeTotal += s.timeTotal;
         pinches += g.contacts.size() < 4u ? 1 : 0;
     }
-    st.counters["attempts"] = static_cast<double>(attempts) / st.iterations();
-    st.counters["pinch_share"] = static_cast<double>(pinches) / st.iterations();
+    const double n = static_cast<double>(st.iterations());
+    st.counters["attempts"] = static_cast<double>(attempts) / n;
+    st.counters["pinch_share"] = static_cast<double>(pinches) / n;
+    // per grasp: attempts ending at each stage, and ms spent in IK / scoring / the whole search
+    st.counters["blocked"] = static_cast<double>(sum.handBlocked + sum.noCandidate) / n;
+    st.counters["ik_fail"] = static_cast<double>(sum.ikFailed) / n;
+    st.counters["arm_coll"] = static_cast<double>(sum.armInCollision) / n;
+    st.counters["rejected"] = static_cast<double>(sum.graspRejected) / n;
+    st.counters["pre_fail"] = static_cast<double>(sum.preGraspFailed) / n;
+    st.counters["lift_fail"] = static_cast<double>(sum.liftFailed) / n;
+    st.counters["ik_ms"] = 1e3 * sum.timeIk / n;
+    st.counters["score_ms"] = 1e3 * sum.timeScoring / n;
+    st.counters["total_ms"] = 1e3 * sum.timeTotal / n;
     st.SetLabel(scene);
 }
 BENCHMARK(BM_FirstGrasp)->DenseRange(0, 9)->Unit(benchmark::kMillisecond)->MinTime(2.0);

@@ -26,6 +26,7 @@
 #include "tools/CommonOptions.h"
 #include "tools/Physics.h"
 #include "tools/PlanRunner.h"
+#include "tools/SolveClock.h"
 
 using namespace ompl_grasp;
 
@@ -156,10 +157,11 @@ int main(int argc, char **argv)
         {
             ompl::base::PlannerPtr p;
             if (n == "Oracle")
-                p = std::make_shared<tools::OraclePlanner>(problem.spaceInformation(), oracleGrasp, region);
+                p = std::make_shared<tools::TimedPlanner<tools::OraclePlanner>>(problem.spaceInformation(), oracleGrasp,
+                                                                                region);
             else
             {
-                p = tools::makePlanner(n, problem.spaceInformation());
+                p = tools::makePlanner(n, problem.spaceInformation(), /*timed=*/true);
                 if (tools::isGraspPlanner(n) && !opt.scorer.empty())
                     tools::setPlannerParams(*p, {{"scorer", opt.scorer}});
             }
@@ -187,7 +189,12 @@ int main(int argc, char **argv)
             catch (const std::exception &)
             {
             }
-            const tools::Breakdown b = tools::computeBreakdown(*planner, planTime, before, region->statistics());
+            // the planner's own solve() time (tools/SolveClock.h); OMPL's "time" pads it by up to ~1.2 ms
+            const auto *clock = dynamic_cast<const tools::SolveClock *>(planner.get());
+            if (clock)
+                run["time_solve REAL"] = num(clock->lastSolveSeconds());
+            const double solveTime = clock ? clock->lastSolveSeconds() : planTime;
+            const tools::Breakdown b = tools::computeBreakdown(*planner, solveTime, before, region->statistics());
             const bool own = dynamic_cast<const BiGraspRRT *>(planner.get()) != nullptr;
             if (!own)
             {

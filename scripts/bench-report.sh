@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Turn an ompl_grasp_benchmark log into an SQLite database and a PDF of plots (ompl_benchmark_statistics), print
 # a per-planner table: runs, success rate, median / p95 plan time, median breakdown, grasp quality, execution
-# duration (and the physics pass rate of a --validate-physics log), and draw a summary PNG: success rate bars,
+# duration, median solve() time (time_solve, when the log has it) (and the physics pass rate of a --validate-physics log), and draw a summary PNG: success rate bars,
 # plan time box plot, stacked median breakdown bars (time_rrt, time_approach, time_scoring, time_ik).
 #
 #   scripts/bench-report.sh FILE.log     -> FILE.db, FILE.pdf, FILE.png, table on stdout
@@ -78,15 +78,18 @@ for pid, name in db.execute("SELECT id, name FROM plannerConfigs ORDER BY id"):
         continue
     ok = [r for r in runs if r.get("solved") and (r.get("grasp_valid", 1) in (1, None))]
     times = [r["time"] for r in runs if r.get("time") is not None]
+    # the planner's own solve() wall time (tools/SolveClock.h): OMPL's "time" adds a termination-checker
+    # thread's start-up and last 1 ms sleep to every run
+    solve = [r["time_solve"] for r in runs if r.get("time_solve") is not None]
     checked = [r["physics_pass"] for r in ok if r.get("physics_pass") is not None]
     planners.append({
         "label": name[len("geometric_"):] if name.startswith("geometric_") else name,
-        "runs": runs, "ok": ok, "times": times,
+        "runs": runs, "ok": ok, "times": times, "solve": solve,
         "success": 100.0 * len(ok) / len(runs),
         "physics": 100.0 * sum(checked) / len(checked) if checked else None,
     })
 
-print(f"{'planner':<12} {'runs':>4} {'success':>8} {'median s':>9} {'p95 s':>9} {'rrt':>8} {'approach':>8} "
+print(f"{'planner':<12} {'runs':>4} {'success':>8} {'median s':>9} {'p95 s':>9} {'solve s':>9} {'rrt':>8} {'approach':>8} "
       f"{'scoring':>8} {'ik':>8} {'quality':>8} {'exec s':>7} {'exec/LB':>7}" + (f" {'physics':>8}" if physics else ""))
 for p in planners:
     ok, times = p["ok"], p["times"]
@@ -94,7 +97,7 @@ for p in planners:
              if r.get("arm_motion_duration") and r.get("execution_lower_bound")]
     row = (f"{p['label']:<12} {len(p['runs']):>4} {p['success']:>7.1f}% "
            f"{fmt(statistics.median(times) if times else None):>9} {fmt(pct(times, 95) if times else None):>9} "
-           f"{fmt(med(ok, 'time_rrt')):>8} {fmt(med(ok, 'time_approach')):>8} {fmt(med(ok, 'time_scoring')):>8} "
+           f"{fmt(statistics.median(p['solve']) if p['solve'] else None):>9} {fmt(med(ok, 'time_rrt')):>8} {fmt(med(ok, 'time_approach')):>8} {fmt(med(ok, 'time_scoring')):>8} "
            f"{fmt(med(ok, 'time_ik')):>8} {fmt(med(ok, 'grasp_quality')):>8} {fmt(med(ok, 'execution_duration'), 2):>7} "
            f"{fmt(statistics.median(ratio) if ratio else None, 2):>7}")
     if physics:

@@ -39,13 +39,21 @@ for scene in motion_bench_maker/table motion_bench_maker/box motion_bench_maker/
   /usr/bin/python3 - "${log%.log}.db" <<'EOF'
 import sqlite3, statistics, sys
 db = sqlite3.connect(sys.argv[1])
-med = {}
+cols = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
+med, solve = {}, {}
 for pid, name in db.execute("SELECT id, name FROM plannerConfigs"):
     t = [r[0] for r in db.execute("SELECT time FROM runs WHERE plannerid = ?", (pid,))]
     med[name.replace("geometric_", "")] = statistics.median(t) if t else None
+    if "time_solve" in cols:
+        t = [r[0] for r in db.execute("SELECT time_solve FROM runs WHERE plannerid = ? AND time_solve IS NOT NULL",
+                                      (pid,))]
+        solve[name.replace("geometric_", "")] = statistics.median(t) if t else None
 b, o, g = med.get("BiGraspRRT"), med.get("Oracle"), med.get("GraspRRT")
 if b and o and g:
-    print(f"ratios: BiGraspRRT / Oracle = {b / o:.2f}, BiGraspRRT / GraspRRT = {b / g:.3f}")
+    print(f"ratios (OMPL time): BiGraspRRT / Oracle = {b / o:.2f}, BiGraspRRT / GraspRRT = {b / g:.3f}")
+b, o, g = solve.get("BiGraspRRT"), solve.get("Oracle"), solve.get("GraspRRT")
+if b and o and g:
+    print(f"ratios (solve time): BiGraspRRT / Oracle = {b / o:.2f}, BiGraspRRT / GraspRRT = {b / g:.3f}")
 pid = [p for p, n in db.execute("SELECT id, name FROM plannerConfigs") if n.endswith("BiGraspRRT")]
 if pid:
     rows = db.execute("SELECT time, execution_duration, arm_motion_duration, execution_lower_bound FROM runs "

@@ -1,6 +1,7 @@
 #include "tools/PlanRunner.h"
 
 #include "tools/Physics.h"
+#include "tools/SolveClock.h"
 
 #include <algorithm>
 #include <chrono>
@@ -317,24 +318,36 @@ namespace ompl_grasp
             return name == "GraspRRT" || name == "BiGraspRRT";
         }
 
-        ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::base::SpaceInformationPtr &si)
+        namespace
+        {
+            template <typename P>
+            ompl::base::PlannerPtr allocPlanner(const ompl::base::SpaceInformationPtr &si, bool timed)
+            {
+                if (timed)
+                    return std::make_shared<TimedPlanner<P>>(si);
+                return std::make_shared<P>(si);
+            }
+        }  // namespace
+
+        ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::base::SpaceInformationPtr &si,
+                                           bool timed)
         {
             if (name == "GraspRRT")
-                return std::make_shared<GraspRRT>(si);
+                return allocPlanner<GraspRRT>(si, timed);
             if (name == "BiGraspRRT")
-                return std::make_shared<BiGraspRRT>(si);
+                return allocPlanner<BiGraspRRT>(si, timed);
             if (name == "RRTConnect")
-                return std::make_shared<ompl::geometric::RRTConnect>(si);
+                return allocPlanner<ompl::geometric::RRTConnect>(si, timed);
             if (name == "RRT")
-                return std::make_shared<ompl::geometric::RRT>(si);
+                return allocPlanner<ompl::geometric::RRT>(si, timed);
             if (name == "RRTstar")
-                return std::make_shared<ompl::geometric::RRTstar>(si);
+                return allocPlanner<ompl::geometric::RRTstar>(si, timed);
             if (name == "PRM")
-                return std::make_shared<ompl::geometric::PRM>(si);
+                return allocPlanner<ompl::geometric::PRM>(si, timed);
             if (name == "KPIECE1")
-                return std::make_shared<ompl::geometric::KPIECE1>(si);
+                return allocPlanner<ompl::geometric::KPIECE1>(si, timed);
             if (name == "BiTRRT")
-                return std::make_shared<ompl::geometric::BiTRRT>(si);
+                return allocPlanner<ompl::geometric::BiTRRT>(si, timed);
             throwError("unknown planner '", name, "' (known: ", joined(plannerNames()), ")");
         }
 

@@ -25,9 +25,11 @@ namespace ompl_grasp
             breakdown (BiGraspRRT::timing()) and take the "scorer" parameter. */
         bool isGraspPlanner(const std::string &name);
 
-        /** \brief A new planner called \a name on \a si. Throws ompl_grasp::Error naming the known planners for
-            an unknown name. */
-        ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::base::SpaceInformationPtr &si);
+        /** \brief A new planner called \a name on \a si; with \a timed a TimedPlanner (tools/SolveClock.h) that
+            records the wall time of its solve() calls. Throws ompl_grasp::Error naming the known planners for an
+            unknown name. */
+        ompl::base::PlannerPtr makePlanner(const std::string &name, const ompl::base::SpaceInformationPtr &si,
+                                           bool timed = false);
 
         /** \brief Split "key=value" (both non-empty after trimming blanks). Throws ompl_grasp::Error
             "<context>: expected key=value, got '...'" otherwise. */

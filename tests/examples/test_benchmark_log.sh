@@ -26,14 +26,16 @@ planners = dict(db.execute("SELECT id, name FROM plannerConfigs"))
 assert sorted(planners.values()) == ["geometric_BiGraspRRT", "geometric_RRTConnect"], planners
 cols = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
 need = {"time", "solved", "time_rrt", "time_approach", "time_scoring", "time_ik", "grasp_attempts",
-        "grasp_quality", "goal_roots", "execution_duration", "execution_lower_bound"}
+        "grasp_quality", "goal_roots", "execution_duration", "execution_lower_bound", "time_solve"}
 assert need <= cols, need - cols
 for pid, name in planners.items():
-    runs = db.execute("SELECT solved, time, time_rrt, execution_duration, execution_lower_bound FROM runs "
-                      "WHERE plannerid = ?", (pid,)).fetchall()
+    runs = db.execute("SELECT solved, time, time_rrt, execution_duration, execution_lower_bound, time_solve "
+                      "FROM runs WHERE plannerid = ?", (pid,)).fetchall()
     assert len(runs) == 2, (name, runs)
-    for solved, time, rrt, execution, bound in runs:
+    for solved, time, rrt, execution, bound, solve in runs:
         assert time > 0, (name, time)
+        # the planner's own solve() time: inside OMPL's run time, which adds the checker thread around it
+        assert 0 < solve <= time, (name, solve, time)
         assert rrt is not None and rrt >= 0
         if solved:
             assert execution > bound > 0, (name, execution, bound)
