@@ -585,95 +585,238 @@ namespace ompl_grasp
             std::vector<int> colStart, rowIndex;
             std::vector<double> values, colLower, colUpper, objective, rowLower, rowUpper;
             std::unique_ptr<ClpSimplex> clp;
+            detail::FastLpScratch fast;
         };
+
+        // Fast path of squeezeBalance() (up to kFastSqueezeContacts contacts, the pinches it is used for). The
+        // forces are x_i = (f_n, f_t, f_o) per contact in its frame; the 4-edge pyramid t+ + t- + o+ + o- <= mu f_n
+        // of the Clp formulation is the same set as |f_t| + |f_o| <= mu f_n, i.e. the four rows
+        // +-f_t +-f_o - mu f_n <= 0. The six equilibrium rows W x = L (up, 0) are eliminated with an SVD of W^T:
+        // x = L x1 + N z (x1 the least-norm solution for L = 1, N an orthonormal basis of W's null space). Phase 1
+        // of the remaining inequalities g_j^T x <= h_j (rows scaled to unit length) is the LP
+        //     max -s  s.t.  g_j^T N z - s <= h_j - L g_j^T x1,  -s <= 0,  (z, s) free,
+        // started at z = 0, s = the largest violation, and solved by the dense simplex of the force-closure fast path
+        // (detail::solveDenseLp, certified). s* is the smallest achievable worst violation (N): the load is held when
+        // s* <= kSqueezeHeld, not held when s* >= kSqueezeDropped (or when the equilibrium rows have no solution at
+        // all); anything in between, and any solver trouble, is left to Clp.
+        constexpr int kFastSqueezeContacts = 4;
+        constexpr double kSqueezeHeld = 1e-7;      // N, of the order of Clp's primal feasibility tolerance
+        constexpr double kSqueezeDropped = 1e-6;   // N
+        constexpr double kEquilibriumResidual = 1e-9;  // |W x1 - (up, 0)| of a solvable equilibrium (unit load)
+
+        enum class SqueezeVerdict
+        {
+            Held,
+            Dropped,
+            Undecided
+        };
+
+        SqueezeVerdict fastSqueeze(SqueezeScratch &ws, const std::vector<char> &active,
+                                   const SqueezeBalanceOptions &options, const Eigen::Vector3d &up,
+                                   const double (&loads)[2])
+        {
+            using WtMatrix = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 3 * kFastSqueezeContacts, 6>;
+            const int nc = static_cast<int>(ws.frames.size());
+            const int m = 3 * nc;
+            WtMatrix wt(m, 6);  // W^T: row 3i + k is the wrench of force direction k (n, t, o) of contact i
+            for (int i = 0; i < nc; ++i)
+            {
+                const detail::ContactFrameData &c = ws.frames[static_cast<std::size_t>(i)];
+                const Eigen::Vector3d r = c.p - options.center;
+                const Eigen::Vector3d dirs[3] = {c.n, c.t, c.o};
+                for (int k = 0; k < 3; ++k)
+                {
+                    wt.block<1, 3>(3 * i + k, 0) = dirs[k].transpose();
+                    wt.block<1, 3>(3 * i + k, 3) = r.cross(dirs[k]).transpose();
+                }
+            }
+            const Eigen::JacobiSVD<WtMatrix> svd(wt, Eigen::ComputeFullU | Eigen::ComputeFullV);
+            const auto &sv = svd.singularValues();
+            int rank = 0;
+            while (rank < sv.size() && sv[rank] > 1e-10 * std::max(1.0, sv[0]))
+                ++rank;
+            // W = V S U^T: least-norm x1 = U_r S_r^-1 V_r^T (up, 0)
+            Eigen::Matrix<double, 6, 1> w1;
+            w1 << up, Eigen::Vector3d::Zero();
+            Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kFastSqueezeContacts, 1> x1 =
+                Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kFastSqueezeContacts, 1>::Zero(m);
+            for (int k = 0; k < rank; ++k)
+                x1 += svd.matrixU().col(k) * (svd.matrixV().col(k).dot(w1) / sv[k]);
+            const double residual = (wt.transpose() * x1 - w1).norm();
+            if (!(residual <= kEquilibriumResidual))
+                return residual > 1e3 * kEquilibriumResidual ? SqueezeVerdict::Dropped : SqueezeVerdict::Undecided;
+            const int p = m - rank;  // dim of the null space
+
+            // inequality rows g^T x_i <= h per contact (g in the contact's (n, t, o) coordinates, unit length)
+            int rows = 0;
+            for (int i = 0; i < nc; ++i)
+                rows += 4 + (active[static_cast<std::size_t>(i)] ? 2 : 1);
+            const int lpRows = rows + 1, vars = p + 1;
+            detail::FastLpScratch &f = ws.fast;
+            f.lpA.resize(static_cast<std::size_t>(lpRows) * vars);
+            f.lpB.resize(static_cast<std::size_t>(lpRows));
+            f.lpC.assign(static_cast<std::size_t>(vars), 0.0);
+            f.lpX.resize(static_cast<std::size_t>(vars));
+            for (double load : loads)
+            {
+                int j = 0;
+                double worst = 0.0;
+                auto addRow = [&](int i, const Eigen::Vector3d &g, double h) {
+                    const double norm = g.norm();
+                    const Eigen::Vector3d gu = g / norm;
+                    for (int k = 0; k < p; ++k)
+                        f.lpA[static_cast<std::size_t>(j) + static_cast<std::size_t>(k) * lpRows] =
+                            gu.dot(svd.matrixU().col(rank + k).segment<3>(3 * i));
+                    f.lpA[static_cast<std::size_t>(j) + static_cast<std::size_t>(p) * lpRows] = -1.0;
+                    const double b = h / norm - load * gu.dot(x1.segment<3>(3 * i));
+                    f.lpB[static_cast<std::size_t>(j)] = b;
+                    worst = std::max(worst, -b);
+                    ++j;
+                };
+                for (int i = 0; i < nc; ++i)
+                {
+                    const double mu = ws.frames[static_cast<std::size_t>(i)].mu / options.frictionSafetyFactor;
+                    for (int a = -1; a <= 1; a += 2)
+                        for (int b = -1; b <= 1; b += 2)
+                            addRow(i, Eigen::Vector3d(-mu, a, b), 0.0);
+                    if (active[static_cast<std::size_t>(i)])
+                    {
+                        addRow(i, -Eigen::Vector3d::UnitX(), -options.fingerForce);
+                        addRow(i, Eigen::Vector3d::UnitX(), options.fingerForce * options.forceRatio);
+                    }
+                    else
+                        addRow(i, -Eigen::Vector3d::UnitX(), 0.0);
+                }
+                double sStar = worst;  // no free forces (p == 0): the violation of the only equilibrium solution
+                if (p > 0)
+                {
+                    for (int k = 0; k < p; ++k)
+                        f.lpA[static_cast<std::size_t>(rows) + static_cast<std::size_t>(k) * lpRows] = 0.0;
+                    f.lpA[static_cast<std::size_t>(rows) + static_cast<std::size_t>(p) * lpRows] = -1.0;
+                    f.lpB[static_cast<std::size_t>(rows)] = 0.0;
+                    std::fill(f.lpX.begin(), f.lpX.end(), 0.0);
+                    f.lpX[static_cast<std::size_t>(p)] = worst;
+                    f.lpC[static_cast<std::size_t>(p)] = -1.0;
+                    detail::MarginLpResult result;
+                    double violation = 0.0;
+                    if (!detail::solveDenseLp(vars, lpRows, 500, f, result, violation))
+                        return SqueezeVerdict::Undecided;
+                    sStar = f.lpX[static_cast<std::size_t>(p)];
+                }
+                if (sStar >= kSqueezeDropped)
+                    return SqueezeVerdict::Dropped;
+                if (!(sStar <= kSqueezeHeld))
+                    return SqueezeVerdict::Undecided;
+            }
+            return SqueezeVerdict::Held;
+        }
+
+        bool squeezeBalanceImpl(const std::vector<Contact> &contacts, const std::vector<char> &active,
+                                const SqueezeBalanceOptions &options, bool fast)
+        {
+            checkSqueezeOptions(options);
+            if (active.size() != contacts.size())
+                throwError(kSqueeze, ": active has ", active.size(), " entries for ", contacts.size(), " contacts");
+            thread_local SqueezeScratch ws;
+            detail::prepareContacts(contacts, kSqueeze, ws.frames);
+            const int nc = static_cast<int>(ws.frames.size());
+            if (nc == 0)
+                return false;
+            const Eigen::Vector3d up0 = options.up.normalized();
+            const double loads0[2] = {options.objectMass * (options.gravity + options.acceleration),
+                                      options.objectMass * (options.gravity - options.acceleration)};
+            if (fast && nc <= kFastSqueezeContacts)
+            {
+                const SqueezeVerdict v = fastSqueeze(ws, active, options, up0, loads0);
+                if (v != SqueezeVerdict::Undecided)
+                    return v == SqueezeVerdict::Held;
+            }
+            // columns per contact: f_n, f_t+, f_t-, f_o+, f_o-; rows: 6 equilibrium rows, then one pyramid row per contact
+            const Eigen::Vector3d &up = up0;
+            const int cols = 5 * nc, rows = 6 + nc;
+            ws.colStart.clear();
+            ws.rowIndex.clear();
+            ws.values.clear();
+            ws.colLower.assign(static_cast<std::size_t>(cols), 0.0);
+            ws.colUpper.assign(static_cast<std::size_t>(cols), COIN_DBL_MAX);
+            ws.objective.assign(static_cast<std::size_t>(cols), 0.0);
+            ws.rowLower.assign(static_cast<std::size_t>(rows), 0.0);
+            ws.rowUpper.assign(static_cast<std::size_t>(rows), 0.0);
+            for (int i = 0; i < nc; ++i)
+            {
+                const detail::ContactFrameData &c = ws.frames[static_cast<std::size_t>(i)];
+                const double mu = c.mu / options.frictionSafetyFactor;
+                const Eigen::Vector3d r = c.p - options.center;
+                const Eigen::Vector3d dirs[5] = {c.n, c.t, -c.t, c.o, -c.o};
+                for (int k = 0; k < 5; ++k)
+                {
+                    ws.colStart.push_back(static_cast<int>(ws.rowIndex.size()));
+                    const Eigen::Vector3d f = dirs[k];
+                    const Eigen::Vector3d m = r.cross(f);
+                    for (int j = 0; j < 3; ++j)
+                    {
+                        ws.rowIndex.push_back(j);
+                        ws.values.push_back(f[j]);
+                    }
+                    for (int j = 0; j < 3; ++j)
+                    {
+                        ws.rowIndex.push_back(3 + j);
+                        ws.values.push_back(m[j]);
+                    }
+                    ws.rowIndex.push_back(6 + i);
+                    ws.values.push_back(k == 0 ? -mu : 1.0);
+                }
+                if (active[static_cast<std::size_t>(i)])
+                {
+                    ws.colLower[static_cast<std::size_t>(5 * i)] = options.fingerForce;
+                    ws.colUpper[static_cast<std::size_t>(5 * i)] = options.fingerForce * options.forceRatio;
+                }
+                ws.rowLower[static_cast<std::size_t>(6 + i)] = -COIN_DBL_MAX;  // sum of tangential parts <= mu f_n
+            }
+            ws.colStart.push_back(static_cast<int>(ws.rowIndex.size()));
+            for (double load : loads0)
+            {
+                // the contact forces carry the weight: sum f = load * up, zero torque about the centre of mass
+                for (int j = 0; j < 3; ++j)
+                    ws.rowLower[static_cast<std::size_t>(j)] = ws.rowUpper[static_cast<std::size_t>(j)] = load * up[j];
+                if (!ws.clp)
+                    ws.clp.reset(new ClpSimplex);
+                ClpSimplex &clp = *ws.clp;
+                int status = -1;
+                try
+                {
+                    clp.setLogLevel(0);
+                    clp.loadProblem(cols, rows, ws.colStart.data(), ws.rowIndex.data(), ws.values.data(),
+                                    ws.colLower.data(), ws.colUpper.data(), ws.objective.data(), ws.rowLower.data(),
+                                    ws.rowUpper.data());
+                    clp.setLogLevel(0);
+                    clp.setMaximumIterations(1000);
+                    clp.primal(0);
+                    status = clp.status();
+                }
+                catch (const CoinError &)
+                {
+                    status = -1;
+                }
+                if (status != 0)
+                {
+                    ws.clp.reset();  // nothing of an infeasible or failed solve is kept
+                    return false;
+                }
+            }
+            return true;
+        }
     }  // namespace
 
     bool squeezeBalance(const std::vector<Contact> &contacts, const std::vector<char> &active,
                         const SqueezeBalanceOptions &options)
     {
-        checkSqueezeOptions(options);
-        if (active.size() != contacts.size())
-            throwError(kSqueeze, ": active has ", active.size(), " entries for ", contacts.size(), " contacts");
-        thread_local SqueezeScratch ws;
-        detail::prepareContacts(contacts, kSqueeze, ws.frames);
-        const int nc = static_cast<int>(ws.frames.size());
-        if (nc == 0)
-            return false;
-        // columns per contact: f_n, f_t+, f_t-, f_o+, f_o-; rows: 6 equilibrium rows, then one pyramid row per contact
-        const Eigen::Vector3d up = options.up.normalized();
-        const int cols = 5 * nc, rows = 6 + nc;
-        ws.colStart.clear();
-        ws.rowIndex.clear();
-        ws.values.clear();
-        ws.colLower.assign(static_cast<std::size_t>(cols), 0.0);
-        ws.colUpper.assign(static_cast<std::size_t>(cols), COIN_DBL_MAX);
-        ws.objective.assign(static_cast<std::size_t>(cols), 0.0);
-        ws.rowLower.assign(static_cast<std::size_t>(rows), 0.0);
-        ws.rowUpper.assign(static_cast<std::size_t>(rows), 0.0);
-        for (int i = 0; i < nc; ++i)
-        {
-            const detail::ContactFrameData &c = ws.frames[static_cast<std::size_t>(i)];
-            const double mu = c.mu / options.frictionSafetyFactor;
-            const Eigen::Vector3d r = c.p - options.center;
-            const Eigen::Vector3d dirs[5] = {c.n, c.t, -c.t, c.o, -c.o};
-            for (int k = 0; k < 5; ++k)
-            {
-                ws.colStart.push_back(static_cast<int>(ws.rowIndex.size()));
-                const Eigen::Vector3d f = dirs[k];
-                const Eigen::Vector3d m = r.cross(f);
-                for (int j = 0; j < 3; ++j)
-                {
-                    ws.rowIndex.push_back(j);
-                    ws.values.push_back(f[j]);
-                }
-                for (int j = 0; j < 3; ++j)
-                {
-                    ws.rowIndex.push_back(3 + j);
-                    ws.values.push_back(m[j]);
-                }
-                ws.rowIndex.push_back(6 + i);
-                ws.values.push_back(k == 0 ? -mu : 1.0);
-            }
-            if (active[static_cast<std::size_t>(i)])
-            {
-                ws.colLower[static_cast<std::size_t>(5 * i)] = options.fingerForce;
-                ws.colUpper[static_cast<std::size_t>(5 * i)] = options.fingerForce * options.forceRatio;
-            }
-            ws.rowLower[static_cast<std::size_t>(6 + i)] = -COIN_DBL_MAX;  // sum of tangential parts <= mu f_n
-        }
-        ws.colStart.push_back(static_cast<int>(ws.rowIndex.size()));
-        const double loads[2] = {options.objectMass * (options.gravity + options.acceleration),
-                                 options.objectMass * (options.gravity - options.acceleration)};
-        for (double load : loads)
-        {
-            // the contact forces carry the weight: sum f = load * up, zero torque about the centre of mass
-            for (int j = 0; j < 3; ++j)
-                ws.rowLower[static_cast<std::size_t>(j)] = ws.rowUpper[static_cast<std::size_t>(j)] = load * up[j];
-            if (!ws.clp)
-                ws.clp.reset(new ClpSimplex);
-            ClpSimplex &clp = *ws.clp;
-            int status = -1;
-            try
-            {
-                clp.setLogLevel(0);
-                clp.loadProblem(cols, rows, ws.colStart.data(), ws.rowIndex.data(), ws.values.data(),
-                                ws.colLower.data(), ws.colUpper.data(), ws.objective.data(), ws.rowLower.data(),
-                                ws.rowUpper.data());
-                clp.setLogLevel(0);
-                clp.setMaximumIterations(1000);
-                clp.primal(0);
-                status = clp.status();
-            }
-            catch (const CoinError &)
-            {
-                status = -1;
-            }
-            if (status != 0)
-            {
-                ws.clp.reset();  // nothing of an infeasible or failed solve is kept
-                return false;
-            }
-        }
-        return true;
+        return squeezeBalanceImpl(contacts, active, options, true);
+    }
+
+    bool squeezeBalanceClp(const std::vector<Contact> &contacts, const std::vector<char> &active,
+                           const SqueezeBalanceOptions &options)
+    {
+        return squeezeBalanceImpl(contacts, active, options, false);
     }
 }  // namespace ompl_grasp

@@ -376,6 +376,19 @@ namespace ompl_grasp
             }
         }  // namespace
 
+        bool solveDenseLp(int p, int rows, int iterationLimit, FastLpScratch &s, MarginLpResult &result,
+                          double &violation)
+        {
+            if (p < 1 || rows < 1 || static_cast<int>(s.lpA.size()) < p * rows ||
+                static_cast<int>(s.lpB.size()) < rows || static_cast<int>(s.lpC.size()) < p ||
+                static_cast<int>(s.lpX.size()) < p)
+            {
+                result.trouble = "dense LP: data smaller than its dimensions";
+                return false;
+            }
+            return solveInequalityLp(p, rows, iterationLimit, s, result, violation);
+        }
+
         MarginLpResult solveMarginLp(const MarginLp &lp, FastLpScratch &s)
         {
             MarginLpResult result;

@@ -897,6 +897,54 @@ TEST(SqueezeBalance, FrameFollowsUpAndCentre)
     EXPECT_TRUE(squeezeBalance(moved, std::vector<char>(3, 1), m));
 }
 
+TEST(SqueezeBalance, FastPathAgreesWithClp)
+{
+    // Pinches of 1-4 contacts on a ball or an ellipsoid (random latitudes, so about half are held), random active
+    // flags, mu, up, load and squeeze: the fast path (SVD + dense simplex) and the Clp reference decide alike.
+    ompl::RNG rng(41);
+    int held = 0, dropped = 0, disagree = 0;
+    const int sets = 3000;
+    for (int n = 0; n < sets; ++n)
+    {
+        const int count = 1 + n % 4;
+        const Eigen::Vector3d radii = rng.uniform01() < 0.5 ? Eigen::Vector3d::Constant(0.04)
+                                                            : Eigen::Vector3d(rng.uniformReal(0.03, 0.06),
+                                                                              rng.uniformReal(0.03, 0.06),
+                                                                              rng.uniformReal(0.03, 0.06));
+        const double latitude = rng.uniformReal(-0.8, 0.8);
+        std::vector<Contact> cs;
+        std::vector<char> active;
+        for (int i = 0; i < count; ++i)
+        {
+            const double a = 2.0 * M_PI * i / count + rng.uniformReal(-0.3, 0.3);
+            const double lat = latitude + rng.uniformReal(-0.2, 0.2);
+            const Eigen::Vector3d d(std::cos(lat) * std::cos(a), std::cos(lat) * std::sin(a), std::sin(lat));
+            Contact c;
+            c.position = radii.cwiseProduct(d);
+            c.normal = -radii.cwiseInverse().cwiseProduct(radii.cwiseInverse()).cwiseProduct(c.position).normalized();
+            c.mu = rng.uniformReal(0.2, 1.0);
+            cs.push_back(c);
+            active.push_back(rng.uniform01() < 0.8 ? 1 : 0);
+        }
+        SqueezeBalanceOptions o;
+        o.frictionSafetyFactor = rng.uniformReal(1.0, 1.5);
+        o.objectMass = rng.uniformReal(0.1, 1.0);
+        o.fingerForce = rng.uniformReal(2.0, 10.0);
+        o.forceRatio = rng.uniformReal(1.0, 3.0);
+        o.acceleration = rng.uniformReal(0.0, 3.0);
+        o.up = (Eigen::Vector3d::UnitZ() + 0.3 * randomUnit(rng)).normalized();
+        o.center = Eigen::Vector3d(rng.uniformReal(-0.005, 0.005), rng.uniformReal(-0.005, 0.005),
+                                   rng.uniformReal(-0.005, 0.005));
+        const bool fast = squeezeBalance(cs, active, o);
+        const bool reference = squeezeBalanceClp(cs, active, o);
+        disagree += fast != reference ? 1 : 0;
+        (reference ? held : dropped) += 1;
+    }
+    EXPECT_EQ(disagree, 0);
+    EXPECT_GT(held, sets / 10);
+    EXPECT_GT(dropped, sets / 10);
+}
+
 TEST(SqueezeBalance, BadInputIsRejected)
 {
     const std::vector<Contact> cs = ballPinch(0.0);

@@ -172,3 +172,40 @@ TEST(GraspQualityAllocation, ForceClosureFastPathAllocatesNothingAfterWarmUp)
     EXPECT_EQ(allocations.load() - threadBefore, 0);
     EXPECT_TRUE(std::isfinite(sum));
 }
+
+TEST(GraspQualityAllocation, SqueezeBalanceFastPathAllocatesNothingAfterWarmUp)
+{
+    // three-fingertip ball pinches below, at and above the equator (held and not held), and a palm-like passive one
+    std::vector<std::vector<Contact>> sets;
+    for (int k = 0; k < 12; ++k)
+    {
+        const double latitude = -0.6 + 0.1 * k;
+        std::vector<Contact> cs;
+        for (int i = 0; i < 3; ++i)
+        {
+            const double a = 2.0 * M_PI * i / 3.0;
+            Contact c;
+            c.position = 0.04 * Eigen::Vector3d(std::cos(latitude) * std::cos(a), std::cos(latitude) * std::sin(a),
+                                                std::sin(latitude));
+            c.normal = -c.position.normalized();
+            c.mu = 0.5;
+            cs.push_back(c);
+        }
+        sets.push_back(cs);
+    }
+    const std::vector<char> fingers(3, 1), mixed = {1, 1, 0};
+    SqueezeBalanceOptions o;
+    o.frictionSafetyFactor = 1.25;
+    int held = 0;
+    for (const auto &cs : sets)  // warm-up
+        held += squeezeBalance(cs, fingers, o) + squeezeBalance(cs, mixed, o);
+    const long before = allocations.load();
+    int heldAgain = 0;
+    for (int round = 0; round < 3; ++round)
+        for (const auto &cs : sets)
+            heldAgain += squeezeBalance(cs, fingers, o) + squeezeBalance(cs, mixed, o);
+    EXPECT_EQ(allocations.load() - before, 0);
+    EXPECT_EQ(heldAgain, 3 * held);
+    EXPECT_GT(held, 0);
+    EXPECT_LT(held, 24);
+}

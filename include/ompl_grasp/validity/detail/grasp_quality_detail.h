@@ -242,6 +242,14 @@ namespace ompl_grasp
             certificate. Never throws; allocates nothing once \a scratch has grown. */
         MarginLpResult solveMarginLp(const MarginLp &lp, FastLpScratch &scratch);
 
+        /** \brief The dense primal simplex of the fast path on a general LP: max c^T x s.t. A x <= b, x in R^p free,
+            A (rows x p, column-major), b, c and a feasible start x in scratch.lpA, lpB, lpC, lpX. On true lpX holds
+            the optimum, lpY the multipliers, \a violation max_j (A_j x - b_j), all certified from the data as in
+            solveMarginLp(); false: trouble (result.trouble; an infeasible start, the iteration cap, an unbounded LP,
+            tiny pivots or a rejected certificate). Never throws; allocates nothing once \a scratch has grown. */
+        bool solveDenseLp(int p, int rows, int iterationLimit, FastLpScratch &scratch, MarginLpResult &result,
+                          double &violation);
+
         /** \brief Fast exact solver of a FormClosureLp: the 7-variable dual by the same dense primal simplex; the
             margin is the primal d* = n_c y_d recovered from the multipliers (within the certified gap of n_c v*).
             Never throws; allocates nothing once \a scratch has grown. */
