@@ -109,6 +109,8 @@ namespace ompl_grasp
             throwError("GraspGoalRegion: fallbackPinches must be >= 0, got ", options_.fallbackPinches);
         if (options_.ikCollisionRetries < 0)
             throwError("GraspGoalRegion: ikCollisionRetries must be >= 0, got ", options_.ikCollisionRetries);
+        if (options_.ikSeedCache < 0)
+            throwError("GraspGoalRegion: ikSeedCache must be >= 0, got ", options_.ikSeedCache);
         if (options_.maxFailedAttempts < 1)
             throwError("GraspGoalRegion: maxFailedAttempts must be >= 1, got ", options_.maxFailedAttempts);
         if (options_.fallbackAttempts < 0)
@@ -427,6 +429,25 @@ namespace ompl_grasp
         req.X_WF = X_WG;
         req.maxAttempts = options_.ikAttempts;
         req.reach = &reach_;
+        // seed: the cached solution of the nearest earlier grasp pose of this search (position, plus 0.05 m/rad)
+        const unsigned long generation = generation_.load();
+        if (td.generation != generation)
+        {
+            td.ikSeeds.clear();
+            td.ikSeedNext = 0;
+            td.generation = generation;
+        }
+        double bestSeed = std::numeric_limits<double>::infinity();
+        for (const ThreadData::IkSeed &seed : td.ikSeeds)
+        {
+            const double d = (seed.X_WG.translation() - X_WG.translation()).norm() +
+                             0.05 * Eigen::AngleAxisd(seed.X_WG.linear().transpose() * X_WG.linear()).angle();
+            if (d < bestSeed)
+            {
+                bestSeed = d;
+                req.seed = &seed.q;
+            }
+        }
         IkResult ik;
         auto t0 = std::chrono::steady_clock::now();
         const bool ikOk = solveIk(model, td.robot, req, td.rng, ik);
@@ -447,7 +468,9 @@ namespace ompl_grasp
             armOk = !inCollision(*scene_, td.collision, ik.q, preshape) && si_->isValid(s);
             if (armOk || retry >= options_.ikCollisionRetries)
                 break;
-            // the slide is paid for: another IK solution (another elbow / redundancy branch) may be clear
+            // the slide is paid for: another IK solution (another elbow / redundancy branch) may be clear; random
+            // restarts only (the seed gave the colliding one)
+            req.seed = nullptr;
             t0 = std::chrono::steady_clock::now();
             const bool again = solveIk(model, td.robot, req, td.rng, ik);
             local.timeIk += detail::secondsSince(t0);
@@ -458,6 +481,14 @@ namespace ompl_grasp
         {
             ++local.armInCollision;
             return false;
+        }
+        if (options_.ikSeedCache > 0)
+        {
+            if (td.ikSeeds.size() < static_cast<std::size_t>(options_.ikSeedCache))
+                td.ikSeeds.push_back({X_WG, ik.q});
+            else
+                td.ikSeeds[td.ikSeedNext] = {X_WG, ik.q};
+            td.ikSeedNext = (td.ikSeedNext + 1) % static_cast<std::size_t>(options_.ikSeedCache);
         }
         GraspEvaluation &ev = td.evaluation;
         t0 = std::chrono::steady_clock::now();
@@ -842,6 +873,7 @@ namespace ompl_grasp
     void GraspGoalRegion::clear()
     {
         std::lock_guard<std::mutex> lock(mutex_);
+        ++generation_;
         grasps_.clear();
         stats_ = GraspGoalStatistics();
         exhausted_ = false;

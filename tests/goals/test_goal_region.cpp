@@ -393,6 +393,42 @@ TEST(GraspGoalRegion, IkRetriesOnArmCollision)
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "ikCollisionRetries must be >= 0, got -1");
 }
 
+TEST(GraspGoalRegion, IkSeedCacheFindsValidGraspsAndIsOptional)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    // seeded from earlier solutions (8, the default), from a single one, or always random (0): every grasp found
+    // is a valid, collision-free state of its pose, before and after clear()
+    for (int cache : {8, 1, 0})
+    {
+        ompl::RNG::setSeed(7);
+        auto cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/table");
+        cfg.goal.ikSeedCache = cache;
+        GraspProblem problem(cfg);
+        const auto &region = problem.goalRegion();
+        const RobotModel &model = *problem.robotModel();
+        RobotData data(model);
+        Grasp g;
+        for (int round = 0; round < 2; ++round)
+        {
+            int found = 0;
+            for (int k = 0; k < 6; ++k)
+                found += region->findGrasp(g) ? 1 : 0;
+            EXPECT_GE(found, 1) << "ikSeedCache " << cache;
+            for (std::size_t i = 0; i < region->graspCount(); ++i)
+            {
+                const Grasp &gi = region->grasp(i);
+                EXPECT_TRUE(problem.validityChecker()->isValid(gi.q));
+                armForwardKinematics(model, data, gi.q);
+                EXPECT_LT((data.X_WL[model.graspFrame()].translation() - gi.X_WG.translation()).norm(), 2e-3);
+            }
+            region->clear();
+        }
+    }
+    auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
+    cfg.goal.ikSeedCache = -1;
+    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "ikSeedCache must be >= 0, got -1");
+}
+
 TEST(GraspGoalRegion, PassedOverPinchesAreKeptForTheFallback)
 {
     // a ball on the table: nearly every grasp is a three-fingertip pinch. With fallbackPinches the pinches seen

@@ -59,6 +59,12 @@ namespace ompl_grasp
             restarts) up to this many times (>= 0) for another solution before giving the candidate up: the slide
             is the expensive part of an attempt, and the WAM's redundancy often leaves a clear elbow. Default 2. */
         int ikCollisionRetries = 2;
+        /** \brief IK of a slid grasp pose starts from the arm state of the nearest (in pose) of the last
+            ikSeedCache collision-free grasp-pose IK solutions of this search (per thread, forgotten by clear()),
+            then restarts randomly: the candidate poses of one search all lie around the same small object, so a
+            neighbour's solution is usually a few damped least-squares iterations away. 0 disables (every IK starts
+            from a random state). Default 8. */
+        int ikSeedCache = 8;
         /** \brief Centre circle-preshape grasps on the fingers (default true). The three knuckles of the
             BH8-280 are not equidistant from the palm axis (F3's is 0.05 m away, F1's and F2's, whose spread pivots
             sit Aw = 25 mm off the axis, about 0.072 m at spread 60 deg), so an object centred on the palm axis is touched by F3 long before F1/F2
@@ -297,6 +303,15 @@ namespace ompl_grasp
             std::vector<Eigen::Isometry3d> X_GL_plan;  ///< hand link poses in G for the planning hand vector
             Eigen::VectorXd cachedPlanHand;            ///< the planning hand vector X_GL_plan is for
             std::vector<double> slideFreeUntil;  ///< per (hand geometry, object): slide position proven free until
+            /** Recent collision-free grasp-pose IK solutions (GraspGoalOptions::ikSeedCache), a ring. */
+            struct IkSeed
+            {
+                Eigen::Isometry3d X_WG;
+                ArmVector q;
+            };
+            std::vector<IkSeed> ikSeeds;
+            std::size_t ikSeedNext = 0;
+            unsigned long generation = 0;  ///< generation_ the seeds belong to
         };
 
         bool attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local, bool &passedOver) const;
@@ -337,6 +352,7 @@ namespace ompl_grasp
         mutable Grasp reserve_;                 ///< best passed-over grasp (mutex_), valid when haveReserve_
         mutable bool haveReserve_ = false;      ///< (mutex_)
         mutable long passedOverCount_ = 0;      ///< passed-over grasps since clear() (mutex_)
+        mutable std::atomic<unsigned long> generation_{1};  ///< incremented by clear(): per-thread caches reset
         detail::PerThread<ThreadData> data_;
     };
 }  // namespace ompl_grasp
