@@ -429,6 +429,9 @@ namespace ompl_grasp
         req.X_WF = X_WG;
         req.maxAttempts = options_.ikAttempts;
         req.reach = &reach_;
+        // restarts still 5 cm off after 20 iterations are given up (IkRequest::abandonAfter): first grasp 0.90-1.01x
+        req.abandonAfter = 20;
+        req.abandonError = 0.05;
         // seed: the cached solution of the nearest earlier grasp pose of this search (position, plus 0.05 m/rad)
         const unsigned long generation = generation_.load();
         if (td.generation != generation)

@@ -189,6 +189,8 @@ namespace ompl_grasp
                 }
                 if (it == request.maxIterations)
                     break;
+                if (request.abandonAfter > 0 && it == request.abandonAfter && ep > request.abandonError)
+                    break;  // not converging: the next restart is the better bet
                 ++result.iterations;
                 // stop early when the error no longer decreases (a local minimum or a limit)
                 if (score > 0.999 * prevErr)

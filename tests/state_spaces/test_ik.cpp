@@ -55,6 +55,51 @@ TEST(IkSolver, UnreachableReturnsFalse)
     EXPECT_EQ(res.attempts, req.maxAttempts);
 }
 
+TEST(IkSolver, AbandoningNonConvergingAttemptsKeepsReachablePosesAndFailsSooner)
+{
+    // random reachable poses with GraspGoalRegion's setting (4 restarts, give up above 5 cm after 20 iterations):
+    // nearly as many are solved; an unreachable pose (no reach prefilter) fails with far fewer iterations
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    RobotData data(*model);
+    ompl::RNG rng(9);
+    const int trials = 1000;
+    int ok[2] = {0, 0};  // without, with abandoning
+    for (int k = 0; k < trials; ++k)
+    {
+        ArmVector q;
+        for (int i = 0; i < kArmDof; ++i)
+            q[i] = rng.uniformReal(model->armLower()[i], model->armUpper()[i]);
+        armForwardKinematics(*model, data, q);
+        for (int abandon : {0, 1})
+        {
+            IkRequest req;
+            req.X_WF = data.X_WL[model->graspFrame()];
+            req.maxAttempts = 4;
+            req.abandonAfter = abandon ? 20 : 0;
+            IkResult res;
+            if (solveIk(*model, data, req, rng, res))
+            {
+                ++ok[abandon];
+                EXPECT_LE(res.positionError, req.positionTolerance);
+                EXPECT_LE(res.orientationError, req.orientationTolerance);
+            }
+        }
+    }
+    EXPECT_GE(ok[0], trials * 85 / 100) << ok[0] << " of " << trials;
+    EXPECT_GE(ok[1], ok[0] - trials * 4 / 100) << ok[1] << " against " << ok[0] << " of " << trials;
+
+    IkRequest far;
+    far.X_WF.translation() << 1.6, 0.0, 0.5;
+    far.maxAttempts = 4;
+    IkResult full, abandoned;
+    EXPECT_FALSE(solveIk(*model, data, far, rng, full));
+    far.abandonAfter = 20;
+    EXPECT_FALSE(solveIk(*model, data, far, rng, abandoned));
+    EXPECT_EQ(abandoned.attempts, 4);
+    EXPECT_LE(abandoned.iterations, 4 * 20);
+    EXPECT_LT(abandoned.iterations, full.iterations);
+}
+
 TEST(IkSolver, NonFiniteTargetFailsCleanly)
 {
     auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());

@@ -64,6 +64,14 @@ namespace ompl_grasp
         int maxAttempts = 12;                ///< 1 seeded/random attempt + random restarts
         double damping = 0.02;               ///< DLS damping lambda (m-equivalent)
         double maxStep = 0.4;                ///< rad, cap on |dq|_inf per iteration
+        /** \brief An attempt whose position error is still above abandonError after abandonAfter iterations is
+            given up for the next restart (0: never; the attempt runs to maxIterations or until it stalls). Most
+            converging attempts are within a few centimetres after 20 iterations. GraspGoalRegion uses 20 and
+            0.05 m for its grasp poses, where half of the IK iterations went into calls that failed: on random
+            reachable poses with 4 restarts that costs 1.2 points of success (88.4 -> 87.2 %) for 13 % fewer
+            iterations (15 and 0.02 m: 83.2 %, 22 % fewer). */
+        int abandonAfter = 0;
+        double abandonError = 0.05;  ///< m
         /** \brief Optional reachability prefilter for the same model and frame (computeArmReach): a pose it
             proves unreachable fails at once (positionError = its violation, q = the seed or the lower limits,
             no RNG draws) instead of after maxAttempts restarts. */
