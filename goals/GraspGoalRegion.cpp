@@ -164,6 +164,12 @@ namespace ompl_grasp
             prim->closestSurfacePoint(X_WO.inverse() * p_W, &n_O);
             return Eigen::Vector3d(-(X_WO.linear() * n_O));
         };
+        // the exact distance bounds the distance to the target's collision geometry (the same shape, or for a
+        // frustum an inscribed polyhedron) from below
+        const Eigen::Isometry3d X_OW = X_WO_.inverse();
+        go.hand.targetDistance = [X_OW, prim](const Eigen::Vector3d &p_W) {
+            return prim->distanceLowerBound(X_OW * p_W);
+        };
         checker_ = std::make_shared<GraspValidityChecker>(scene_, target_, createGraspScorer(options_.scorer), com_W,
                                                           primitive_->characteristicLength(), go);
     }
@@ -295,7 +301,10 @@ namespace ompl_grasp
                 {
                     // the primitive's exact distance bounds the distance to the target's collision geometry
                     // (the same shape, or for a frustum an inscribed polyhedron) from below
-                    const double clear = primitive_->signedDistance(X_OW * X.translation()) - rg[g].radius;
+                    // (the cover spheres: tighter than the bounding sphere for the long links)
+                    double clear = std::numeric_limits<double>::infinity();
+                    for (const Eigen::Vector3d &c : rg[g].coverCentres)
+                        clear = std::min(clear, primitive_->distanceLowerBound(X_OW * (X * c)) - rg[g].coverRadius);
                     if (clear > margin)
                     {
                         freeUntil = s + clear - margin;

@@ -370,6 +370,12 @@ namespace ompl_grasp
         return implicit < 0.0 ? -d : d;
     }
 
+    double EllipsoidPrimitive::distanceLowerBound(const Eigen::Vector3d &p_O) const
+    {
+        const double scale = p_O.cwiseQuotient(semiAxes_).norm();
+        return (scale - 1.0) * semiAxes_.minCoeff();
+    }
+
     Eigen::Vector3d EllipsoidPrimitive::sampleSurface(ompl::RNG &rng, Eigen::Vector3d *normal_O) const
     {
         const double a = semiAxes_[0], b = semiAxes_[1], c = semiAxes_[2];

@@ -140,17 +140,30 @@ namespace ompl_grasp
         placeGeoms(f.distalGeoms, data.collision);
     }
 
-    bool BarrettHand::linkBlocked(const std::vector<int> &geoms, HandCloseData &data, bool &obstacle) const
+    bool BarrettHand::linkBlocked(const std::vector<int> &geoms, const HandCloseOptions &options,
+                                  HandCloseData &data, bool &obstacle) const
     {
+        constexpr double kDistanceMargin = 1e-5;  // m, against rounding in the target's distance bound
         const auto &rg = scene_->robotGeometries();
         const auto &og = scene_->objectGeometries();
         CollisionData &cd = data.collision;
         for (int g : geoms)
         {
             const Eigen::Vector3d c = cd.X_WG[g].translation();
+            bool nearTarget = true;
+            if (options.targetDistance)
+            {
+                nearTarget = false;
+                for (const Eigen::Vector3d &p : rg[g].coverCentres)
+                    if (!(options.targetDistance(cd.X_WG[g] * p) > rg[g].coverRadius + kDistanceMargin))
+                    {
+                        nearTarget = true;
+                        break;
+                    }
+            }
             for (int o : targetGeoms_)
             {
-                if (!detail::sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
+                if (!nearTarget || !detail::sphereOverlapsBox(c, rg[g].radius, og[o].aabb))
                     continue;
                 cd.result.clear();
                 fcl::collide(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS, cd.request, cd.result);
@@ -231,14 +244,15 @@ namespace ompl_grasp
 
         // The open hand must start free of the target and of obstacles.
         bool obstacle = false;
-        if (linkBlocked(palmGeoms_, data, obstacle))
+        if (linkBlocked(palmGeoms_, options, data, obstacle))
         {
             result.penetrating = true;
             result.reason = obstacle ? "open hand (palm) penetrates an obstacle" : "open hand (palm) penetrates the target";
             return false;
         }
         for (const Finger &f : fingers_)
-            if (linkBlocked(f.proximalGeoms, data, obstacle) || linkBlocked(f.distalGeoms, data, obstacle))
+            if (linkBlocked(f.proximalGeoms, options, data, obstacle) ||
+                linkBlocked(f.distalGeoms, options, data, obstacle))
             {
                 result.penetrating = true;
                 result.reason = obstacle ? "open hand (finger) penetrates an obstacle" : "open hand (finger) penetrates the target";
@@ -276,8 +290,8 @@ namespace ompl_grasp
                     q[f.proximalIndex] = qp0 + t * dp;
                     q[f.distalIndex] = qd0 + t * dd;
                     placeFinger(f, q, data);
-                    pBlocked = dp > 0.0 && linkBlocked(f.proximalGeoms, data, obs);
-                    dBlocked = linkBlocked(f.distalGeoms, data, obs);
+                    pBlocked = dp > 0.0 && linkBlocked(f.proximalGeoms, options, data, obs);
+                    dBlocked = linkBlocked(f.distalGeoms, options, data, obs);
                     return pBlocked || dBlocked;
                 };
                 bool pB = false, dB = false, obs = false;

@@ -127,6 +127,24 @@ namespace ompl_grasp
                 g.geometry = createCollisionGeometry(c.shape);
                 g.radius = boundingRadius(c.shape);
                 g.halfExtents = shapeHalfExtents(c.shape);
+                {
+                    // k boxes of half length a / k along the longest axis, each inside a sphere through its corners
+                    int axis = 0;
+                    g.halfExtents.maxCoeff(&axis);
+                    const double a = g.halfExtents[axis];
+                    const double rest = (g.halfExtents.sum() - a) / 2.0;  // mean of the two others
+                    const int k = std::max(1, std::min(4, static_cast<int>(std::ceil(a / std::max(rest, 1e-4) - 1e-9))));
+                    const double h = a / k;
+                    Eigen::Vector3d side = g.halfExtents;
+                    side[axis] = h;
+                    g.coverRadius = k == 1 ? std::min(side.norm(), g.radius) : side.norm();
+                    for (int i = 0; i < k; ++i)
+                    {
+                        Eigen::Vector3d c = Eigen::Vector3d::Zero();
+                        c[axis] = -a + h * (2 * i + 1);
+                        g.coverCentres.push_back(c);
+                    }
+                }
                 g.anchorLink = static_cast<int>(l);
                 while (links[g.anchorLink].isHand && links[g.anchorLink].parentJoint >= 0)
                     g.anchorLink = robot_->joints()[links[g.anchorLink].parentJoint].parentLink;

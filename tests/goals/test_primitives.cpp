@@ -644,3 +644,38 @@ namespace
         EXPECT_NO_THROW(TruncatedConePrimitive(0.1, 0.02, 0.0));
     }
 }  // namespace
+
+TEST(Primitive, DistanceLowerBoundNeverExceedsTheSignedDistance)
+{
+    // closed-form shapes return signedDistance() itself; the ellipsoid's separating-plane bound is below it
+    // outside, <= 0 inside, and tight along its smallest axis
+    ompl::RNG rng(31);
+    for (const PrimitiveCase &c : primitiveCases())
+    {
+        const PrimitivePtr p = makePrimitive(c);
+        const double r = p->boundingRadius();
+        for (int k = 0; k < 2000; ++k)
+        {
+            const Eigen::Vector3d x(rng.uniformReal(-2.5 * r, 2.5 * r), rng.uniformReal(-2.5 * r, 2.5 * r),
+                                    rng.uniformReal(-2.5 * r, 2.5 * r));
+            const double sd = p->signedDistance(x), lb = p->distanceLowerBound(x);
+            if (sd > 0.0)
+            {
+                EXPECT_LE(lb, sd + 1e-12) << c.name;
+            }
+            else
+            {
+                EXPECT_LE(lb, 0.0) << c.name;
+            }
+            if (c.type != ShapeType::Ellipsoid)
+            {
+                EXPECT_EQ(lb, sd) << c.name;
+            }
+        }
+    }
+    ShapeSpec spec;
+    spec.type = ShapeType::Ellipsoid;
+    spec.dimensions = {0.06, 0.04, 0.03};
+    const PrimitivePtr e = Primitive::create(spec);
+    EXPECT_NEAR(e->distanceLowerBound(Eigen::Vector3d(0, 0, 0.05)), 0.02, 1e-12);
+}

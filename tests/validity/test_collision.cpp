@@ -1,3 +1,4 @@
+#include <limits>
 #include <thread>
 
 #include <fcl/geometry/shape/box.h>
@@ -366,4 +367,38 @@ TEST(ArmValidityChecker, SameAnswerAsBruteForceFcl)
     }
     EXPECT_GT(collisions, 200);
     EXPECT_GT(free, 200);
+}
+
+TEST(CollisionScene, CoverSpheresContainEveryRobotGeometry)
+{
+    // the cover spheres of each robot geometry contain its bounding box (so the shape), or, as one sphere, are at
+    // most its bounding sphere; for the long hand links they are tighter than the bounding sphere
+    TableFixture f;
+    ompl::RNG rng(4);
+    int tighter = 0;
+    for (const RobotGeometry &g : f.collision->robotGeometries())
+    {
+        ASSERT_FALSE(g.coverCentres.empty());
+        ASSERT_LE(g.coverCentres.size(), 4u);
+        EXPECT_LE(g.coverRadius, g.halfExtents.norm() + 1e-12);
+        if (g.coverCentres.size() == 1)
+        {
+            EXPECT_EQ(g.coverCentres[0].norm(), 0.0);
+            EXPECT_LE(g.coverRadius, g.radius + 1e-12);
+            continue;
+        }
+        for (int k = 0; k < 500; ++k)
+        {
+            const Eigen::Vector3d p(rng.uniformReal(-1.0, 1.0) * g.halfExtents.x(),
+                                    rng.uniformReal(-1.0, 1.0) * g.halfExtents.y(),
+                                    rng.uniformReal(-1.0, 1.0) * g.halfExtents.z());
+            double nearest = std::numeric_limits<double>::infinity();
+            for (const Eigen::Vector3d &c : g.coverCentres)
+                nearest = std::min(nearest, (p - c).norm());
+            EXPECT_LE(nearest, g.coverRadius + 1e-12);
+        }
+        if (g.isHand && g.coverRadius < 0.8 * g.radius)
+            ++tighter;
+    }
+    EXPECT_GE(tighter, 3);  // at least the finger links
 }

@@ -2,8 +2,10 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/goals/Primitive.h"
 #include "ompl_grasp/validity/BarrettHand.h"
 #include "ompl_grasp/validity/GraspValidityChecker.h"
 #include "../test_common.h"
@@ -270,4 +272,65 @@ TEST(BarrettHand, FingerOfLink)
     EXPECT_EQ(hand.fingerOfLink(f.model->linkIndex("bh_palm")), -1);
     EXPECT_EQ(hand.fingerOfLink(-1), -1);
     EXPECT_EQ(hand.fingerOfLink(100000), -1);
+}
+
+TEST(BarrettHand, TargetDistanceBoundChangesNothing)
+{
+    // Every bundled primitive at random poses in the open hand, half of them with an obstacle beside it: closing
+    // with the primitive's distance bound (HandCloseOptions::targetDistance, as the goal layer sets it) skips
+    // FCL queries but gives the same outcome, joint angles and contacts as without it.
+    HandFixture f;
+    ompl::RNG rng(23);
+    const std::vector<ShapeSpec> shapes = {{ShapeType::Sphere, {0.03}},
+                                           {ShapeType::Box, {0.04, 0.045, 0.05}},
+                                           {ShapeType::Cylinder, {0.06, 0.025}},
+                                           {ShapeType::Cone, {0.06, 0.03}},
+                                           {ShapeType::Ellipsoid, {0.025, 0.028, 0.032}},
+                                           {ShapeType::Capsule, {0.03, 0.02}},
+                                           {ShapeType::TruncatedCone, {0.05, 0.03, 0.02}}};
+    int closed = 0, withContacts = 0;
+    for (int n = 0; n < 140; ++n)
+    {
+        const ShapeSpec &shape = shapes[static_cast<std::size_t>(n) % shapes.size()];
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        double qd[4];
+        rng.quaternion(qd);
+        X.linear() = Eigen::Quaterniond(qd[3], qd[0], qd[1], qd[2]).normalized().toRotationMatrix();
+        X.translation() << rng.uniformReal(-0.005, 0.005), rng.uniformReal(-0.005, 0.005), rng.uniformReal(-0.01, 0.01);
+        std::vector<SceneObject> objects = {f.object("target", shape, X)};
+        if (n % 2 == 1)
+        {
+            Eigen::Isometry3d B = Eigen::Isometry3d::Identity();
+            B.translation() << rng.uniformReal(0.06, 0.1) * (rng.uniform01() < 0.5 ? -1.0 : 1.0),
+                rng.uniformReal(-0.05, 0.05), rng.uniformReal(0.0, 0.08);
+            objects.push_back(f.object("wall", {ShapeType::Box, {0.02, 0.2, 0.2}}, B));
+        }
+        auto scene = std::make_shared<CollisionScene>(f.model, objects);
+        BarrettHand hand(scene, 0);
+        HandCloseData data(*scene);
+        const double spread = rng.uniformReal(0.0, M_PI / 3);
+        const PrimitivePtr prim = Primitive::create(shape);
+        const Eigen::Isometry3d X_OW = (f.X_WG * X).inverse();
+        HandCloseOptions with, without;
+        with.targetDistance = [&](const Eigen::Vector3d &p_W) { return prim->distanceLowerBound(X_OW * p_W); };
+        HandCloseResult a, b;
+        const bool okA = hand.close(f.q, spread, with, data, a);
+        const bool okB = hand.close(f.q, spread, without, data, b);
+        ASSERT_EQ(okA, okB) << "case " << n;
+        EXPECT_EQ(a.reason, b.reason) << "case " << n;
+        EXPECT_EQ(a.obstacleHit, b.obstacleHit) << "case " << n;
+        EXPECT_EQ(a.steps, b.steps) << "case " << n;
+        ASSERT_EQ(a.qHand.size(), b.qHand.size());
+        EXPECT_EQ((a.qHand - b.qHand).cwiseAbs().maxCoeff(), 0.0) << "case " << n;
+        ASSERT_EQ(a.contacts.size(), b.contacts.size()) << "case " << n;
+        for (std::size_t i = 0; i < a.contacts.size(); ++i)
+        {
+            EXPECT_EQ(a.contacts[i].link, b.contacts[i].link);
+            EXPECT_EQ((a.contacts[i].position - b.contacts[i].position).norm(), 0.0);
+        }
+        closed += okA ? 1 : 0;
+        withContacts += a.contacts.size() >= 2 ? 1 : 0;
+    }
+    EXPECT_GT(closed, 70);        // most poses start free (98 of 140)
+    EXPECT_GT(withContacts, 70);  // and end with contacts
 }

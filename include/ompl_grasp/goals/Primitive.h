@@ -113,6 +113,14 @@ namespace ompl_grasp
         /** \brief Signed distance of the point p_O (in O, m) from the surface: < 0 inside, > 0 outside. */
         virtual double signedDistance(const Eigen::Vector3d &p_O) const = 0;
 
+        /** \brief A cheap lower bound on the distance of p_O from the shape (m): <= signedDistance() outside, <= 0
+            inside. signedDistance() itself where that is closed-form, a separating-plane bound where it is
+            iterative (the ellipsoid). */
+        virtual double distanceLowerBound(const Eigen::Vector3d &p_O) const
+        {
+            return signedDistance(p_O);
+        }
+
         /** \brief Nearest surface point to p_O (in O, m), for p_O inside or outside the shape.
             \param[out] normal_O (optional) outward unit normal at the returned point (see the class comment
             for edges and vertices). */
@@ -212,6 +220,9 @@ namespace ompl_grasp
         }
 
         double signedDistance(const Eigen::Vector3d &p_O) const override;
+        /** \brief (s - 1) c with s = |p ./ semi-axes| and c the smallest semi-axis: the plane tangent to the
+            ellipsoid at p / s separates p by (s - 1) (p / s) . n >= (s - 1) c (no iteration). */
+        double distanceLowerBound(const Eigen::Vector3d &p_O) const override;
         Eigen::Vector3d closestSurfacePoint(const Eigen::Vector3d &p_O,
                                             Eigen::Vector3d *normal_O = nullptr) const override;
         Eigen::Vector3d sampleSurface(ompl::RNG &rng, Eigen::Vector3d *normal_O = nullptr) const override;

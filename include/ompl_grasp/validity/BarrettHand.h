@@ -29,6 +29,11 @@ namespace ompl_grasp
             layer passes the primitive's analytic normal). Without it the normal comes from FCL's nearest
             points (exact for separated convex shapes). */
         std::function<Eigen::Vector3d(const Eigen::Vector3d &p_W)> inwardNormal;
+        /** \brief Optional lower bound on the distance (m; <= 0 inside) from a world point to the target's collision
+            geometry, e.g. the primitive's exact signed distance (the goal layer passes it). A hand link whose cover
+            spheres (RobotGeometry::coverCentres) are all farther than their radius from the target is not checked
+            against it with FCL: the closing is the same, with fewer GJK/MPR queries. */
+        std::function<double(const Eigen::Vector3d &p_W)> targetDistance;
         /** \brief Optional early exit, polled once per closing step (e.g. an OMPL termination
             condition); closing stops and reports "interrupted". */
         std::function<bool()> interrupted;
@@ -115,7 +120,8 @@ namespace ompl_grasp
             std::vector<int> proximalGeoms, distalGeoms;  ///< robot geometry indices
         };
 
-        bool linkBlocked(const std::vector<int> &geoms, HandCloseData &data, bool &obstacle) const;
+        bool linkBlocked(const std::vector<int> &geoms, const HandCloseOptions &options, HandCloseData &data,
+                         bool &obstacle) const;
         void placeFinger(const Finger &f, const Eigen::VectorXd &qHand, HandCloseData &data) const;
         void placeGeoms(const std::vector<int> &geoms, CollisionData &data) const;
         bool addContact(int link, const std::vector<int> &geoms, const HandCloseOptions &options,

@@ -53,6 +53,11 @@ namespace ompl_grasp
         /** \brief Half side lengths (m) of a box about X_LS's origin, axes along S, that contains the shape
             (its oriented bounding box). */
         Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
+        /** \brief Centres (in S) of at most 4 spheres of radius coverRadius along the bounding box's longest
+            axis whose union contains the box (and so the shape): tighter than the one bounding sphere for the long
+            finger and palm links, for distance bounds against a primitive's exact distance function. */
+        std::vector<Eigen::Vector3d> coverCentres;
+        double coverRadius = 0.0;
         /** \brief Nearest ancestor link (or the link itself) that is not a hand link: the pose of the geometry
             relative to it depends on the hand vector only. */
         int anchorLink = -1;
@@ -68,6 +73,11 @@ namespace ompl_grasp
         fcl::AABB<double> aabb;  ///< world-frame bounding box
         /** \brief Half side lengths (m) of the shape's oriented bounding box about X_WS's origin, axes along S. */
         Eigen::Vector3d halfExtents = Eigen::Vector3d::Zero();
+        /** \brief Centres (in S) of at most 4 spheres of radius coverRadius along the bounding box's longest
+            axis whose union contains the box (and so the shape): tighter than the one bounding sphere for the long
+            finger and palm links, for distance bounds against a primitive's exact distance function. */
+        std::vector<Eigen::Vector3d> coverCentres;
+        double coverRadius = 0.0;
     };
 
     /** \brief Conservative separation test of two oriented boxes (separating-axis theorem, 15 axes): false only
