@@ -645,6 +645,15 @@ namespace ompl_grasp
         return solveProfile(std::hypot(p_O.x(), p_O.y()), p_O.z(), q, n);
     }
 
+    double FrustumPrimitive::distanceLowerBound(const Eigen::Vector3d &p_O) const
+    {
+        // the solid of revolution's distance is the profile's; a convex polygon's is at least that to each edge line
+        const double h2 = 0.5 * height_;
+        const double r = std::sqrt(p_O.x() * p_O.x() + p_O.y() * p_O.y());
+        const double side = (r - bottomRadius_) * sideNormal_.x() + (p_O.z() + h2) * sideNormal_.y();
+        return std::max(std::max(p_O.z() - h2, -h2 - p_O.z()), side);
+    }
+
     Eigen::Vector3d FrustumPrimitive::closestSurfacePoint(const Eigen::Vector3d &p_O, Eigen::Vector3d *normal_O) const
     {
         const double r = std::hypot(p_O.x(), p_O.y());

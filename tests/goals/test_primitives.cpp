@@ -647,8 +647,8 @@ namespace
 
 TEST(Primitive, DistanceLowerBoundNeverExceedsTheSignedDistance)
 {
-    // closed-form shapes return signedDistance() itself; the ellipsoid's separating-plane bound is below it
-    // outside, <= 0 inside, and tight along its smallest axis
+    // the sphere, box and capsule return signedDistance() itself; the ellipsoid's separating-plane bound and the
+    // edge-line bound of the frustums (cylinder, cone) are below it outside, <= 0 inside, tight where a face is nearest
     ompl::RNG rng(31);
     for (const PrimitiveCase &c : primitiveCases())
     {
@@ -667,7 +667,7 @@ TEST(Primitive, DistanceLowerBoundNeverExceedsTheSignedDistance)
             {
                 EXPECT_LE(lb, 0.0) << c.name;
             }
-            if (c.type != ShapeType::Ellipsoid)
+            if (c.type == ShapeType::Sphere || c.type == ShapeType::Box || c.type == ShapeType::Capsule)
             {
                 EXPECT_EQ(lb, sd) << c.name;
             }
@@ -678,4 +678,9 @@ TEST(Primitive, DistanceLowerBoundNeverExceedsTheSignedDistance)
     spec.dimensions = {0.06, 0.04, 0.03};
     const PrimitivePtr e = Primitive::create(spec);
     EXPECT_NEAR(e->distanceLowerBound(Eigen::Vector3d(0, 0, 0.05)), 0.02, 1e-12);
+    spec.type = ShapeType::TruncatedCone;
+    spec.dimensions = {0.1, 0.04, 0.02};
+    const PrimitivePtr f = Primitive::create(spec);
+    const Eigen::Vector3d abovePlate(0.005, 0.0, 0.08);  // above the top face
+    EXPECT_NEAR(f->distanceLowerBound(abovePlate), f->signedDistance(abovePlate), 1e-12);
 }

@@ -339,6 +339,9 @@ namespace ompl_grasp
         }
 
         double signedDistance(const Eigen::Vector3d &p_O) const override;
+        /** \brief The largest signed distance to the profile's three edge lines (bottom, top, side): no closest-point
+            search. */
+        double distanceLowerBound(const Eigen::Vector3d &p_O) const override;
         Eigen::Vector3d closestSurfacePoint(const Eigen::Vector3d &p_O,
                                             Eigen::Vector3d *normal_O = nullptr) const override;
         Eigen::Vector3d sampleSurface(ompl::RNG &rng, Eigen::Vector3d *normal_O = nullptr) const override;
