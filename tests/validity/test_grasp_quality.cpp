@@ -18,6 +18,8 @@
 #include "ompl_grasp/validity/grasp_quality.h"
 #include "../test_common.h"
 
+#include "contact_sets.h"
+
 using namespace ompl_grasp;
 
 namespace
@@ -842,26 +844,7 @@ TEST(BadInput, NonUnitNormalsAreNormalised)
     EXPECT_NEAR(checkForceClosure(cs).formClosureMargin, fc.formClosureMargin, 1e-12);
 }
 
-namespace
-{
-    /** Three fingertip contacts on a ball of radius 0.04 m centred at the origin, 120 deg apart, at latitude
-        \a latitude (rad; > 0 above the equator); inward normals, mu 0.5. */
-    std::vector<Contact> ballPinch(double latitude)
-    {
-        std::vector<Contact> cs;
-        for (int k = 0; k < 3; ++k)
-        {
-            const double a = 2.0 * M_PI * k / 3.0;
-            Contact c;
-            c.position = 0.04 * Eigen::Vector3d(std::cos(latitude) * std::cos(a), std::cos(latitude) * std::sin(a),
-                                                std::sin(latitude));
-            c.normal = -c.position.normalized();
-            c.mu = 0.5;
-            cs.push_back(c);
-        }
-        return cs;
-    }
-}  // namespace
+using ompl_grasp_test::ballPinch;
 
 TEST(SqueezeBalance, BallPinchHoldsAtAndBelowTheEquatorOnly)
 {

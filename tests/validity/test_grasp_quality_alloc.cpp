@@ -10,6 +10,7 @@
 
 #include "ompl_grasp/validity/detail/grasp_quality_detail.h"
 #include "ompl_grasp/validity/grasp_quality.h"
+#include "contact_sets.h"
 
 namespace
 {
@@ -178,21 +179,7 @@ TEST(GraspQualityAllocation, SqueezeBalanceFastPathAllocatesNothingAfterWarmUp)
     // three-fingertip ball pinches below, at and above the equator (held and not held), and a palm-like passive one
     std::vector<std::vector<Contact>> sets;
     for (int k = 0; k < 12; ++k)
-    {
-        const double latitude = -0.6 + 0.1 * k;
-        std::vector<Contact> cs;
-        for (int i = 0; i < 3; ++i)
-        {
-            const double a = 2.0 * M_PI * i / 3.0;
-            Contact c;
-            c.position = 0.04 * Eigen::Vector3d(std::cos(latitude) * std::cos(a), std::cos(latitude) * std::sin(a),
-                                                std::sin(latitude));
-            c.normal = -c.position.normalized();
-            c.mu = 0.5;
-            cs.push_back(c);
-        }
-        sets.push_back(cs);
-    }
+        sets.push_back(ompl_grasp_test::ballPinch(-0.6 + 0.1 * k));
     const std::vector<char> fingers(3, 1), mixed = {1, 1, 0};
     SqueezeBalanceOptions o;
     o.frictionSafetyFactor = 1.25;
