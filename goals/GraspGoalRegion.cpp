@@ -164,8 +164,9 @@ namespace ompl_grasp
             prim->closestSurfacePoint(X_WO.inverse() * p_W, &n_O);
             return Eigen::Vector3d(-(X_WO.linear() * n_O));
         };
-        // the exact distance bounds the distance to the target's collision geometry (the same shape, or for a
-        // frustum an inscribed polyhedron) from below
+        // hand closing skips FCL queries against the target that the primitive's distance bound proves clear: it
+        // bounds the distance to the target's collision geometry (the same shape, or for a frustum an inscribed
+        // polyhedron) from below
         const Eigen::Isometry3d X_OW = X_WO_.inverse();
         go.hand.targetDistance = [X_OW, prim](const Eigen::Vector3d &p_W) {
             return prim->distanceLowerBound(X_OW * p_W);
@@ -299,9 +300,9 @@ namespace ompl_grasp
                 }
                 if (skip && isTarget)
                 {
-                    // the primitive's exact distance bounds the distance to the target's collision geometry
-                    // (the same shape, or for a frustum an inscribed polyhedron) from below
-                    // (the cover spheres: tighter than the bounding sphere for the long links)
+                    // the primitive's distance bound (Primitive::distanceLowerBound) bounds the distance to the
+                    // target's collision geometry (the same shape, or for a frustum an inscribed polyhedron) from
+                    // below; taken at the cover spheres, tighter than the bounding sphere for the long links
                     double clear = std::numeric_limits<double>::infinity();
                     for (const Eigen::Vector3d &c : rg[g].coverCentres)
                         clear = std::min(clear, primitive_->distanceLowerBound(X_OW * (X * c)) - rg[g].coverRadius);
