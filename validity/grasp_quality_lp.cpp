@@ -1,5 +1,6 @@
 /* ompl_grasp: the seed's force-closure test (rank of G, LP2, LP3): fast exact path with Clp as reference/fallback. */
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -656,47 +657,56 @@ namespace ompl_grasp
             f.lpA.resize(static_cast<std::size_t>(lpRows) * vars);
             f.lpB.resize(static_cast<std::size_t>(lpRows));
             f.lpC.assign(static_cast<std::size_t>(vars), 0.0);
+            f.lpC[static_cast<std::size_t>(p)] = -1.0;
             f.lpX.resize(static_cast<std::size_t>(vars));
+            // the rows (g^T N_i, -1) do not depend on the load; their right-hand side h - L g^T x1_i does:
+            // rowH = h / |g|, rowX = g^T x1_i / |g|
+            std::array<double, 6 * kFastSqueezeContacts> rowH{}, rowX{};
+            int j = 0;
+            auto addRow = [&](int i, const Eigen::Vector3d &g, double h) {
+                const double norm = g.norm();
+                const Eigen::Vector3d gu = g / norm;
+                for (int k = 0; k < p; ++k)
+                    f.lpA[static_cast<std::size_t>(j) + static_cast<std::size_t>(k) * lpRows] =
+                        gu.dot(svd.matrixU().col(rank + k).segment<3>(3 * i));
+                f.lpA[static_cast<std::size_t>(j) + static_cast<std::size_t>(p) * lpRows] = -1.0;
+                rowH[static_cast<std::size_t>(j)] = h / norm;
+                rowX[static_cast<std::size_t>(j)] = gu.dot(x1.segment<3>(3 * i));
+                ++j;
+            };
+            for (int i = 0; i < nc; ++i)
+            {
+                const double mu = ws.frames[static_cast<std::size_t>(i)].mu / options.frictionSafetyFactor;
+                for (int a = -1; a <= 1; a += 2)
+                    for (int b = -1; b <= 1; b += 2)
+                        addRow(i, Eigen::Vector3d(-mu, a, b), 0.0);
+                if (active[static_cast<std::size_t>(i)])
+                {
+                    addRow(i, -Eigen::Vector3d::UnitX(), -options.fingerForce);
+                    addRow(i, Eigen::Vector3d::UnitX(), options.fingerForce * options.forceRatio);
+                }
+                else
+                    addRow(i, -Eigen::Vector3d::UnitX(), 0.0);
+            }
+            // the last row: -s <= 0
+            for (int k = 0; k < p; ++k)
+                f.lpA[static_cast<std::size_t>(rows) + static_cast<std::size_t>(k) * lpRows] = 0.0;
+            f.lpA[static_cast<std::size_t>(rows) + static_cast<std::size_t>(p) * lpRows] = -1.0;
+            f.lpB[static_cast<std::size_t>(rows)] = 0.0;
             for (double load : loads)
             {
-                int j = 0;
                 double worst = 0.0;
-                auto addRow = [&](int i, const Eigen::Vector3d &g, double h) {
-                    const double norm = g.norm();
-                    const Eigen::Vector3d gu = g / norm;
-                    for (int k = 0; k < p; ++k)
-                        f.lpA[static_cast<std::size_t>(j) + static_cast<std::size_t>(k) * lpRows] =
-                            gu.dot(svd.matrixU().col(rank + k).segment<3>(3 * i));
-                    f.lpA[static_cast<std::size_t>(j) + static_cast<std::size_t>(p) * lpRows] = -1.0;
-                    const double b = h / norm - load * gu.dot(x1.segment<3>(3 * i));
-                    f.lpB[static_cast<std::size_t>(j)] = b;
-                    worst = std::max(worst, -b);
-                    ++j;
-                };
-                for (int i = 0; i < nc; ++i)
+                for (int r = 0; r < rows; ++r)
                 {
-                    const double mu = ws.frames[static_cast<std::size_t>(i)].mu / options.frictionSafetyFactor;
-                    for (int a = -1; a <= 1; a += 2)
-                        for (int b = -1; b <= 1; b += 2)
-                            addRow(i, Eigen::Vector3d(-mu, a, b), 0.0);
-                    if (active[static_cast<std::size_t>(i)])
-                    {
-                        addRow(i, -Eigen::Vector3d::UnitX(), -options.fingerForce);
-                        addRow(i, Eigen::Vector3d::UnitX(), options.fingerForce * options.forceRatio);
-                    }
-                    else
-                        addRow(i, -Eigen::Vector3d::UnitX(), 0.0);
+                    const double b = rowH[static_cast<std::size_t>(r)] - load * rowX[static_cast<std::size_t>(r)];
+                    f.lpB[static_cast<std::size_t>(r)] = b;
+                    worst = std::max(worst, -b);
                 }
                 double sStar = worst;  // no free forces (p == 0): the violation of the only equilibrium solution
                 if (p > 0)
                 {
-                    for (int k = 0; k < p; ++k)
-                        f.lpA[static_cast<std::size_t>(rows) + static_cast<std::size_t>(k) * lpRows] = 0.0;
-                    f.lpA[static_cast<std::size_t>(rows) + static_cast<std::size_t>(p) * lpRows] = -1.0;
-                    f.lpB[static_cast<std::size_t>(rows)] = 0.0;
                     std::fill(f.lpX.begin(), f.lpX.end(), 0.0);
                     f.lpX[static_cast<std::size_t>(p)] = worst;
-                    f.lpC[static_cast<std::size_t>(p)] = -1.0;
                     detail::MarginLpResult result;
                     double violation = 0.0;
                     if (!detail::solveDenseLp(vars, lpRows, 500, f, result, violation))
@@ -722,17 +732,16 @@ namespace ompl_grasp
             const int nc = static_cast<int>(ws.frames.size());
             if (nc == 0)
                 return false;
-            const Eigen::Vector3d up0 = options.up.normalized();
-            const double loads0[2] = {options.objectMass * (options.gravity + options.acceleration),
-                                      options.objectMass * (options.gravity - options.acceleration)};
+            const Eigen::Vector3d up = options.up.normalized();
+            const double loads[2] = {options.objectMass * (options.gravity + options.acceleration),
+                                     options.objectMass * (options.gravity - options.acceleration)};
             if (fast && nc <= kFastSqueezeContacts)
             {
-                const SqueezeVerdict v = fastSqueeze(ws, active, options, up0, loads0);
+                const SqueezeVerdict v = fastSqueeze(ws, active, options, up, loads);
                 if (v != SqueezeVerdict::Undecided)
                     return v == SqueezeVerdict::Held;
             }
             // columns per contact: f_n, f_t+, f_t-, f_o+, f_o-; rows: 6 equilibrium rows, then one pyramid row per contact
-            const Eigen::Vector3d &up = up0;
             const int cols = 5 * nc, rows = 6 + nc;
             ws.colStart.clear();
             ws.rowIndex.clear();
@@ -774,7 +783,7 @@ namespace ompl_grasp
                 ws.rowLower[static_cast<std::size_t>(6 + i)] = -COIN_DBL_MAX;  // sum of tangential parts <= mu f_n
             }
             ws.colStart.push_back(static_cast<int>(ws.rowIndex.size()));
-            for (double load : loads0)
+            for (double load : loads)
             {
                 // the contact forces carry the weight: sum f = load * up, zero torque about the centre of mass
                 for (int j = 0; j < 3; ++j)
