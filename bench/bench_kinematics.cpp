@@ -104,6 +104,74 @@ static void BM_IkSolveReachable(benchmark::State &st)
 }
 BENCHMARK(BM_IkSolveReachable);
 
+/** The same reachable poses with the closed-form solver (IkRequest::analytic): Arg 0 unseeded (random q3
+    values), Arg 1 seeded by the pose's own configuration moved by 0.05 rad per joint (the IK seed cache's case). */
+static void BM_IkSolveReachableAnalytic(benchmark::State &st)
+{
+    auto &f = Fixture::get();
+    RobotData data(*f.model);
+    const AnalyticArmIk ik = computeAnalyticArmIk(*f.model);
+    std::vector<Eigen::Isometry3d> targets;
+    std::vector<ArmVector> seeds;
+    for (int k = 0; k < 256; ++k)
+    {
+        armForwardKinematics(*f.model, data, f.qs[k]);
+        targets.push_back(data.X_WL[f.model->graspFrame()]);
+        seeds.push_back((f.qs[k].array() + 0.05).matrix().cwiseMin(f.model->armUpper()));
+    }
+    ompl::RNG rng(2);
+    IkRequest req;
+    req.analytic = &ik;
+    IkResult res;
+    std::size_t k = 0;
+    int ok = 0;
+    for (auto _ : st)
+    {
+        const std::size_t i = k++ & 255;
+        req.X_WF = targets[i];
+        req.seed = st.range(0) == 1 ? &seeds[i] : nullptr;
+        ok += solveIk(*f.model, data, req, rng, res);
+    }
+    st.counters["success"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+}
+BENCHMARK(BM_IkSolveReachableAnalytic)->Arg(0)->Arg(1);
+
+/** Poses the arm cannot take although their wrist centre is within reach (the reach prefilter passes them):
+    random reachable poses turned by 120 deg about their approach axis plus a 0.3 m shift, both solvers, the
+    grasp search's settings (4 restarts with abandoning / 16 q3 values). Arg 0 numeric, Arg 1 closed form. */
+static void BM_IkSolveMostlyUnreachable(benchmark::State &st)
+{
+    auto &f = Fixture::get();
+    RobotData data(*f.model);
+    const AnalyticArmIk ik = computeAnalyticArmIk(*f.model);
+    const ArmReach reach = computeArmReach(*f.model);
+    std::vector<Eigen::Isometry3d> targets;
+    for (int k = 0; k < 256; ++k)
+    {
+        armForwardKinematics(*f.model, data, f.qs[k]);
+        Eigen::Isometry3d X = data.X_WL[f.model->graspFrame()];
+        X.linear() = X.linear() * Eigen::AngleAxisd(2.0944, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        X.translation() += 0.3 * X.linear().col(0);
+        targets.push_back(X);
+    }
+    ompl::RNG rng(2);
+    IkRequest req;
+    req.reach = &reach;
+    req.maxAttempts = 4;
+    req.abandonAfter = 20;
+    req.analytic = st.range(0) == 1 ? &ik : nullptr;
+    IkResult res;
+    std::size_t k = 0;
+    int ok = 0;
+    for (auto _ : st)
+    {
+        req.X_WF = targets[k++ & 255];
+        ok += solveIk(*f.model, data, req, rng, res);
+    }
+    st.counters["success"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+}
+BENCHMARK(BM_IkSolveMostlyUnreachable)->Arg(0)->Arg(1);
+
 static void BM_IsValidTableScene(benchmark::State &st)
 {
     auto &f = Fixture::get();

@@ -111,6 +111,8 @@ namespace ompl_grasp
             throwError("GraspGoalRegion: ikCollisionRetries must be >= 0, got ", options_.ikCollisionRetries);
         if (options_.ikSeedCache < 0)
             throwError("GraspGoalRegion: ikSeedCache must be >= 0, got ", options_.ikSeedCache);
+        if (options_.ikRedundancySamples < 1)
+            throwError("GraspGoalRegion: ikRedundancySamples must be >= 1, got ", options_.ikRedundancySamples);
         if (options_.maxFailedAttempts < 1)
             throwError("GraspGoalRegion: maxFailedAttempts must be >= 1, got ", options_.maxFailedAttempts);
         if (options_.fallbackAttempts < 0)
@@ -134,6 +136,8 @@ namespace ompl_grasp
             if (scene_->robotGeometries()[g].isHand)
                 handGeoms_.push_back(static_cast<int>(g));
         reach_ = computeArmReach(*scene_->robot());
+        if (options_.analyticIk)
+            analytic_ = computeAnalyticArmIk(*scene_->robot());
         liftScene_ = scene_->withObjectMode(target_, ObjectMode::Ignored);
     }
 
@@ -439,6 +443,8 @@ namespace ompl_grasp
         req.X_WF = X_WG;
         req.maxAttempts = options_.ikAttempts;
         req.reach = &reach_;
+        req.analytic = options_.analyticIk ? &analytic_ : nullptr;
+        req.redundancySamples = options_.ikRedundancySamples;
         // restarts still 5 cm off after 20 iterations are given up (IkRequest::abandonAfter): first grasp 0.90-1.01x
         req.abandonAfter = 20;
         req.abandonError = 0.05;
@@ -535,6 +541,7 @@ namespace ompl_grasp
         preReq.seed = &ik.q;
         preReq.maxAttempts = 2;
         preReq.reach = &reach_;
+        preReq.analytic = req.analytic;
         IkResult pre;
         t0 = std::chrono::steady_clock::now();
         const bool preOk = solveIk(model, td.robot, preReq, td.rng, pre);
@@ -614,6 +621,11 @@ namespace ompl_grasp
             req.seed = &prev;
             req.maxAttempts = 1;  // from the previous step only: the arm stays on its IK branch
             req.reach = &reach_;
+            if (options_.analyticIk && analytic_.valid)
+            {
+                req.analytic = &analytic_;
+                req.maxSeedDistance = 0.5;  // rad per step (liftCheckHeight / 5): the same branch, no reconfiguration
+            }
             IkResult res;
             if (!solveIk(model, td.robot, req, td.rng, res))
                 return false;

@@ -429,6 +429,42 @@ TEST(GraspGoalRegion, IkSeedCacheFindsValidGraspsAndIsOptional)
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "ikSeedCache must be >= 0, got -1");
 }
 
+TEST(GraspGoalRegion, ClosedFormAndNumericIkBothGiveExactValidGrasps)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    // the closed-form IK (default) and the damped least squares: valid, collision-free grasp states that reach
+    // their pose (the closed form to rounding), with a pre-grasp on the same branch
+    for (bool analytic : {true, false})
+        for (const char *scene : {"motion_bench_maker/table", "shape_cone"})
+        {
+            ompl::RNG::setSeed(3);
+            auto cfg = ompl_grasp_test::sceneConfig(scene);
+            cfg.goal.analyticIk = analytic;
+            GraspProblem problem(cfg);
+            const auto &region = problem.goalRegion();
+            const RobotModel &model = *problem.robotModel();
+            RobotData data(model);
+            Grasp g;
+            int found = 0;
+            for (int k = 0; k < 6; ++k)
+                found += region->findGrasp(g) ? 1 : 0;  // a call tries attemptsPerSample candidates
+            EXPECT_GE(found, 2) << scene << (analytic ? " closed form" : " numeric");
+            for (std::size_t i = 0; i < region->graspCount(); ++i)
+            {
+                const Grasp &gi = region->grasp(i);
+                EXPECT_TRUE(problem.validityChecker()->isValid(gi.q));
+                EXPECT_TRUE(problem.validityChecker()->isValid(gi.preGrasp));
+                EXPECT_LT((gi.preGrasp - gi.q).cwiseAbs().maxCoeff(), 1.0) << "pre-grasp on another branch";
+                armForwardKinematics(model, data, gi.q);
+                EXPECT_LT((data.X_WL[model.graspFrame()].translation() - gi.X_WG.translation()).norm(),
+                          analytic ? 1e-9 : 2e-3);
+            }
+        }
+    auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
+    cfg.goal.ikRedundancySamples = 0;
+    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "ikRedundancySamples must be >= 1, got 0");
+}
+
 TEST(GraspGoalRegion, PassedOverPinchesAreKeptForTheFallback)
 {
     // a ball on the table: nearly every grasp is a three-fingertip pinch. With fallbackPinches the pinches seen

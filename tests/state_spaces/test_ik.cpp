@@ -254,3 +254,223 @@ TEST(ArmReach, ChainsWithoutTheStructureAreNotFiltered)
     EXPECT_FALSE(solveIk(*model, data, req, rng, res));
     EXPECT_EQ(res.attempts, 2);
 }
+
+// ------------------------------------------------------------------------------------ closed-form IK
+
+namespace
+{
+    ArmVector randomArm(const RobotModel &model, ompl::RNG &rng)
+    {
+        ArmVector q;
+        for (int j = 0; j < kArmDof; ++j)
+            q[j] = rng.uniformReal(model.armLower()[j], model.armUpper()[j]);
+        return q;
+    }
+}  // namespace
+
+TEST(AnalyticArmIk, EverySolutionOfTheWamReproducesThePoseAndTheConfigurationIsAmongThem)
+{
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), {basePose(0.2, -0.1, 0.4, 0.3)});
+    const AnalyticArmIk ik = computeAnalyticArmIk(*model);
+    ASSERT_TRUE(ik.valid);
+    EXPECT_EQ(ik.frame, model->graspFrame());
+    RobotData data(*model);
+    ompl::RNG rng(5);
+    ArmVector sol[AnalyticArmIk::kMaxSolutions];
+    int total = 0;
+    for (int k = 0; k < 2000; ++k)
+    {
+        const ArmVector q = randomArm(*model, rng);
+        armForwardKinematics(*model, data, q);
+        const Eigen::Isometry3d X = data.X_WL[model->graspFrame()];
+        const int n = ik.solve(X, q[2], sol);
+        ASSERT_GE(n, 1);
+        ASSERT_LE(n, AnalyticArmIk::kMaxSolutions);
+        total += n;
+        double nearest = 1e9;
+        for (int s = 0; s < n; ++s)
+        {
+            EXPECT_TRUE(model->withinArmLimits(sol[s]));
+            EXPECT_NEAR(sol[s][2], q[2], 1e-12);
+            armForwardKinematics(*model, data, sol[s]);
+            const auto e = poseError(data.X_WL[model->graspFrame()], X);
+            EXPECT_LT(e.head<3>().norm(), 1e-9);
+            EXPECT_LT(e.tail<3>().norm(), 1e-8);
+            nearest = std::min(nearest, (sol[s] - q).norm());
+        }
+        EXPECT_LT(nearest, 1e-6) << "configuration " << q.transpose() << " not among the " << n << " solutions";
+    }
+    EXPECT_GT(total, 2000);  // several branches per pose on average
+}
+
+TEST(AnalyticArmIk, SolveIkWithItReachesEveryRandomPoseExactly)
+{
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), {basePose(0.2, -0.1, 0.4, 0.3)});
+    const AnalyticArmIk ik = computeAnalyticArmIk(*model);
+    const ArmReach reach = computeArmReach(*model);
+    RobotData data(*model);
+    ompl::RNG rng(42);
+    const int trials = 1000;
+    int ok = 0, okNumeric = 0;
+    for (int k = 0; k < trials; ++k)
+    {
+        armForwardKinematics(*model, data, randomArm(*model, rng));
+        IkRequest req;
+        req.X_WF = data.X_WL[model->graspFrame()];
+        req.reach = &reach;
+        req.maxAttempts = 4;
+        IkResult num;
+        okNumeric += solveIk(*model, data, req, rng, num);
+        req.analytic = &ik;
+        IkResult res;
+        if (solveIk(*model, data, req, rng, res))
+        {
+            ++ok;
+            EXPECT_TRUE(model->withinArmLimits(res.q));
+            EXPECT_EQ(res.iterations, 0);
+            EXPECT_LT(res.positionError, 1e-9);
+            armForwardKinematics(*model, data, res.q);
+            EXPECT_LT(poseError(data.X_WL[model->graspFrame()], req.X_WF).norm(), 1e-8);
+        }
+    }
+    // 16 values of q3 find nearly every pose; the damped least squares with 4 restarts finds fewer
+    EXPECT_GE(ok, trials * 97 / 100) << ok << " of " << trials;
+    EXPECT_GE(ok, okNumeric);
+}
+
+TEST(AnalyticArmIk, ASeedKeepsTheArmOnItsBranch)
+{
+    // the lift check's pattern: a 1 cm pose step, solved from the last solution
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    const AnalyticArmIk ik = computeAnalyticArmIk(*model);
+    RobotData data(*model);
+    ompl::RNG rng(3);
+    const int trials = 1000;
+    int solved = 0, smooth = 0, strictSolved = 0, numericSolved = 0;
+    for (int k = 0; k < trials; ++k)
+    {
+        const ArmVector q = randomArm(*model, rng);
+        armForwardKinematics(*model, data, q);
+        IkRequest req;
+        req.X_WF = data.X_WL[model->graspFrame()];
+        req.X_WF.translation().z() += 0.01;
+        req.seed = &q;
+        req.maxAttempts = 1;  // the numeric solver: from the seed only
+        IkResult num;
+        numericSolved += solveIk(*model, data, req, rng, num);
+        req.analytic = &ik;
+        IkResult res;
+        if (!solveIk(*model, data, req, rng, res))
+            continue;
+        ++solved;
+        const double jump = (res.q - q).cwiseAbs().maxCoeff();
+        smooth += jump <= 0.3;
+        if (jump <= 0.3)
+        {
+            EXPECT_LE(std::abs(res.q[2] - q[2]), 0.2 + 1e-12);
+        }
+        // with maxSeedDistance a jump is never accepted
+        IkRequest strict = req;
+        strict.maxSeedDistance = 0.3;
+        IkResult near;
+        if (solveIk(*model, data, strict, rng, near))
+        {
+            ++strictSolved;
+            EXPECT_LE((near.q - q).cwiseAbs().maxCoeff(), 0.3);
+        }
+    }
+    // Some steps leave the limits (about 9 % of random configurations, for both solvers); near a shoulder or
+    // wrist singularity (q2 or q6 near 0) the step may need a larger joint motion. Nearly all stay on the seed's
+    // branch.
+    EXPECT_GE(solved, numericSolved) << solved << " against " << numericSolved;
+    EXPECT_GE(smooth, solved * 95 / 100) << smooth << " of " << solved;
+    EXPECT_GE(strictSolved, smooth);
+    // the seed's own pose gives the seed back, without random draws
+    const ArmVector q = randomArm(*model, rng);
+    armForwardKinematics(*model, data, q);
+    IkRequest req;
+    req.X_WF = data.X_WL[model->graspFrame()];
+    req.seed = &q;
+    req.analytic = &ik;
+    ompl::RNG a(1), fresh(1);
+    IkResult ra;
+    ASSERT_TRUE(solveIk(*model, data, req, a, ra));
+    EXPECT_LT((ra.q - q).norm(), 1e-6);
+    EXPECT_EQ(a.uniformReal(0.0, 1.0), fresh.uniformReal(0.0, 1.0));
+}
+
+TEST(AnalyticArmIk, DeterministicGivenTheRngSeed)
+{
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    const AnalyticArmIk ik = computeAnalyticArmIk(*model);
+    RobotData data(*model);
+    IkRequest req;
+    req.X_WF.translation() << 0.5, 0.2, 0.6;
+    req.X_WF.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    req.analytic = &ik;
+    ompl::RNG a(9), b(9), c(10);
+    IkResult ra, rb, rc;
+    ASSERT_TRUE(solveIk(*model, data, req, a, ra));
+    ASSERT_TRUE(solveIk(*model, data, req, b, rb));
+    EXPECT_EQ(ra.q, rb.q);
+    // another stream draws other q3 values: another of the pose's solutions
+    ASSERT_TRUE(solveIk(*model, data, req, c, rc));
+    EXPECT_NE(ra.q, rc.q);
+}
+
+TEST(AnalyticArmIk, UnreachableAndNonFinitePosesFailCleanly)
+{
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    const AnalyticArmIk ik = computeAnalyticArmIk(*model);
+    RobotData data(*model);
+    ompl::RNG rng(1);
+    ArmVector sol[AnalyticArmIk::kMaxSolutions];
+    // beyond the reach: no elbow angle fits, no solution, an honest distance
+    IkRequest req;
+    req.X_WF.translation() << 3.0, 0.0, 0.5;
+    req.analytic = &ik;
+    EXPECT_EQ(ik.solve(req.X_WF, 0.0, sol), 0);
+    IkResult res;
+    EXPECT_FALSE(solveIk(*model, data, req, rng, res));
+    EXPECT_EQ(res.attempts, 0);  // no elbow angle fits: no q3 value is tried
+    EXPECT_GT(res.positionError, 1.5);
+    EXPECT_LT(res.positionError, 3.0);
+    EXPECT_TRUE(model->withinArmLimits(res.q));
+    // NaN pose or q3
+    Eigen::Isometry3d bad = Eigen::Isometry3d::Identity();
+    bad.translation() << std::nan(""), 0.0, 0.5;
+    EXPECT_EQ(ik.solve(bad, 0.0, sol), 0);
+    EXPECT_EQ(ik.solve(Eigen::Isometry3d::Identity(), std::nan(""), sol), 0);
+    req.X_WF = bad;
+    EXPECT_FALSE(solveIk(*model, data, req, rng, res));
+    // q3 beyond its limits (and not within them by 2 pi): none
+    armForwardKinematics(*model, data, ArmVector::Constant(0.1));
+    EXPECT_EQ(ik.solve(data.X_WL[model->graspFrame()], 3.0, sol), 0);
+    EXPECT_GT(ik.solve(data.X_WL[model->graspFrame()], 0.1, sol), 0);
+}
+
+TEST(AnalyticArmIk, ChainsWithoutTheStructureGetNoClosedFormAndSolveIkStaysNumeric)
+{
+    std::string urdf = ompl_grasp_test::readFile(ompl_grasp_test::robotUrdf());
+    const std::string j2 = "<origin xyz=\"0 0 0\" rpy=\"-1.5707963267948966 0 0\"/>";
+    const std::size_t at = urdf.find(j2);
+    ASSERT_NE(at, std::string::npos);
+    urdf.replace(at, j2.size(), "<origin xyz=\"0.05 0 0\" rpy=\"-1.5707963267948966 0 0\"/>");
+    auto model = RobotModel::fromUrdfString(urdf);
+    const AnalyticArmIk ik = computeAnalyticArmIk(*model);
+    EXPECT_FALSE(ik.valid);
+    ArmVector sol[AnalyticArmIk::kMaxSolutions];
+    EXPECT_EQ(ik.solve(Eigen::Isometry3d::Identity(), 0.0, sol), 0);
+    RobotData data(*model);
+    ompl::RNG pick(2);
+    armForwardKinematics(*model, data, randomArm(*model, pick));
+    IkRequest a;
+    a.X_WF = data.X_WL[model->graspFrame()];
+    IkRequest b = a;
+    b.analytic = &ik;
+    ompl::RNG ra(7), rb(7);
+    IkResult resA, resB;
+    EXPECT_EQ(solveIk(*model, data, a, ra, resA), solveIk(*model, data, b, rb, resB));
+    EXPECT_EQ(resA.q, resB.q);
+    EXPECT_GT(resB.iterations, 0);
+}

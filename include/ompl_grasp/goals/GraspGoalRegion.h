@@ -65,6 +65,14 @@ namespace ompl_grasp
             neighbour's solution is usually a few damped least-squares iterations away. 0 disables (every IK starts
             from a random state). Default 8. */
         int ikSeedCache = 8;
+        /** \brief Solve the grasp-pose, pre-grasp and lift IK in closed form (AnalyticArmIk) when the arm has
+            its structure (a spherical shoulder and wrist, as the WAM): ikRedundancySamples values of the third
+            arm joint per grasp pose instead of ikAttempts damped-least-squares restarts, exact solutions, and a
+            pose the limits forbid fails in microseconds. Seeded calls (IK seed cache, pre-grasp, lift) keep the
+            solution nearest the seed. False, or an arm without the structure: the numeric solver. Default
+            true. */
+        bool analyticIk = true;
+        int ikRedundancySamples = 16;  ///< q3 values per closed-form grasp-pose IK (>= 1)
         /** \brief Centre circle-preshape grasps on the fingers (default true). The three knuckles of the
             BH8-280 are not equidistant from the palm axis (F3's is 0.05 m away, F1's and F2's, whose spread pivots
             sit Aw = 25 mm off the axis, about 0.072 m at spread 60 deg), so an object centred on the palm axis is touched by F3 long before F1/F2
@@ -340,6 +348,7 @@ namespace ompl_grasp
         std::vector<Eigen::Vector3d> ruleOffsets_G_;  ///< approachOffset() per rule
         std::shared_ptr<const CollisionScene> liftScene_;  ///< the scene with the target held (ignored)
         ArmReach reach_;  ///< reachability prefilter of the robot's grasp frame (computeArmReach)
+        AnalyticArmIk analytic_;  ///< closed-form IK of the grasp frame (used when options_.analyticIk and valid)
 
         mutable std::mutex mutex_;  ///< protects grasps_, stats_, seedRng_
         mutable std::vector<Grasp> grasps_;
