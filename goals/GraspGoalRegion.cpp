@@ -511,12 +511,8 @@ namespace ompl_grasp
         }
         GraspEvaluation &ev = td.evaluation;
         t0 = std::chrono::steady_clock::now();
-        bool accepted = checker_->evaluate(ik.q, cand.spread, ev);
-        if (accepted && !checker_->squeezeHolds(ev.contacts))
-        {
-            accepted = false;
-            ev.reason = "the fingers' squeeze cannot hold the object's weight (squeezeBalance)";
-        }
+        // with the squeeze test of pinches, before the score (a pinch that fails is not scored)
+        const bool accepted = checker_->evaluate(ik.q, cand.spread, ev, true);
         local.timeScoring += detail::secondsSince(t0);
         const bool passOver =
             accepted && static_cast<int>(ev.contacts.size()) < options_.preferredMinContacts && !fallbackActive_.load();

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <sstream>
 
 #include "ompl_grasp/Error.h"
@@ -26,6 +28,17 @@ namespace ompl_grasp
             return i;
         }
 
+        /** printf-style rejection reason into \a out, reusing its capacity (no allocation once it is large
+            enough: evaluate() is on the goal sampler's hot path); numbers as %g, as an ostream prints them. */
+        void setReason(std::string &out, const char *format, ...)
+        {
+            char buffer[256];
+            va_list args;
+            va_start(args, format);
+            std::vsnprintf(buffer, sizeof buffer, format, args);
+            va_end(args);
+            out.assign(buffer);
+        }
     }  // namespace
 
     GraspValidityChecker::GraspValidityChecker(CollisionScenePtr scene, const std::string &target,
@@ -87,7 +100,8 @@ namespace ompl_grasp
         return squeezeBalance(contacts, active, so);
     }
 
-    bool GraspValidityChecker::evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out) const
+    bool GraspValidityChecker::evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out,
+                                        bool squeezeTest) const
     {
         out.accepted = false;
         out.score = out.formClosureMargin = out.internalForceMargin = 0.0;
@@ -115,8 +129,7 @@ namespace ompl_grasp
         }
         if (static_cast<int>(out.contacts.size()) < options_.minContacts)
         {
-            out.reason = "only " + std::to_string(out.contacts.size()) + " contacts (need " +
-                         std::to_string(options_.minContacts) + ")";
+            setReason(out.reason, "only %zu contacts (need %d)", out.contacts.size(), options_.minContacts);
             return false;
         }
         if (out.obstacleHit && options_.rejectObstacleContact)
@@ -147,10 +160,8 @@ namespace ompl_grasp
                                (!options_.requireInternalForceControl || !fo.handJacobian || fc.forceClosure);
             if (options_.requireForceClosure && !out.forceClosure)
             {
-                std::ostringstream os;
-                os << "no force closure (rank G " << fc.rankG << ", LP2 d* " << fc.formClosureMargin << ", LP3 d* "
-                   << fc.internalForceMargin << ")";
-                out.reason = os.str();
+                setReason(out.reason, "no force closure (rank G %d, LP2 d* %g, LP3 d* %g)", fc.rankG,
+                          fc.formClosureMargin, fc.internalForceMargin);
                 out.scoreSeconds = detail::secondsSince(t1);
                 return false;
             }
@@ -165,13 +176,18 @@ namespace ompl_grasp
                 const ForceClosureResult fcr = checkForceClosure(reduced, fr, workspace);
                 if (!fcr.frictionalFormClosure)
                 {
-                    std::ostringstream os;
-                    os << "no force closure with mu / " << options_.frictionSafetyFactor << " (LP2 d* "
-                       << fcr.formClosureMargin << ")";
-                    out.reason = os.str();
+                    setReason(out.reason, "no force closure with mu / %g (LP2 d* %g)", options_.frictionSafetyFactor,
+                              fcr.formClosureMargin);
                     out.scoreSeconds = detail::secondsSince(t1);
                     return false;
                 }
+            }
+            // the squeeze test before the score: a pinch that fails it is not scored
+            if (squeezeTest && !squeezeHolds(out.contacts))
+            {
+                out.reason = "the fingers' squeeze cannot hold the object's weight (squeezeBalance)";
+                out.scoreSeconds = detail::secondsSince(t1);
+                return false;
             }
             GraspContacts gc{out.contacts, center_, torqueScale_, fo.handJacobian};
             out.score = scorer_->score(gc);
@@ -185,9 +201,7 @@ namespace ompl_grasp
         out.scoreSeconds = detail::secondsSince(t1);
         if (!(out.score > options_.minScore))
         {
-            std::ostringstream os;
-            os << scorer_->name() << " score " << out.score << " not above " << options_.minScore;
-            out.reason = os.str();
+            setReason(out.reason, "%s score %g not above %g", scorer_->name().c_str(), out.score, options_.minScore);
             return false;
         }
         out.accepted = true;

@@ -245,6 +245,17 @@ TEST(GraspValidityChecker, SqueezeCheckOptions)
     GraspValidityChecker off(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
     EXPECT_TRUE(off.evaluate(f.q, 0.0, ev)) << ev.reason;
     EXPECT_TRUE(off.squeezeHolds(ev.contacts));
+    // evaluate(..., squeezeTest): the test inside, before the score (a failing grasp is not scored)
+    o.squeezeCheckBelowContacts = 100;
+    GraspValidityChecker inside(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
+    EXPECT_FALSE(inside.evaluate(f.q, 0.0, ev, true));
+    EXPECT_EQ(ev.reason, "the fingers' squeeze cannot hold the object's weight (squeezeBalance)");
+    EXPECT_EQ(ev.score, 0.0);
+    EXPECT_TRUE(ev.forceClosure);  // the force-closure tests came first and passed
+    o.squeezeCheckBelowContacts = 0;  // the test off (the grasp holds): scored and accepted as before
+    GraspValidityChecker light(scene, "can", createGraspScorer("epsilon"), c, 0.067, o);
+    EXPECT_TRUE(light.evaluate(f.q, 0.0, ev, true)) << ev.reason;
+    EXPECT_GT(ev.score, 0.0);
 
     o = GraspValidityOptions{};
     o.squeezeCheckBelowContacts = -1;

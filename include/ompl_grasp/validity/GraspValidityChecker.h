@@ -38,7 +38,7 @@ namespace ompl_grasp
             its side). */
         double frictionSafetyFactor = 1.25;
         /** \brief Grasps with fewer contacts than this (pinches) must also pass squeezeBalance() (0 disables; applied
-            by squeezeHolds(), which GraspGoalRegion calls for the grasps it samples): the
+            by squeezeHolds(), or by evaluate() when asked to: GraspGoalRegion does for the grasps it samples): the
             fingers' squeeze (each finger contact pressing with [fingerForce, forceRatio fingerForce], the palm
             passive, mu / frictionSafetyFactor) must hold the object's weight under +-squeeze.acceleration, with the
             centre of mass from the checker and gravity along -z of the world. Force closure alone lets any contact
@@ -92,8 +92,10 @@ namespace ompl_grasp
                              const Eigen::Vector3d &center_W, double torqueScale, GraspValidityOptions options = {});
 
         /** \brief Evaluate the grasp at arm state \a qArm with preshape \a spread (rad). Never throws for
-            geometry; returns out.accepted. */
-        bool evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out) const;
+            geometry; returns out.accepted. With \a squeezeTest, squeezeHolds() is applied too, after the
+            force-closure tests and before the score: a pinch that fails it is not scored (reason "the fingers'
+            squeeze cannot hold the object's weight (squeezeBalance)"). */
+        bool evaluate(const ArmVector &qArm, double spread, GraspEvaluation &out, bool squeezeTest = false) const;
 
         /** \brief The squeeze test of GraspValidityOptions::squeezeCheckBelowContacts for the contacts of an
             evaluated grasp: true when there are at least that many contacts (or the test is off), else
