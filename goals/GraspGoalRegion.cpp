@@ -420,6 +420,45 @@ namespace ompl_grasp
                 local.closestIkError = v;
             return false;
         }
+        // IK before the slide (ikBeforeSlide): with the closed-form IK (microseconds) a candidate whose slide
+        // cannot end in an arm configuration is dropped before the slide (tens of microseconds): the arm must
+        // reach the pose at the surface point (about where the slide ends) or the stand-off pose.
+        if (options_.ikBeforeSlide && options_.analyticIk && analytic_.valid && offset.squaredNorm() == 0.0)
+        {
+            // most blocked candidates are blocked at the stand-off already (the hand under the table): that test
+            // first, it is the slide's first step
+            prepareHand(td, cand.spread);
+            bool touching = false;
+            if (handBlocked(td, X_WGc, touching) || touching)
+            {
+                ++local.handBlocked;
+                return false;
+            }
+            IkRequest pre;
+            pre.analytic = &analytic_;
+            pre.redundancySamples = 8;
+            IkResult r;
+            const auto tp = std::chrono::steady_clock::now();
+            bool any = false;
+            for (double s : {options_.approach.standoff, 0.0})
+            {
+                pre.X_WF = X_WGc;
+                pre.X_WF.translation() += s * X_WGc.linear().col(2);
+                if (solveIk(*scene_->robot(), td.robot, pre, td.rng, r))
+                {
+                    any = true;
+                    break;
+                }
+            }
+            local.timeIk += detail::secondsSince(tp);
+            if (!any)
+            {
+                ++local.ikFailed;
+                if (local.closestIkError < 0.0 || r.positionError < local.closestIkError)
+                    local.closestIkError = r.positionError;
+                return false;
+            }
+        }
         Eigen::Isometry3d X_WG;
         bool slid = false, centred = false;
         if (offset.squaredNorm() == 0.0)

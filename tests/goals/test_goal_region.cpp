@@ -434,12 +434,15 @@ TEST(GraspGoalRegion, ClosedFormAndNumericIkBothGiveExactValidGrasps)
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     // the closed-form IK (default) and the damped least squares: valid, collision-free grasp states that reach
     // their pose (the closed form to rounding), with a pre-grasp on the same branch
-    for (bool analytic : {true, false})
+    // (and without the IK check before the slide)
+    for (int variant : {0, 1, 2})
         for (const char *scene : {"motion_bench_maker/table", "shape_cone"})
         {
+            const bool analytic = variant != 1;
             ompl::RNG::setSeed(3);
             auto cfg = ompl_grasp_test::sceneConfig(scene);
             cfg.goal.analyticIk = analytic;
+            cfg.goal.ikBeforeSlide = variant == 0;
             GraspProblem problem(cfg);
             const auto &region = problem.goalRegion();
             const RobotModel &model = *problem.robotModel();

@@ -73,6 +73,13 @@ namespace ompl_grasp
             true. */
         bool analyticIk = true;
         int ikRedundancySamples = 16;  ///< q3 values per closed-form grasp-pose IK (>= 1)
+        /** \brief With the closed-form IK: before the slide of a two-opposing-one candidate (no centring
+            offset), check that the arm reaches the pose at the surface point or the stand-off pose (8 q3 values
+            each), and drop the candidate (IK failed) when it reaches neither: the slide costs tens of microseconds,
+            the check a few. The slide can end elsewhere, so this also drops a few candidates the full search would
+            have kept. Interleaved A/B on the first grasp: box 1.52x, table 1.20x, the shape scenes 1.0-1.14x.
+            Default true. */
+        bool ikBeforeSlide = true;
         /** \brief Centre circle-preshape grasps on the fingers (default true). The three knuckles of the
             BH8-280 are not equidistant from the palm axis (F3's is 0.05 m away, F1's and F2's, whose spread pivots
             sit Aw = 25 mm off the axis, about 0.072 m at spread 60 deg), so an object centred on the palm axis is touched by F3 long before F1/F2
