@@ -555,6 +555,13 @@ namespace ompl_grasp
         local.timeScoring += detail::secondsSince(t0);
         const bool passOver =
             accepted && static_cast<int>(ev.contacts.size()) < options_.preferredMinContacts && !fallbackActive_.load();
+        if (!accepted)
+        {
+            ++local.graspRejected;
+            local.lastRejection = ev.reason;
+            return false;
+        }
+        ArmVector preGrasp = ArmVector::Zero();
         if (passOver)
         {
             ++local.graspRejected;
@@ -562,23 +569,65 @@ namespace ompl_grasp
             local.lastRejection = "fewer contacts than preferredMinContacts (passed over until the fallback)";
             if (options_.fallbackPinches <= 0)
                 return false;
-            // otherwise checked to the end and kept in reserve for the fallback (findGrasp)
+            // otherwise kept in reserve for the fallback, its approach checked only if it is ever returned
+            // (findGrasp)
         }
-        if (!accepted)
+        else
         {
-            ++local.graspRejected;
-            local.lastRejection = ev.reason;
+            bool preFailed = false, liftFailed = false;
+            if (!checkApproach(td, X_WG, centred, cand.spread, ik.q, ev.qHand, local, preGrasp, preFailed,
+                               liftFailed))
+            {
+                if (preFailed)
+                    ++local.preGraspFailed;
+                if (liftFailed)
+                    ++local.liftFailed;
+                return false;
+            }
+        }
+        Grasp &out = passOver ? td.pending.grasp : grasp;
+        out.q = ik.q;
+        out.preGrasp = preGrasp;
+        armForwardKinematics(model, td.robot, ik.q);
+        out.X_WG = td.robot.X_WL[model.graspFrame()];  // the pose actually reached (IK tolerance)
+        out.spread = cand.spread;
+        out.preshape = preshape;
+        out.handClosed = ev.qHand;
+        out.contacts = ev.contacts;
+        out.quality = ev.score;
+        out.forceClosure = ev.forceClosure;
+        out.formClosureMargin = ev.formClosureMargin;
+        out.internalForceMargin = ev.internalForceMargin;
+        out.rule = cand.rule;
+        out.approachDistance = options_.approach.standoff;
+        if (passOver)
+        {
+            td.pending.X_WGslide = X_WG;
+            td.pending.centred = centred;
+            passedOver = true;
             return false;
         }
+        ++local.found;
+        return true;
+    }
+
+    bool GraspGoalRegion::checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred, double spread,
+                                        const ArmVector &q, const Eigen::VectorXd &qHand,
+                                        GraspGoalStatistics &local, ArmVector &preGrasp, bool &preFailed,
+                                        bool &liftFailed) const
+    {
+        const RobotModel &model = *scene_->robot();
+        const Eigen::VectorXd &preshape = checker_->hand().preshape(spread);
+        preFailed = liftFailed = false;
         // Pre-grasp: IK seeded by the grasp state, then the straight approach back to the grasp.
         IkRequest preReq;
         preReq.X_WF = preGraspPose(X_WG);
-        preReq.seed = &ik.q;
+        preReq.seed = &q;
         preReq.maxAttempts = 2;
         preReq.reach = &reach_;
-        preReq.analytic = req.analytic;
+        preReq.analytic = options_.analyticIk ? &analytic_ : nullptr;
         IkResult pre;
-        t0 = std::chrono::steady_clock::now();
+        const auto t0 = std::chrono::steady_clock::now();
         const bool preOk = solveIk(model, td.robot, preReq, td.rng, pre);
         local.timeIk += detail::secondsSince(t0);
         bool approachOk = preOk;
@@ -587,57 +636,55 @@ namespace ompl_grasp
             // The arm travels with the planning hand (the validity checker's); at the pre-grasp the spread
             // turns to the preshape, then the hand approaches along G z with the preshape.
             ompl::base::State *p = td.preState;
+            ompl::base::State *s = td.state;
             ArmStateSpace::copyFromArm(pre.q, p);
             approachOk = si_->isValid(p);
             // A hand shifted onto the knuckle circle moves the planning hand (spread 0) off the palm axis too:
             // keep the straight approach valid for the planner's own checker as well (ompl_grasp's execution
             // path and its checks use it).
             if (approachOk && centred)
+            {
+                ArmStateSpace::copyFromArm(q, s);
                 approachOk = si_->checkMotion(p, s);
-            const int spreadSteps = std::max(1, static_cast<int>(std::ceil(std::abs(cand.spread) / 0.1)));
+            }
+            const int spreadSteps = std::max(1, static_cast<int>(std::ceil(std::abs(spread) / 0.1)));
             for (int k = 1; k <= spreadSteps && approachOk; ++k)
                 approachOk = !inCollision(*scene_, td.collision, pre.q,
-                                          checker_->hand().preshape(cand.spread * static_cast<double>(k) / spreadSteps));
-            const int n = std::max(2, static_cast<int>(std::ceil((pre.q - ik.q).cwiseAbs().maxCoeff() / 0.01)));
+                                          checker_->hand().preshape(spread * static_cast<double>(k) / spreadSteps));
+            const int n = std::max(2, static_cast<int>(std::ceil((pre.q - q).cwiseAbs().maxCoeff() / 0.01)));
             for (int k = 0; k <= n && approachOk; ++k)
             {
-                const ArmVector qk = pre.q + (ik.q - pre.q) * (static_cast<double>(k) / n);
+                const ArmVector qk = pre.q + (q - pre.q) * (static_cast<double>(k) / n);
                 approachOk = !inCollision(*scene_, td.collision, qk, preshape);
             }
         }
         if (!approachOk)
         {
-            if (!passOver)
-                ++local.preGraspFailed;
+            preFailed = true;
             return false;
         }
-        if (options_.liftCheckHeight > 0.0 && !liftFeasible(td, ik.q, ev.qHand))
+        if (options_.liftCheckHeight > 0.0 && !liftFeasible(td, q, qHand))
         {
-            if (!passOver)
-                ++local.liftFailed;
+            liftFailed = true;
             return false;
         }
-        grasp.q = ik.q;
-        grasp.preGrasp = pre.q;
-        armForwardKinematics(model, td.robot, ik.q);
-        grasp.X_WG = td.robot.X_WL[model.graspFrame()];  // the pose actually reached (IK tolerance)
-        grasp.spread = cand.spread;
-        grasp.preshape = preshape;
-        grasp.handClosed = ev.qHand;
-        grasp.contacts = ev.contacts;
-        grasp.quality = ev.score;
-        grasp.forceClosure = ev.forceClosure;
-        grasp.formClosureMargin = ev.formClosureMargin;
-        grasp.internalForceMargin = ev.internalForceMargin;
-        grasp.rule = cand.rule;
-        grasp.approachDistance = options_.approach.standoff;
-        if (passOver)
-        {
-            passedOver = true;
-            return false;
-        }
-        ++local.found;
+        preGrasp = pre.q;
         return true;
+    }
+
+    void GraspGoalRegion::keepPinch(std::vector<PendingPinch> &list, const PendingPinch &p) const
+    {
+        const std::size_t cap = static_cast<std::size_t>(std::max(1, options_.fallbackPinches));
+        std::size_t at = 0;
+        while (at < list.size() && list[at].grasp.quality >= p.grasp.quality)
+            ++at;
+        if (at >= cap)
+            return;
+        if (list.size() < cap)
+            list.emplace_back();
+        for (std::size_t i = list.size() - 1; i > at; --i)
+            list[i] = list[i - 1];  // copy-assignments reuse the vectors' capacity
+        list[at] = p;
     }
 
     bool GraspGoalRegion::liftFeasible(ThreadData &td, const ArmVector &q, const Eigen::VectorXd &qHand) const
@@ -686,8 +733,8 @@ namespace ompl_grasp
         ThreadData &td = data_.local();
         GraspGoalStatistics local;
         bool ok = false;
-        // passed-over grasps (all checks passed but preferredMinContacts): the best is kept for the fallback, and
-        // fallbackPinches of them activate it
+        // passed-over grasps (closed and scored, but fewer than preferredMinContacts contacts): kept for the
+        // fallback, and fallbackPinches of them activate it
         long pinchesNeeded = std::numeric_limits<long>::max();
         long failedBefore = 0;        // consecutive failed attempts before this call
         bool reserveBefore = false;   // a passed-over grasp is already kept
@@ -696,9 +743,9 @@ namespace ompl_grasp
             if (options_.fallbackPinches > 0)
                 pinchesNeeded = options_.fallbackPinches - passedOverCount_;
             failedBefore = stats_.attempts - attemptsAtLastGrasp_;
-            reserveBefore = haveReserve_;
+            reserveBefore = !reserves_.empty();
         }
-        bool haveReserve = false;
+        td.reserves.clear();
         long passedHere = 0;
         for (int a = 0; a < options_.attemptsPerSample && !ok; ++a)
         {
@@ -709,9 +756,7 @@ namespace ompl_grasp
             if (passed)
             {
                 ++passedHere;
-                if (!haveReserve || grasp.quality > td.reserve.quality)
-                    td.reserve = grasp;
-                haveReserve = true;
+                keepPinch(td.reserves, td.pending);
                 if (passedHere >= pinchesNeeded)
                     break;
             }
@@ -723,8 +768,46 @@ namespace ompl_grasp
             if (!ok && failed >= options_.fallbackAttempts)
             {
                 fallbackActive_ = true;
-                if (haveReserve || reserveBefore)
+                if (!td.reserves.empty() || reserveBefore)
                     break;
+            }
+        }
+        td.verifying.clear();
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            for (const PendingPinch &p : td.reserves)
+                keepPinch(reserves_, p);
+            passedOverCount_ += passedHere;
+            // the fallbacks (latched until clear()): after so many consecutive attempts without a grasp, or
+            // (pinches) after fallbackPinches passed-over grasps
+            const long sinceLastGrasp = ok ? 0 : stats_.attempts + local.attempts - attemptsAtLastGrasp_;
+            if (sinceLastGrasp >= options_.fallbackAttempts ||
+                (options_.fallbackPinches > 0 && passedOverCount_ >= options_.fallbackPinches))
+                fallbackActive_ = true;
+            if (sinceLastGrasp >= options_.circleFallbackAttempts)
+                circleFallbackActive_ = true;
+            // the pinch fallback is on: the kept pinches are checked to the end (outside the lock), best first
+            if (!ok && fallbackActive_ && !reserves_.empty())
+                td.verifying.swap(reserves_);
+        }
+        std::size_t verified = 0;
+        for (; verified < td.verifying.size() && !ok; ++verified)
+        {
+            if (interrupted && interrupted())
+                break;
+            PendingPinch &p = td.verifying[verified];
+            bool preFailed = false, liftFailed = false;
+            if (checkApproach(td, p.X_WGslide, p.centred, p.grasp.spread, p.grasp.q, p.grasp.handClosed, local,
+                              p.grasp.preGrasp, preFailed, liftFailed))
+            {
+                grasp = p.grasp;
+                ok = true;
+                ++local.found;
+            }
+            else
+            {
+                local.preGraspFailed += preFailed ? 1 : 0;
+                local.liftFailed += liftFailed ? 1 : 0;
             }
         }
         local.timeTotal = detail::secondsSince(t0);
@@ -737,6 +820,8 @@ namespace ompl_grasp
             out->timeTotal += local.timeTotal;
         }
         std::lock_guard<std::mutex> lock(mutex_);
+        for (std::size_t i = verified; i < td.verifying.size(); ++i)
+            keepPinch(reserves_, td.verifying[i]);  // not checked yet: back in reserve
         stats_.attempts += local.attempts;
         stats_.noCandidate += local.noCandidate;
         stats_.handBlocked += local.handBlocked;
@@ -753,37 +838,10 @@ namespace ompl_grasp
             stats_.closestIkError = local.closestIkError;
         if (!local.lastRejection.empty())
             stats_.lastRejection = local.lastRejection;
-        if (haveReserve)
-        {
-            if (!haveReserve_ || td.reserve.quality > reserve_.quality)
-                reserve_ = td.reserve;
-            haveReserve_ = true;
-            passedOverCount_ += passedHere;
-        }
         if (ok)
         {
             grasps_.push_back(grasp);
             attemptsAtLastGrasp_ = stats_.attempts;
-        }
-        // the fallbacks (latched until clear()): after so many consecutive attempts without a grasp, or (pinches)
-        // after fallbackPinches passed-over grasps
-        const long sinceLastGrasp = stats_.attempts - attemptsAtLastGrasp_;
-        if (sinceLastGrasp >= options_.fallbackAttempts ||
-            (options_.fallbackPinches > 0 && passedOverCount_ >= options_.fallbackPinches))
-            fallbackActive_ = true;
-        if (sinceLastGrasp >= options_.circleFallbackAttempts)
-            circleFallbackActive_ = true;
-        if (!ok && fallbackActive_ && haveReserve_)
-        {
-            // the pinch fallback is on: the best passed-over grasp is a grasp now
-            grasp = reserve_;
-            haveReserve_ = false;
-            ok = true;
-            grasps_.push_back(grasp);
-            attemptsAtLastGrasp_ = stats_.attempts;
-            ++stats_.found;
-            if (out)
-                ++out->found;
         }
         if (!ok && grasps_.empty() && stats_.attempts >= options_.maxFailedAttempts)
             exhausted_ = true;
@@ -940,7 +998,7 @@ namespace ompl_grasp
         fallbackActive_ = false;
         circleFallbackActive_ = false;
         attemptsAtLastGrasp_ = 0;
-        haveReserve_ = false;
+        reserves_.clear();
         passedOverCount_ = 0;
     }
 

@@ -496,6 +496,14 @@ TEST(GraspGoalRegion, PassedOverPinchesAreKeptForTheFallback)
         EXPECT_TRUE(problem.validityChecker()->isValid(g.q));
         EXPECT_TRUE(problem.validityChecker()->isValid(g.preGrasp));
         EXPECT_TRUE(g.forceClosure);
+        // the pre-grasp of a kept pinch is computed when it is returned: the stand-off pose, behind the grasp
+        {
+            const RobotModel &model = *problem.robotModel();
+            RobotData data(model);
+            armForwardKinematics(model, data, g.preGrasp);
+            const Eigen::Vector3d back = g.X_WG.translation() - g.X_WG.linear().col(2) * g.approachDistance;
+            EXPECT_LT((data.X_WL[model.graspFrame()].translation() - back).norm(), 5e-3);
+        }
         ompl::base::ScopedState<> state(problem.spaceInformation());
         ArmStateSpace::copyFromArm(g.q, state.get());
         EXPECT_TRUE(region->isSatisfied(state.get()));

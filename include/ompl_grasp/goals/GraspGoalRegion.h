@@ -124,9 +124,11 @@ namespace ompl_grasp
             scenes 2-3x slower for the same physics pass rate, measured with bench/physics_rate). */
         int fallbackAttempts = 50;
         /** \brief Passed-over grasps (>= 0; 0 disables) after which the pinch fallback activates as well: a grasp
-            with fewer than preferredMinContacts contacts is then checked to the end (pre-grasp and approach) and
-            kept in reserve, the best (highest score) of them is returned the moment the fallback activates, and
-            fallbackPinches of them activate it. Objects that only admit pinches (a ball on a table: about 1
+            with fewer than preferredMinContacts contacts that passes closing and scoring is kept in reserve,
+            fallbackPinches of them activate the fallback, and the moment it activates the reserves are checked
+            to the end (pre-grasp, approach, lift) best score first and the first that passes is returned (the
+            others stay in reserve). Checking only then saves the approach checks of the pinches not returned
+            (about half of a passed-over pinch's cost). Objects that only admit pinches (a ball on a table: about 1
             enclosing grasp in 10) then get their first grasp after about fallbackPinches pinches instead of
             fallbackAttempts failed attempts plus one more pinch (sphere scene: about 35 instead of 90 attempts);
             where enclosing grasps are common the preference stays (with equal rates, a pinch is chosen with
@@ -297,6 +299,14 @@ namespace ompl_grasp
         bool slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG) const;
 
     private:
+        /** A passed-over pinch: closed and scored, its approach (pre-grasp, lift) not checked yet. */
+        struct PendingPinch
+        {
+            Grasp grasp;  ///< everything but preGrasp
+            Eigen::Isometry3d X_WGslide = Eigen::Isometry3d::Identity();  ///< the slid pose (pre-grasp from it)
+            bool centred = false;  ///< shifted onto the knuckle circle (the approach is then motion-checked)
+        };
+
         struct ThreadData
         {
             ThreadData(const CollisionScene &scene, const CollisionScene &liftScene, std::uint_fast32_t seed,
@@ -308,7 +318,9 @@ namespace ompl_grasp
             ompl::base::State *state = nullptr;     ///< scratch: the candidate grasp state
             ompl::base::State *preState = nullptr;  ///< scratch: the candidate pre-grasp state
             GraspEvaluation evaluation;             ///< scratch: hand closing and scoring (reuses its capacity)
-            Grasp reserve;                          ///< scratch: best passed-over grasp of one findGrasp() call
+            PendingPinch pending;                   ///< scratch: the passed-over pinch of the last attempt()
+            std::vector<PendingPinch> reserves;     ///< passed-over pinches of one findGrasp() call (best first)
+            std::vector<PendingPinch> verifying;    ///< the region's reserves taken out for checking
             RobotData robot;
             CollisionData collision;
             CollisionData liftCollision;  ///< for liftScene_
@@ -330,6 +342,13 @@ namespace ompl_grasp
         };
 
         bool attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local, bool &passedOver) const;
+        /** The approach of a closed grasp: pre-grasp IK and the straight approach to q, then the lift check.
+            Fills preGrasp; false with preFailed or liftFailed set. */
+        bool checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred, double spread,
+                           const ArmVector &q, const Eigen::VectorXd &qHand, GraspGoalStatistics &local,
+                           ArmVector &preGrasp, bool &preFailed, bool &liftFailed) const;
+        /** Inserts \a p into \a list (best quality first), keeping at most max(1, fallbackPinches). */
+        void keepPinch(std::vector<PendingPinch> &list, const PendingPinch &p) const;
         void makeChecker();
         void prepareHand(ThreadData &td, double spread) const;
         bool handBlocked(ThreadData &td, const Eigen::Isometry3d &X_WG, bool &hitsTarget) const;
@@ -365,8 +384,8 @@ namespace ompl_grasp
         mutable std::atomic<bool> fallbackActive_{false};
         mutable std::atomic<bool> circleFallbackActive_{false};
         mutable long attemptsAtLastGrasp_ = 0;  ///< stats_.attempts when the last grasp was found (mutex_)
-        mutable Grasp reserve_;                 ///< best passed-over grasp (mutex_), valid when haveReserve_
-        mutable bool haveReserve_ = false;      ///< (mutex_)
+        /** passed-over pinches (mutex_), the best first, at most max(1, fallbackPinches) */
+        mutable std::vector<PendingPinch> reserves_;
         mutable long passedOverCount_ = 0;      ///< passed-over grasps since clear() (mutex_)
         mutable std::atomic<unsigned long> generation_{1};  ///< incremented by clear(): per-thread caches reset
         detail::PerThread<ThreadData> data_;
