@@ -417,8 +417,23 @@ namespace ompl_grasp
                 // nearer one; only then the coarse steps away from the seed.
                 const ArmVector &seed = *request.seed;
                 const double s3 = std::min(hi, std::max(lo, seed[2]));
+                // index of the solution nearest the seed (largest joint difference) and that distance
+                auto nearest = [&seed, &sol](int n, double &distance) {
+                    int pick = -1;
+                    distance = std::numeric_limits<double>::infinity();
+                    for (int i = 0; i < n; ++i)
+                    {
+                        const double d = (sol[i] - seed).cwiseAbs().maxCoeff();
+                        if (d < distance)
+                        {
+                            distance = d;
+                            pick = i;
+                        }
+                    }
+                    return pick;
+                };
                 static constexpr double kFine[] = {0.0, 0.02, -0.02, 0.05, -0.05, 0.1, -0.1, 0.2, -0.2};
-                ArmVector best;
+                ArmVector best = seed;
                 double bestDistance = std::numeric_limits<double>::infinity();
                 for (double off : kFine)
                 {
@@ -426,15 +441,12 @@ namespace ompl_grasp
                     if (q3 < lo || q3 > hi)
                         continue;
                     ++result.attempts;
-                    const int n = solveArmAt(ik, pose, q3, sol, false);
-                    for (int i = 0; i < n; ++i)
+                    double d = 0.0;
+                    const int i = nearest(solveArmAt(ik, pose, q3, sol, false), d);
+                    if (i >= 0 && d < bestDistance)
                     {
-                        const double d = (sol[i] - seed).cwiseAbs().maxCoeff();
-                        if (d < bestDistance)
-                        {
-                            bestDistance = d;
-                            best = sol[i];
-                        }
+                        bestDistance = d;
+                        best = sol[i];
                     }
                     if (off == 0.0 && bestDistance <= 0.1)
                         break;  // a smooth continuation
@@ -452,16 +464,9 @@ namespace ompl_grasp
                             continue;
                     }
                     ++result.attempts;
-                    const int n = solveArmAt(ik, pose, q3, sol, false);
-                    int pick = -1;
-                    double d = std::numeric_limits<double>::infinity();
-                    for (int i = 0; i < n; ++i)
-                        if ((sol[i] - seed).cwiseAbs().maxCoeff() < d)
-                        {
-                            d = (sol[i] - seed).cwiseAbs().maxCoeff();
-                            pick = i;
-                        }
-                    if (pick >= 0 && d <= request.maxSeedDistance && accept(sol[pick]))
+                    double d = 0.0;
+                    const int i = nearest(solveArmAt(ik, pose, q3, sol, false), d);
+                    if (i >= 0 && d <= request.maxSeedDistance && accept(sol[i]))
                         return true;
                 }
             }

@@ -130,7 +130,8 @@ namespace ompl_grasp
             redundancySamples, and the solution nearest the seed is kept (the arm stays on the seed's
             branch); without one they are drawn uniformly and one of the pose's solutions is picked at
             random. A wrist centre no elbow angle within the limits fits fails before any q3 is tried
-            (IkResult::attempts 0). */
+            (IkResult::attempts 0). On failure IkResult::q is the nearest configuration found: one of the
+            solutions at the seed's (or the middle) q3 with its angles clamped into the limits, or the seed. */
         const AnalyticArmIk *analytic = nullptr;
         int redundancySamples = 16;  ///< q3 values per analytic call (>= 1)
         /** \brief With a seed: a solution farther than this from it (rad, largest joint difference) is not
