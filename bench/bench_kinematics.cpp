@@ -80,6 +80,21 @@ static void BM_Jacobian(benchmark::State &st)
 }
 BENCHMARK(BM_Jacobian);
 
+/** The benchmark loop of the IK benchmarks: solves req for the 256 targets in turn; counter "success". */
+static void runIk(benchmark::State &st, const RobotModel &model, RobotData &data, IkRequest &req,
+                  const std::vector<Eigen::Isometry3d> &targets, ompl::RNG &rng)
+{
+    IkResult res;
+    std::size_t k = 0;
+    int ok = 0;
+    for (auto _ : st)
+    {
+        req.X_WF = targets[k++ & 255];
+        ok += solveIk(model, data, req, rng, res);
+    }
+    st.counters["success"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+}
+
 static void BM_IkSolveReachable(benchmark::State &st)
 {
     auto &f = Fixture::get();
@@ -92,15 +107,7 @@ static void BM_IkSolveReachable(benchmark::State &st)
     }
     ompl::RNG rng(2);
     IkRequest req;
-    IkResult res;
-    std::size_t k = 0;
-    int ok = 0;
-    for (auto _ : st)
-    {
-        req.X_WF = targets[k++ & 255];
-        ok += solveIk(*f.model, data, req, rng, res);
-    }
-    st.counters["success"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+    runIk(st, *f.model, data, req, targets, rng);
 }
 BENCHMARK(BM_IkSolveReachable);
 
@@ -160,15 +167,7 @@ static void BM_IkSolveMostlyUnreachable(benchmark::State &st)
     req.maxAttempts = 4;
     req.abandonAfter = 20;
     req.analytic = st.range(0) == 1 ? &ik : nullptr;
-    IkResult res;
-    std::size_t k = 0;
-    int ok = 0;
-    for (auto _ : st)
-    {
-        req.X_WF = targets[k++ & 255];
-        ok += solveIk(*f.model, data, req, rng, res);
-    }
-    st.counters["success"] = static_cast<double>(ok) / static_cast<double>(st.iterations());
+    runIk(st, *f.model, data, req, targets, rng);
 }
 BENCHMARK(BM_IkSolveMostlyUnreachable)->Arg(0)->Arg(1);
 

@@ -129,6 +129,20 @@ TEST(IkSolver, DeterministicGivenSeed)
 
 // ------------------------------------------------------------------------------------ reachability prefilter
 
+namespace
+{
+    /** The WAM with J2 moved 5 cm off the J1 axis: the shoulder axes no longer meet. */
+    std::string shoulderOffsetUrdf()
+    {
+        std::string urdf = ompl_grasp_test::readFile(ompl_grasp_test::robotUrdf());
+        const std::string j2 = "<origin xyz=\"0 0 0\" rpy=\"-1.5707963267948966 0 0\"/>";
+        const std::size_t at = urdf.find(j2);
+        if (at != std::string::npos)
+            urdf.replace(at, j2.size(), "<origin xyz=\"0.05 0 0\" rpy=\"-1.5707963267948966 0 0\"/>");
+        return urdf;
+    }
+}  // namespace
+
 TEST(ArmReach, WamHasASphericalShoulderAndWrist)
 {
     auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
@@ -229,13 +243,10 @@ TEST(ArmReach, SlidesAreTestedOverTheirWholeLength)
 
 TEST(ArmReach, ChainsWithoutTheStructureAreNotFiltered)
 {
-    // move J2 off the J1 axis: the shoulder axes no longer meet, so no reach bound is claimed
-    std::string urdf = ompl_grasp_test::readFile(ompl_grasp_test::robotUrdf());
-    const std::string j2 = "<origin xyz=\"0 0 0\" rpy=\"-1.5707963267948966 0 0\"/>";
-    const std::size_t at = urdf.find(j2);
-    ASSERT_NE(at, std::string::npos);
-    urdf.replace(at, j2.size(), "<origin xyz=\"0.05 0 0\" rpy=\"-1.5707963267948966 0 0\"/>");
-    auto model = RobotModel::fromUrdfString(urdf);
+    // J2 off the J1 axis: the shoulder axes no longer meet, so no reach bound is claimed
+    ASSERT_NE(shoulderOffsetUrdf(), ompl_grasp_test::readFile(ompl_grasp_test::robotUrdf()));
+    auto model = RobotModel::fromUrdfString(shoulderOffsetUrdf());
+    ASSERT_TRUE(model);
     const ArmReach reach = computeArmReach(*model);
     EXPECT_FALSE(reach.valid);
     Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
@@ -451,12 +462,8 @@ TEST(AnalyticArmIk, UnreachableAndNonFinitePosesFailCleanly)
 
 TEST(AnalyticArmIk, ChainsWithoutTheStructureGetNoClosedFormAndSolveIkStaysNumeric)
 {
-    std::string urdf = ompl_grasp_test::readFile(ompl_grasp_test::robotUrdf());
-    const std::string j2 = "<origin xyz=\"0 0 0\" rpy=\"-1.5707963267948966 0 0\"/>";
-    const std::size_t at = urdf.find(j2);
-    ASSERT_NE(at, std::string::npos);
-    urdf.replace(at, j2.size(), "<origin xyz=\"0.05 0 0\" rpy=\"-1.5707963267948966 0 0\"/>");
-    auto model = RobotModel::fromUrdfString(urdf);
+    auto model = RobotModel::fromUrdfString(shoulderOffsetUrdf());
+    ASSERT_TRUE(model);
     const AnalyticArmIk ik = computeAnalyticArmIk(*model);
     EXPECT_FALSE(ik.valid);
     ArmVector sol[AnalyticArmIk::kMaxSolutions];
