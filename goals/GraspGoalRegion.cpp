@@ -332,7 +332,8 @@ namespace ompl_grasp
         return false;
     }
 
-    bool GraspGoalRegion::slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG) const
+    bool GraspGoalRegion::slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG,
+                                         bool standoffClear) const
     {
         ThreadData &td = data_.local();
         prepareHand(td, spread);
@@ -344,7 +345,7 @@ namespace ompl_grasp
             X.translation() += s * z;
             return X;
         };
-        if (handBlocked(td, at(0.0), touching) || touching)
+        if (!standoffClear && (handBlocked(td, at(0.0), touching) || touching))
             return false;  // blocked or already touching at the stand-off
         double free = 0.0, hit = -1.0;
         const Eigen::Isometry3d X_OW = X_WO_.inverse();
@@ -396,6 +397,17 @@ namespace ompl_grasp
         return X;
     }
 
+    namespace
+    {
+        /** An attempt that ended in IK: counted, and its error (m) kept if it is the closest so far. */
+        void countIkFailure(GraspGoalStatistics &local, double error)
+        {
+            ++local.ikFailed;
+            if (local.closestIkError < 0.0 || error < local.closestIkError)
+                local.closestIkError = error;
+        }
+    }  // namespace
+
     bool GraspGoalRegion::attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local, bool &passedOver) const
     {
         passedOver = false;
@@ -414,15 +426,13 @@ namespace ompl_grasp
         if (!reach_.mayReachAlong(X_WGc, slideTravel(), ikDefaults.positionTolerance + offset.norm(),
                                   ikDefaults.orientationTolerance))
         {
-            ++local.ikFailed;
-            const double v = reach_.violationAlong(X_WGc, slideTravel());
-            if (local.closestIkError < 0.0 || v < local.closestIkError)
-                local.closestIkError = v;
+            countIkFailure(local, reach_.violationAlong(X_WGc, slideTravel()));
             return false;
         }
         // IK before the slide (ikBeforeSlide): with the closed-form IK (microseconds) a candidate whose slide
         // cannot end in an arm configuration is dropped before the slide (tens of microseconds): the arm must
         // reach the pose at the surface point (about where the slide ends) or the stand-off pose.
+        bool standoffClear = false;
         if (options_.ikBeforeSlide && options_.analyticIk && analytic_.valid && offset.squaredNorm() == 0.0)
         {
             // most blocked candidates are blocked at the stand-off already (the hand under the table): that test
@@ -434,6 +444,7 @@ namespace ompl_grasp
                 ++local.handBlocked;
                 return false;
             }
+            standoffClear = true;
             IkRequest pre;
             pre.analytic = &analytic_;
             pre.redundancySamples = 8;
@@ -453,16 +464,14 @@ namespace ompl_grasp
             local.timeIk += detail::secondsSince(tp);
             if (!any)
             {
-                ++local.ikFailed;
-                if (local.closestIkError < 0.0 || r.positionError < local.closestIkError)
-                    local.closestIkError = r.positionError;
+                countIkFailure(local, r.positionError);
                 return false;
             }
         }
         Eigen::Isometry3d X_WG;
         bool slid = false, centred = false;
         if (offset.squaredNorm() == 0.0)
-            slid = slideToContact(X_WGc, cand.spread, X_WG);
+            slid = slideToContact(X_WGc, cand.spread, X_WG, standoffClear);
         else
             // centred on the knuckle circle as far as the planning hand at the grasp pose stays off the target
             for (int k = 3; k >= 0 && !slid; --k)
@@ -512,9 +521,7 @@ namespace ompl_grasp
         local.timeIk += detail::secondsSince(t0);
         if (!ikOk)
         {
-            ++local.ikFailed;
-            if (local.closestIkError < 0.0 || ik.positionError < local.closestIkError)
-                local.closestIkError = ik.positionError;
+            countIkFailure(local, ik.positionError);
             return false;
         }
         const Eigen::VectorXd preshape = checker_->hand().preshape(cand.spread);
@@ -575,7 +582,7 @@ namespace ompl_grasp
         else
         {
             bool preFailed = false, liftFailed = false;
-            if (!checkApproach(td, X_WG, centred, cand.spread, ik.q, ev.qHand, local, preGrasp, preFailed,
+            if (!checkApproach(td, X_WG, centred, cand.spread, preshape, ik.q, ev.qHand, local, preGrasp, preFailed,
                                liftFailed))
             {
                 if (preFailed)
@@ -612,12 +619,11 @@ namespace ompl_grasp
     }
 
     bool GraspGoalRegion::checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred, double spread,
-                                        const ArmVector &q, const Eigen::VectorXd &qHand,
-                                        GraspGoalStatistics &local, ArmVector &preGrasp, bool &preFailed,
-                                        bool &liftFailed) const
+                                        const Eigen::VectorXd &preshape, const ArmVector &q,
+                                        const Eigen::VectorXd &qHand, GraspGoalStatistics &local,
+                                        ArmVector &preGrasp, bool &preFailed, bool &liftFailed) const
     {
         const RobotModel &model = *scene_->robot();
-        const Eigen::VectorXd &preshape = checker_->hand().preshape(spread);
         preFailed = liftFailed = false;
         // Pre-grasp: IK seeded by the grasp state, then the straight approach back to the grasp.
         IkRequest preReq;
@@ -797,8 +803,8 @@ namespace ompl_grasp
                 break;
             PendingPinch &p = td.verifying[verified];
             bool preFailed = false, liftFailed = false;
-            if (checkApproach(td, p.X_WGslide, p.centred, p.grasp.spread, p.grasp.q, p.grasp.handClosed, local,
-                              p.grasp.preGrasp, preFailed, liftFailed))
+            if (checkApproach(td, p.X_WGslide, p.centred, p.grasp.spread, p.grasp.preshape, p.grasp.q,
+                              p.grasp.handClosed, local, p.grasp.preGrasp, preFailed, liftFailed))
             {
                 grasp = p.grasp;
                 ok = true;

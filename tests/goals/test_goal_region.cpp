@@ -393,6 +393,25 @@ TEST(GraspGoalRegion, IkRetriesOnArmCollision)
     EXPECT_ERROR_MATCHES(GraspProblem problem(cfg), "ikCollisionRetries must be >= 0, got -1");
 }
 
+namespace
+{
+    /** Every grasp the region holds is a valid state whose grasp frame is within \a tolerance (m) of the
+        grasp's pose. */
+    void expectGraspsValidAndAtTheirPoses(const GraspProblem &problem, double tolerance)
+    {
+        const auto &region = problem.goalRegion();
+        const RobotModel &model = *problem.robotModel();
+        RobotData data(model);
+        for (std::size_t i = 0; i < region->graspCount(); ++i)
+        {
+            const Grasp &gi = region->grasp(i);
+            EXPECT_TRUE(problem.validityChecker()->isValid(gi.q));
+            armForwardKinematics(model, data, gi.q);
+            EXPECT_LT((data.X_WL[model.graspFrame()].translation() - gi.X_WG.translation()).norm(), tolerance);
+        }
+    }
+}  // namespace
+
 TEST(GraspGoalRegion, IkSeedCacheFindsValidGraspsAndIsOptional)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
@@ -405,8 +424,6 @@ TEST(GraspGoalRegion, IkSeedCacheFindsValidGraspsAndIsOptional)
         cfg.goal.ikSeedCache = cache;
         GraspProblem problem(cfg);
         const auto &region = problem.goalRegion();
-        const RobotModel &model = *problem.robotModel();
-        RobotData data(model);
         Grasp g;
         for (int round = 0; round < 2; ++round)
         {
@@ -414,13 +431,7 @@ TEST(GraspGoalRegion, IkSeedCacheFindsValidGraspsAndIsOptional)
             for (int k = 0; k < 6; ++k)
                 found += region->findGrasp(g) ? 1 : 0;
             EXPECT_GE(found, 1) << "ikSeedCache " << cache;
-            for (std::size_t i = 0; i < region->graspCount(); ++i)
-            {
-                const Grasp &gi = region->grasp(i);
-                EXPECT_TRUE(problem.validityChecker()->isValid(gi.q));
-                armForwardKinematics(model, data, gi.q);
-                EXPECT_LT((data.X_WL[model.graspFrame()].translation() - gi.X_WG.translation()).norm(), 2e-3);
-            }
+            expectGraspsValidAndAtTheirPoses(problem, 2e-3);
             region->clear();
         }
     }
@@ -445,22 +456,17 @@ TEST(GraspGoalRegion, ClosedFormAndNumericIkBothGiveExactValidGrasps)
             cfg.goal.ikBeforeSlide = variant == 0;
             GraspProblem problem(cfg);
             const auto &region = problem.goalRegion();
-            const RobotModel &model = *problem.robotModel();
-            RobotData data(model);
             Grasp g;
             int found = 0;
             for (int k = 0; k < 6; ++k)
                 found += region->findGrasp(g) ? 1 : 0;  // a call tries attemptsPerSample candidates
             EXPECT_GE(found, 2) << scene << (analytic ? " closed form" : " numeric");
+            expectGraspsValidAndAtTheirPoses(problem, analytic ? 1e-9 : 2e-3);
             for (std::size_t i = 0; i < region->graspCount(); ++i)
             {
                 const Grasp &gi = region->grasp(i);
-                EXPECT_TRUE(problem.validityChecker()->isValid(gi.q));
                 EXPECT_TRUE(problem.validityChecker()->isValid(gi.preGrasp));
                 EXPECT_LT((gi.preGrasp - gi.q).cwiseAbs().maxCoeff(), 1.0) << "pre-grasp on another branch";
-                armForwardKinematics(model, data, gi.q);
-                EXPECT_LT((data.X_WL[model.graspFrame()].translation() - gi.X_WG.translation()).norm(),
-                          analytic ? 1e-9 : 2e-3);
             }
         }
     auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");

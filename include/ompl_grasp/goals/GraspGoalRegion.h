@@ -295,8 +295,11 @@ namespace ompl_grasp
         /** \brief Slide the open hand (preshape \a spread) from X_WG0 along +z of G until just before it
             touches the target. Returns false when an obstacle is met first (unless the grasp frame is then within
             GraspGoalOptions::obstacleStopDistance of the target: the slide ends just before the obstacle) or the
-            target is never reached; otherwise \a X_WG is the grasp pose. Uses per-thread data. */
-        bool slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG) const;
+            target is never reached; otherwise \a X_WG is the grasp pose. \a standoffClear: the caller has
+            already found the hand free of obstacles and target at X_WG0 (the slide's first test is skipped).
+            Uses per-thread data. */
+        bool slideToContact(const Eigen::Isometry3d &X_WG0, double spread, Eigen::Isometry3d &X_WG,
+                            bool standoffClear = false) const;
 
     private:
         /** A passed-over pinch: closed and scored, its approach (pre-grasp, lift) not checked yet. */
@@ -345,8 +348,9 @@ namespace ompl_grasp
         /** The approach of a closed grasp: pre-grasp IK and the straight approach to q, then the lift check.
             Fills preGrasp; false with preFailed or liftFailed set. */
         bool checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred, double spread,
-                           const ArmVector &q, const Eigen::VectorXd &qHand, GraspGoalStatistics &local,
-                           ArmVector &preGrasp, bool &preFailed, bool &liftFailed) const;
+                           const Eigen::VectorXd &preshape, const ArmVector &q, const Eigen::VectorXd &qHand,
+                           GraspGoalStatistics &local, ArmVector &preGrasp, bool &preFailed,
+                           bool &liftFailed) const;
         /** Inserts \a p into \a list (best quality first), keeping at most max(1, fallbackPinches). */
         void keepPinch(std::vector<PendingPinch> &list, const PendingPinch &p) const;
         void makeChecker();
