@@ -38,6 +38,7 @@ set(OMPL_GRASP_SOURCES
   validity/Scene.cpp
   validity/CollisionScene.cpp
   validity/ArmValidityChecker.cpp
+  validity/CertifiedMotionValidator.cpp
   validity/grasp_quality.cpp
   validity/grasp_quality_lp.cpp
   validity/grasp_quality_simplex.cpp

@@ -22,6 +22,9 @@ ompl_grasp_add_test(test_validity
 # replaces the global operator new/delete: its own executable
 ompl_grasp_add_test(test_grasp_quality_alloc
   validity/test_grasp_quality_alloc.cpp)
+# CertifiedMotionValidator; its allocation test replaces operator new too
+ompl_grasp_add_test(test_certified_motion validity/test_certified_motion.cpp)
+ompl_grasp_add_test(test_certified_motion_alloc validity/test_certified_motion_alloc.cpp)
 ompl_grasp_add_test(test_goals
   goals/test_primitives.cpp
   goals/test_approach_rules.cpp

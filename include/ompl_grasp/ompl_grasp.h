@@ -16,6 +16,7 @@
 #include "ompl_grasp/state_spaces/RobotModel.h"
 #include "ompl_grasp/validity/ArmValidityChecker.h"
 #include "ompl_grasp/validity/BarrettHand.h"
+#include "ompl_grasp/validity/CertifiedMotionValidator.h"
 #include "ompl_grasp/validity/GraspScorer.h"
 #include "ompl_grasp/validity/GraspValidityChecker.h"
 #include "ompl_grasp/validity/CollisionScene.h"

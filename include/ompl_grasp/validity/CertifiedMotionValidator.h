@@ -1,0 +1,248 @@
+/* ompl_grasp: conservative (certified) motion validation of straight joint-space segments of the arm. */
+#ifndef OMPL_GRASP_VALIDITY_CERTIFIED_MOTION_VALIDATOR_H
+#define OMPL_GRASP_VALIDITY_CERTIFIED_MOTION_VALIDATOR_H
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/ClassForward.h>
+
+#include "ompl_grasp/detail/PerThread.h"
+#include "ompl_grasp/validity/CollisionScene.h"
+
+namespace ompl_grasp
+{
+    class ArmValidityChecker;
+
+    /** \brief Options of CertifiedMotionValidator. */
+    struct CertifyOptions
+    {
+        /** \brief Required clearance (m, >= 0) from the scene obstacles: a segment is certified only when every robot
+            geometry (and the attached object) stays at least this far from every obstacle it is checked against.
+            Self pairs keep 0 (the robot model is exact). */
+        double safetyMargin = 0.0;
+        /** \brief Shortest piece of a segment (rad, in the state space's distance, > 0) the proof may split down
+            to; a piece that is still not covered at this length ends the proof as "not certified: min step
+            reached" (the segment is then rejected, never accepted). */
+        double minStep = 1e-6;
+
+        /** \brief Throws ompl_grasp::Error naming the field for a negative or non-finite safetyMargin or a minStep
+            that is not a finite value > 0. */
+        void validate() const;
+    };
+
+    /** \brief Support function of \a shape in its own frame S: the largest n.x over the shape's points x (m; n in S, any
+        length). Frustums (cone, truncated cone) are bounded by their circles, which contain FCL's polygon. */
+    double shapeSupport(const ShapeSpec &shape, const Eigen::Vector3d &n);
+
+    /** \brief Separating-plane lower bound (m) of the distance between shape \a a at X_WA and \a b at X_WB for the
+        unit direction \a n (W, pointing from a toward b): min over b of n.y minus max over a of n.x, minus 1e-9 m
+        for rounding. Valid for every unit n (negative when the plane does not separate them), equal to the distance
+        for the direction between the closest points. */
+    double separatingPlaneBound(const ShapeSpec &a, const Eigen::Isometry3d &X_WA, const ShapeSpec &b,
+                                const Eigen::Isometry3d &X_WB, const Eigen::Vector3d &n);
+
+    /** \brief Outcome of certifying one segment. */
+    enum class CertifyStatus
+    {
+        Certified,       ///< every point of the segment is proven free (with the safety margin)
+        Collision,       ///< a configuration on the segment collides (FCL's GJK finds a pair intersecting)
+        MarginViolated,  ///< a configuration on the segment is closer than the safety margin, without touching
+        MinStepReached,  ///< not certified: a piece of minStep could not be covered (e.g. a grazing contact)
+        InvalidState     ///< an end state is outside the joint limits or not finite
+    };
+
+    /** \brief "certified", "collision", "within the safety margin", "not certified: min step reached",
+        "invalid state". */
+    const char *certifyStatusName(CertifyStatus status);
+
+    /** \brief Counters of the certification work (totals over the calls, or of one call). */
+    struct CertifyStats
+    {
+        std::uint64_t segments = 0;          ///< segments certified or rejected
+        std::uint64_t certified = 0;         ///< ... of which certified
+        std::uint64_t collisions = 0;        ///< ... rejected with a colliding configuration
+        std::uint64_t marginViolations = 0;  ///< ... rejected for a configuration within the safety margin
+        std::uint64_t minStepReached = 0;    ///< ... not certified because the min step was reached
+        std::uint64_t invalidStates = 0;     ///< ... rejected for an end state out of the limits
+        std::uint64_t states = 0;            ///< configurations evaluated (forward kinematics)
+        std::uint64_t cheapBounds = 0;       ///< closed-form clearance bounds (support functions, no FCL)
+        std::uint64_t distanceQueries = 0;   ///< FCL distance queries
+        std::uint64_t contacts = 0;          ///< pairs FCL's distance query found intersecting (collisions)
+
+        CertifyStats &operator+=(const CertifyStats &other);
+    };
+
+    /** \brief The result of certifying one segment q(t) = q0 + t (q1 - q0), t in [0, 1]. */
+    struct SegmentCertificate
+    {
+        CertifyStatus status = CertifyStatus::Certified;
+        /** \brief [0, lastValid] is proven free (1 when certified); for OMPL's checkMotion(s1, s2, lastValid). */
+        double lastValid = 1.0;
+        /** \brief Where the proof failed: t of the colliding (or too close) configuration, or the start of the
+            piece that reached the min step; -1 when certified. */
+        double failureTime = -1.0;
+        /** \brief What failed (-1 when unknown or certified): robot link, second robot link for self pairs,
+            scene object; attached is true when the attached object was involved (linkA is then its link). */
+        int linkA = -1, linkB = -1, object = -1;
+        bool attached = false;
+        CertifyStats stats;  ///< the work of this call
+
+        bool certified() const
+        {
+            return status == CertifyStatus::Certified;
+        }
+        /** \brief E.g. "collision: link 'bh_f1_dist' with object 'Table' at t = 0.4213". */
+        std::string describe(const CollisionScene &scene) const;
+    };
+
+    /** \brief The result of certifying every segment of a path, in order, stopping at the first failure. */
+    struct PathCertificate
+    {
+        bool certified = false;
+        /** \brief Index i of the first segment (states i -> i + 1) that failed, -1 when certified. */
+        int failedSegment = -1;
+        SegmentCertificate failure;  ///< the failed segment's certificate (status Certified when none failed)
+        CertifyStats stats;          ///< the work of the whole path
+        double seconds = 0.0;        ///< wall time of certifyPath()
+
+        /** \brief "certified (N segments)" or "segment i: <failure.describe()>". */
+        std::string describe(const CollisionScene &scene) const;
+    };
+
+    OMPL_CLASS_FORWARD(CertifiedMotionValidator);
+
+    /** \brief Conservative motion validator: a segment is valid only when it is proven collision-free (adaptive
+        conservative advancement, Schwarzer, Saha & Latombe, IEEE T-RO 2005), not merely free at discrete samples.
+
+        Proof. For a piece [a, b] of the segment and a checked pair (robot geometry vs scene obstacle, or a
+        filtered self pair of CollisionScene::selfPairs()), a lower bound c(a) of the pair's distance at a and an
+        upper bound M_a(h) of how far any point of the pair moves (relative to the other member) over [a, a + h]
+        give a reach h_a with M_a(h_a) < c(a): the pair cannot touch on [a, a + h_a]. The pair is covered on
+        [a, b] when h_a + h_b >= b - a; otherwise the piece is split inside the uncovered gap. The segment is
+        certified when every pair is covered on every piece.
+
+        Motion bound. A point p of a geometry moves with velocity sum_j dq_j a_j x (p - o_j) over the movable
+        joints j before its link (axis a_j through o_j), so |dp| <= sum_j r_j |dq_j| with r_j an upper bound of
+        p's distance from axis j over the piece. Two bounds are used, the larger reach wins: (1) r_j = R_j, the
+        length of the chain of fixed offsets from joint j to the geometry plus its bounding radius (configuration
+        independent); (2) r_j(t) <= min(R_j, D_j) + t S_j, with D_j the distance of the geometry's centre from
+        axis j at the piece's end plus its bounding radius, and S_j = sum_{k after j} R_k |dq_k| the bound on how
+        far the geometry moves relative to axis j (only joints after j move it relative to that axis); integrated
+        over the piece this gives M(h) = A h + B h^2 / 2. Self pairs use only the joints that are not shared by
+        both links (shared joints move them rigidly together).
+
+        Clearance. Every lower bound is a separating-plane bound: for a unit n, min over B of n.b minus max over A
+        of n.a, evaluated with the shapes' exact support functions (a frustum by its circles, which contain FCL's
+        inscribed polygon), so it holds for any n. n comes from the closest point of the obstacle's oriented box
+        to the geometry's centre, from the last FCL result of the pair (cheap bounds), or from FCL's nearest
+        points (a distance query, only when the cheap bounds do not cover the piece). FCL's distance value itself
+        is never trusted (GJK can overestimate); a pair it reports intersecting (and whose bounds are <= 0) is a
+        collision. FCL's own GJK (GST_INDEP) is used: no allocation, faster than libccd on these primitives.
+
+        Hands. The fixed-hand case (the hand vector of an ArmValidityChecker and its hand variants, hand links
+        only) is the OMPL interface; certifyMovingHand() also interpolates the hand vector linearly (fingers
+        closing), the hand joints then count in the motion bound. An attached object (a shape rigidly fixed to a
+        link, e.g. the grasped target) is checked against the scene obstacles (not against the robot).
+
+        Thread-safe: checkMotion() and the certify functions use per-thread scratch (created on a thread's first
+        call, no allocation afterwards); the setters are not thread-safe (call them before planning). */
+    class CertifiedMotionValidator : public ompl::base::MotionValidator
+    {
+    public:
+        /** \param qHand the hand vector the arm travels with (default: the model's open hand). Throws Error for a
+            null scene, a wrong hand size, or bad options. */
+        CertifiedMotionValidator(const ompl::base::SpaceInformationPtr &si, CollisionScenePtr scene,
+                                 const Eigen::VectorXd &qHand = Eigen::VectorXd(), const CertifyOptions &options = {});
+        /** \brief The scene, hand configuration and hand variants of \a checker. */
+        CertifiedMotionValidator(const ompl::base::SpaceInformationPtr &si, const ArmValidityChecker &checker,
+                                 const CertifyOptions &options = {});
+        ~CertifiedMotionValidator() override;
+
+        /** \brief True only when the segment s1 -> s2 is certified (s1 is checked too). */
+        bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2) const override;
+        /** \brief As above; on failure lastValid gets the end of the certified prefix [0, t] (and its state when
+            lastValid.first is not null). */
+        bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2,
+                         std::pair<ompl::base::State *, double> &lastValid) const override;
+
+        /** \brief Certify the arm segment q0 -> q1 with the fixed hand (and its variants). */
+        SegmentCertificate certify(const ArmVector &q0, const ArmVector &q1) const;
+        /** \brief Certify the arm segment q0 -> q1 while the hand vector moves linearly from \a hand0 to \a hand1
+            (mimic joints as given; the hand variants are not used). Throws Error on wrong hand sizes. */
+        SegmentCertificate certifyMovingHand(const ArmVector &q0, const ArmVector &q1, const Eigen::VectorXd &hand0,
+                                             const Eigen::VectorXd &hand1) const;
+        /** \brief Certify every segment of \a path in order, stopping at the first that fails. */
+        PathCertificate certifyPath(const ompl::geometric::PathGeometric &path) const;
+
+        const CollisionScenePtr &scene() const
+        {
+            return scene_;
+        }
+        const CertifyOptions &options() const
+        {
+            return options_;
+        }
+        /** \brief Not thread-safe. Throws Error (naming the field) for bad options. */
+        void setOptions(const CertifyOptions &options);
+        const Eigen::VectorXd &handConfiguration() const
+        {
+            return qHand_;
+        }
+        /** \brief Not thread-safe. Throws Error on a wrong size or non-finite values; clears the variants. */
+        void setHandConfiguration(const Eigen::VectorXd &qHand);
+        /** \brief Further hand vectors checked along every segment (hand links only, as ArmValidityChecker does).
+            Not thread-safe. */
+        void setHandVariants(const std::vector<Eigen::VectorXd> &variants);
+        const std::vector<Eigen::VectorXd> &handVariants() const
+        {
+            return variants_;
+        }
+        /** \brief Attach a shape rigidly to robot link \a link (X_LS: the shape's pose in the link frame), checked
+            against the scene obstacles (ObjectMode Obstacle and HandAllowed; give the grasped object's scene
+            copy ObjectMode::Ignored). Not thread-safe. Throws Error for an unknown link or an invalid shape. */
+        void attachObject(const std::string &link, const ShapeSpec &shape, const Eigen::Isometry3d &X_LS);
+        void detachObject();
+        bool hasAttachedObject() const;
+
+        /** \brief Totals over every call since construction or resetStats() (all threads). */
+        CertifyStats stats() const;
+        void resetStats();
+
+        /** \brief Internal: the bodies, pairs and per-thread scratch (defined in the .cpp). */
+        struct Model;
+        struct Workspace;
+
+    private:
+        void rebuild();
+        SegmentCertificate run(const ArmVector &q0, const ArmVector &q1, const Eigen::VectorXd *hand0,
+                               const Eigen::VectorXd *hand1) const;
+        void record(const SegmentCertificate &c) const;
+
+        CollisionScenePtr scene_;
+        CertifyOptions options_;
+        Eigen::VectorXd qHand_;
+        std::vector<Eigen::VectorXd> variants_;
+        struct Attachment
+        {
+            int link = -1;
+            ShapeSpec shape;
+            Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+        };
+        std::shared_ptr<Attachment> attached_;
+        std::shared_ptr<const Model> fixedModel_;   ///< bodies with the hand rigid (the hand vector and variants)
+        std::shared_ptr<const Model> movingModel_;  ///< bodies with the hand joints moving (certifyMovingHand)
+        std::unique_ptr<detail::PerThread<Workspace>> work_;
+
+        static constexpr int kCounters = 10;
+        mutable std::atomic<std::uint64_t> counters_[kCounters];
+    };
+}  // namespace ompl_grasp
+
+#endif
