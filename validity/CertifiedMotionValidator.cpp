@@ -288,9 +288,12 @@ namespace ompl_grasp
         {
             double t = 0.0;
             int refs = 0;
+            ArmVector q = ArmVector::Zero();  ///< the node's arm configuration (rad)
+            Eigen::VectorXd hand;             ///< and hand vector (moving-hand model only)
             std::vector<Eigen::Isometry3d> X;  ///< world pose of every body
             std::vector<double> sufA;          ///< per body (stride): suffix sums of w_j min(R_j, D_j)
-            std::vector<char> aDone;           ///< per body: sufA computed
+            std::vector<char> aDone;           ///< per body: sufA and speed computed
+            std::vector<double> speed;         ///< per body: largest speed of its points at the node (m per unit t)
             std::vector<Eigen::Vector3d> axisO, axisA;  ///< per dof: a point of the joint's axis and its direction (W)
             std::vector<double> lb;            ///< per pair: clearance lower bound (m)
             std::vector<double> dist;          ///< per pair: FCL's distance once queried (m)
@@ -306,6 +309,8 @@ namespace ompl_grasp
         {
             // FCL's own GJK: faster than libccd's here, and allocation-free (libccd's distance and collision
             // queries allocate their shape objects, its collision query and FCL's GJK collision query use EPA)
+            q0.setConstant(std::numeric_limits<double>::quiet_NaN());
+            q1 = q0;
             distanceRequest.enable_nearest_points = true;
             distanceRequest.gjk_solver_type = fcl::GST_INDEP;
         }
@@ -318,10 +323,22 @@ namespace ompl_grasp
         std::vector<Interval> stack;
         std::vector<int> pairStack;
         std::vector<double> w;       ///< per dof: |dq| over the whole segment (rad)
+        std::vector<double> dq;      ///< per dof: signed dq over the whole segment (rad)
+        std::vector<double> segK;    ///< per body: bound of its points' acceleration (m per unit t^2)
         std::vector<double> segRc;   ///< per body (stride): suffix sums of w_j R_j
         std::vector<double> segB;    ///< per body (stride): suffix sums of w_j S_j
         std::vector<Eigen::Vector3d> dir;  ///< per pair: last FCL separating direction (world; self: in A's frame)
         std::vector<char> dirValid;
+        /** Per pair: the configuration (arm, and hand for the moving-hand model: handDof values per pair) at
+            which dir was computed, to judge whether it is still a good direction at another node. */
+        std::vector<ArmVector, Eigen::aligned_allocator<ArmVector>> dirQ;
+        std::vector<double> dirH;
+        double length = 0.0;  ///< the current segment's length (rad)
+        bool previousFixedHand = false;  ///< the previous call had the hand fixed (ws.q0 / ws.q1 are its ends)
+        /** The previous segment's bounds at its end q1 (node arrays, swapped in and out), valid for this model. */
+        std::vector<double> endLb, endDist;
+        std::vector<unsigned char> endLevel;
+        bool endValid = false;
         Eigen::VectorXd hand, hand0, hand1;
         ArmVector q0, q1, q;
         fcl::DistanceRequest<double> distanceRequest;
@@ -334,14 +351,23 @@ namespace ompl_grasp
                 return;
             generation = m.generation;
             model = &m;
+            previousFixedHand = false;
             const std::size_t nb = m.bodies.size(), np = m.pairs.size();
             for (Node &n : nodes)
                 sizeNode(n);
             w.assign(m.dofJoint.size(), 0.0);
+            dq.assign(m.dofJoint.size(), 0.0);
+            segK.assign(nb, 0.0);
             segRc.assign(nb * m.stride, 0.0);
             segB.assign(nb * m.stride, 0.0);
             dir.assign(np, Eigen::Vector3d::Zero());
             dirValid.assign(np, 0);
+            dirQ.assign(np, ArmVector::Zero());
+            dirH.assign(np * m.hand.size(), 0.0);
+            endLb.assign(np, 0.0);
+            endDist.assign(np, 0.0);
+            endLevel.assign(np, 0);
+            endValid = false;
             hand.resize(static_cast<Eigen::Index>(m.hand.size()));
         }
 
@@ -351,6 +377,8 @@ namespace ompl_grasp
             n.X.resize(nb);
             n.sufA.resize(nb * model->stride);
             n.aDone.resize(nb);
+            n.speed.resize(nb);
+            n.hand.resize(model->hand.size());
             n.axisO.resize(model->dofJoint.size());
             n.axisA.resize(model->dofJoint.size());
             n.lb.resize(np);
@@ -661,48 +689,95 @@ namespace ompl_grasp
             const int k = static_cast<int>(b.dofs.size());
             suf[k] = 0.0;
             const Eigen::Vector3d c = n.X[bi].translation();
+            Eigen::Vector3d v = Eigen::Vector3d::Zero(), omega = Eigen::Vector3d::Zero();
             for (int i = k - 1; i >= 0; --i)
             {
                 const int d = b.dofs[i];
                 const double wj = ws.w[d];
                 double term = 0.0;
                 if (wj > 0.0)
-                    term = wj * std::min(b.R[i], (c - n.axisO[d]).cross(n.axisA[d]).norm() + b.radius);
+                {
+                    const Eigen::Vector3d lever = (c - n.axisO[d]).cross(n.axisA[d]);  // -(a x (c - o)), |.| = D
+                    term = wj * std::min(b.R[i], lever.norm() + b.radius);
+                    v -= ws.dq[d] * lever;
+                    omega += ws.dq[d] * n.axisA[d];
+                }
                 suf[i] = suf[i + 1] + term;
             }
+            // the centre's velocity plus the rotation about it, for every point within the bounding radius
+            n.speed[bi] = v.norm() + omega.norm() * b.radius;
             n.aDone[bi] = 1;
             return suf;
         }
 
-        /** Reach (segment fraction) from node n for pair p: the largest h with M(h) < clearance - margin, the
-            larger of the constant-radius bound (M = Ac h) and the axis-distance bound (M = A h + B h^2 / 2). */
-        inline double reach(const Model &m, const Workspace &ws, Node &n, int p, double margin)
+        /** Upper bounds of how far the points of pair p move relative to each other over [t, t + h] from node n
+            (h in segment fractions, m): the smallest of M = Ac h (chain offsets), M = A h + B h^2 / 2 (distances
+            from the joint axes) and M = V h + K h^2 / 2 (speed at the node, acceleration bound). */
+        struct Motion
+        {
+            double Ac, A, B, V, K;
+
+            double at(double h) const
+            {
+                return std::min(Ac * h, std::min(h * (A + 0.5 * B * h), h * (V + 0.5 * K * h)));
+            }
+            /** The largest h with M(h) <= c (c > 0): the largest of the three bounds' roots. */
+            double reach(double c) const
+            {
+                const auto quadratic = [c](double lin, double quad) {
+                    if (quad > 0.0)
+                        return 2.0 * c / (lin + std::sqrt(lin * lin + 2.0 * quad * c));
+                    return lin > 0.0 ? c / lin : kInf;
+                };
+                const double h1 = Ac > 0.0 ? c / Ac : kInf;
+                return std::max(h1, std::max(quadratic(A, B), quadratic(V, K)));
+            }
+        };
+
+        inline Motion motion(const Model &m, const Workspace &ws, Node &n, int p)
         {
             const Model::Pair &pr = m.pairs[p];
-            const double c = n.lb[p] - (pr.b < 0 ? margin : 0.0);  // the margin is kept from obstacles only
-            if (!(c > 0.0))
-                return 0.0;
             const int s = m.stride;
-            double Ac, B, A;
+            Motion mo;
             if (pr.b < 0)
             {
-                Ac = ws.segRc[pr.a * s];
-                B = ws.segB[pr.a * s];
-                A = axisBounds(m, ws, n, pr.a)[0];
+                mo.Ac = ws.segRc[pr.a * s];
+                mo.B = ws.segB[pr.a * s];
+                mo.A = axisBounds(m, ws, n, pr.a)[0];
+                mo.V = n.speed[pr.a];
+                mo.K = ws.segK[pr.a];
             }
             else
             {
-                Ac = ws.segRc[pr.a * s + pr.first] + ws.segRc[pr.b * s + pr.first];
-                B = ws.segB[pr.a * s + pr.first] + ws.segB[pr.b * s + pr.first];
-                A = axisBounds(m, ws, n, pr.a)[pr.first] + axisBounds(m, ws, n, pr.b)[pr.first];
+                // only the joints the two links do not share move them apart (chain bounds); the speeds add
+                mo.Ac = ws.segRc[pr.a * s + pr.first] + ws.segRc[pr.b * s + pr.first];
+                mo.B = ws.segB[pr.a * s + pr.first] + ws.segB[pr.b * s + pr.first];
+                mo.A = axisBounds(m, ws, n, pr.a)[pr.first] + axisBounds(m, ws, n, pr.b)[pr.first];
+                mo.V = n.speed[pr.a] + n.speed[pr.b];
+                mo.K = ws.segK[pr.a] + ws.segK[pr.b];
             }
-            const double h1 = Ac > 0.0 ? c / Ac : kInf;
-            double h2;
-            if (B > 0.0)
-                h2 = 2.0 * c / (A + std::sqrt(A * A + 2.0 * B * c));
-            else
-                h2 = A > 0.0 ? c / A : kInf;
-            return std::max(h1, h2);
+            return mo;
+        }
+
+        /** Clearance left to pair p at node n (m): its lower bound minus the margin (kept from obstacles only). */
+        inline double slack(const Model &m, const Node &n, int p, double margin)
+        {
+            return n.lb[p] - (m.pairs[p].b < 0 ? margin : 0.0);
+        }
+
+        /** Reach (segment fraction) from node n for pair p: the largest h whose motion bound stays below the
+            clearance left (0 when none is left). */
+        inline double reach(const Model &m, const Workspace &ws, Node &n, int p, double margin)
+        {
+            const double c = slack(m, n, p, margin);
+            return c > 0.0 ? motion(m, ws, n, p).reach(c) : 0.0;
+        }
+
+        /** Whether pair p is proven apart on [t, t + h] from node n alone (no root needed). */
+        inline bool coveredFrom(const Model &m, const Workspace &ws, Node &n, int p, double h, double margin)
+        {
+            const double c = slack(m, n, p, margin);
+            return c > 0.0 && motion(m, ws, n, p).at(h) < c;
         }
 
         /** Clearance bound levels of a pair at a node, each tighter and dearer than the one before. */
@@ -808,6 +883,10 @@ namespace ompl_grasp
                             n.lb[p] = lb;
                         ws.dir[p] = og ? nd : Eigen::Vector3d(XA.linear().transpose() * nd);
                         ws.dirValid[p] = 1;
+                        ws.dirQ[p] = n.q;
+                        if (m.movingHand)
+                            for (Eigen::Index k = 0; k < n.hand.size(); ++k)
+                                ws.dirH[p * n.hand.size() + k] = n.hand[k];
                     }
                 }
                 catch (const std::exception &)
@@ -830,6 +909,30 @@ namespace ompl_grasp
         }
     }  // namespace
 
+    namespace
+    {
+        /** Whether a distance query for pair p at node n is worth its cost on a piece of length len (see run()). */
+        inline bool exactWorthIt(const Model &m, const Workspace &ws, const Node &n, int p, double len, double margin)
+        {
+            if (n.level[p] >= kExactBound)
+                return false;
+            if (n.lb[p] - (m.pairs[p].b < 0 ? margin : 0.0) <= 0.0)
+                return true;
+            if (!ws.dirValid[p])
+                return true;
+            // fresh: computed within two piece lengths of this node (rad), in this segment or another one
+            double d2 = (n.q - ws.dirQ[p]).squaredNorm();
+            if (m.movingHand)
+                for (Eigen::Index k = 0; k < n.hand.size(); ++k)
+                {
+                    const double e = n.hand[k] - ws.dirH[p * n.hand.size() + k];
+                    d2 += e * e;
+                }
+            const double near = 2.0 * len * ws.length;
+            return d2 > near * near;
+        }
+    }  // namespace
+
     SegmentCertificate CertifiedMotionValidator::run(const ArmVector &q0, const ArmVector &q1,
                                                      const Eigen::VectorXd *hand0, const Eigen::VectorXd *hand1) const
     {
@@ -848,24 +951,33 @@ namespace ompl_grasp
         const Model &m = hand0 ? *movingModel_ : *fixedModel_;
         Workspace &ws = work_->local();
         ws.prepare(m);
+        const bool carryEnd = !hand0 && ws.previousFixedHand && ws.endValid && q0 == ws.q1;
+        ws.previousFixedHand = !hand0;
         ws.stats = CertifyStats();
         ws.q0 = q0;
         ws.q1 = q1;
         double len2 = (q1 - q0).squaredNorm();
         for (int i = 0; i < kArmDof; ++i)
-            ws.w[i] = std::abs(q1[i] - q0[i]);
+        {
+            ws.dq[i] = q1[i] - q0[i];
+            ws.w[i] = std::abs(ws.dq[i]);
+        }
         if (hand0)
         {
             ws.hand0 = *hand0;
             ws.hand1 = *hand1;
             for (int k = 0; k < robot.handDof(); ++k)
-                ws.w[kArmDof + k] = std::abs((*hand1)[k] - (*hand0)[k]);
+            {
+                ws.dq[kArmDof + k] = (*hand1)[k] - (*hand0)[k];
+                ws.w[kArmDof + k] = std::abs(ws.dq[kArmDof + k]);
+            }
             len2 += (*hand1 - *hand0).squaredNorm();
         }
         else
             for (std::size_t k = kArmDof; k < ws.w.size(); ++k)
-                ws.w[k] = 0.0;
+                ws.w[k] = ws.dq[k] = 0.0;
         const double length = std::sqrt(len2);
+        ws.length = length;
         const double margin = options_.safetyMargin;
         const double minLen = length > 0.0 ? options_.minStep / length : kInf;  // min step in segment fraction
 
@@ -883,6 +995,15 @@ namespace ompl_grasp
                 rc[i] = rc[i + 1] + wj * b.R[i];
                 sb[i] = sb[i + 1] + wj * rc[i + 1];
             }
+            // K = sum_j w_j (2 W_<j R_j + sum_{k >= j} w_k R_k), W_<j = sum of w over the joints before j
+            double K = 0.0, before = 0.0;
+            for (int i = 0; i < k; ++i)
+            {
+                const double wj = ws.w[b.dofs[i]];
+                K += wj * (2.0 * before * b.R[i] + rc[i]);
+                before += wj;
+            }
+            ws.segK[bi] = K;
         }
 
         auto makeNode = [&](double t) {
@@ -902,7 +1023,9 @@ namespace ompl_grasp
                     ws.hand = ws.hand1;
                 else
                     ws.hand = ws.hand0 + t * (ws.hand1 - ws.hand0);
+                n.hand = ws.hand;
             }
+            n.q = ws.q;
             placeNode(*scene_, m, ws, n);
             return i;
         };
@@ -913,8 +1036,16 @@ namespace ompl_grasp
             ws.freeNodes.push_back(i);
         const int n0 = makeNode(0.0);
         ws.nodes[n0].refs = 1;
+        if (carryEnd)
+        {
+            // the previous segment ended here: its clearance bounds at that configuration hold as they are
+            Node &n = ws.nodes[n0];
+            std::swap(n.lb, ws.endLb);
+            std::swap(n.dist, ws.endDist);
+            std::swap(n.level, ws.endLevel);
+        }
         const int n1 = makeNode(1.0);
-        ws.nodes[n1].refs = 1;
+        ws.nodes[n1].refs = 2;  // kept to the end: its bounds are handed to a segment that starts here
         const int np = static_cast<int>(m.pairs.size());
         ws.pairStack.resize(np);
         for (int p = 0; p < np; ++p)
@@ -961,32 +1092,46 @@ namespace ompl_grasp
                 for (int level = kSphereBound; level <= kPlaneBound && !covered; ++level)
                 {
                     ensureLevel(*scene_, m, ws, na, p, level, margin);
-                    if (len > 0.0 && reach(m, ws, na, p, margin) >= len)
+                    if (len > 0.0 && coveredFrom(m, ws, na, p, len, margin))
                     {
                         covered = true;  // from a alone: b's bound is not needed
                         break;
                     }
                     ensureLevel(*scene_, m, ws, nb, p, level, margin);
+                    if (len > 0.0 && coveredFrom(m, ws, nb, p, len, margin))
+                    {
+                        covered = true;
+                        break;
+                    }
                     ra = reach(m, ws, na, p, margin);
                     rb = reach(m, ws, nb, p, margin);
                     covered = ra + rb >= len && (len > 0.0 || ra > 0.0);
                 }
                 if (covered)
                     continue;
-                const Event ea = ensureLevel(*scene_, m, ws, na, p, kExactBound, margin);
-                if (ea != Event::None)
+                // A distance query at an end only when its plane bound may be far off: it proves nothing (a
+                // possible contact) or its direction is not from a query of this segment near this piece (a
+                // direction from a nearby query gives nearly the distance; the query would mostly be wasted).
+                if (exactWorthIt(m, ws, na, p, len, margin))
                 {
-                    fail(eventStatus(ea), na.t, p);
-                    break;
+                    const Event ea = ensureLevel(*scene_, m, ws, na, p, kExactBound, margin);
+                    if (ea != Event::None)
+                    {
+                        fail(eventStatus(ea), na.t, p);
+                        break;
+                    }
+                    ra = reach(m, ws, na, p, margin);
                 }
-                const Event eb = ensureLevel(*scene_, m, ws, nb, p, kExactBound, margin);
-                if (eb != Event::None)
+                if (exactWorthIt(m, ws, nb, p, len, margin))
                 {
-                    fail(eventStatus(eb), nb.t, p);
-                    break;
+                    const Event eb = ensureLevel(*scene_, m, ws, nb, p, kExactBound, margin);
+                    if (eb != Event::None)
+                    {
+                        fail(eventStatus(eb), nb.t, p);
+                        break;
+                    }
+                    rb = reach(m, ws, nb, p, margin);
                 }
-                ra = reach(m, ws, na, p, margin);
-                rb = reach(m, ws, nb, p, margin);
                 if (ra + rb >= len && (len > 0.0 || ra > 0.0))
                     continue;
                 ws.pairStack.push_back(p);
@@ -1038,6 +1183,14 @@ namespace ompl_grasp
             out.lastValid = std::max(0.0, std::min(na.t + prefix, out.failureTime));
             if (len <= 0.0)
                 out.lastValid = 0.0;
+        }
+
+        {
+            Node &n = ws.nodes[n1];
+            std::swap(n.lb, ws.endLb);
+            std::swap(n.dist, ws.endDist);
+            std::swap(n.level, ws.endLevel);
+            ws.endValid = !hand0;
         }
 
         switch (out.status)
