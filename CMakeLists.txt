@@ -40,6 +40,7 @@ set(OMPL_GRASP_SOURCES
   validity/ArmValidityChecker.cpp
   validity/CertifiedMotionValidator.cpp
   validity/grasp_quality.cpp
+  validity/AttachedObject.cpp
   validity/grasp_quality_lp.cpp
   validity/grasp_quality_simplex.cpp
   validity/grasp_quality_epsilon.cpp
@@ -50,6 +51,7 @@ set(OMPL_GRASP_SOURCES
   goals/ApproachRules.cpp
   goals/GraspGoalRegion.cpp
   ompl_plugins/GraspProblem.cpp
+  goals/PostGraspMotion.cpp
   ompl_plugins/GraspApproach.cpp
   ompl_plugins/BiGraspRRT.cpp
   ompl_plugins/GraspRRT.cpp

@@ -132,6 +132,7 @@ int main(int argc, char **argv)
         }
 
         GraspProblem problem(tools::makeProblemConfig(opt));
+        problem.requireStartState();
         auto &ss = problem.simpleSetup();
         const GraspGoalRegionPtr &region = problem.goalRegion();
 

@@ -148,6 +148,13 @@ namespace ompl_grasp
         if (!std::isfinite(minQuality))
             throwError("GraspGoalRegion::setAcceptance: min_quality must be finite");
         createGraspScorer(scorer);  // validates the name
+        postGrasp_ = options_.postGrasp;
+        if (options_.liftCheckHeight > 0.0)
+        {
+            postGrasp_.liftHeight = options_.liftCheckHeight;
+            postGrasp_.minLiftHeight = std::min(postGrasp_.minLiftHeight, postGrasp_.liftHeight);
+            postGrasp_.validate();
+        }
         if (scorer == options_.scorer && minQuality == options_.grasp.minScore && minContacts == options_.grasp.minContacts)
             return;
         options_.scorer = scorer;
@@ -686,6 +693,7 @@ namespace ompl_grasp
             ++at;
         if (at >= cap)
             return;
+            local.lastRejection = td.postGrasp.reason;  // e.g. "no clearance to lift: ..."
         if (list.size() < cap)
             list.emplace_back();
         for (std::size_t i = list.size() - 1; i > at; --i)
@@ -695,39 +703,17 @@ namespace ompl_grasp
 
     bool GraspGoalRegion::liftFeasible(ThreadData &td, const ArmVector &q, const Eigen::VectorXd &qHand) const
     {
-        constexpr int kSteps = 5;
-        constexpr double kResolution = 0.01;  // rad between checked states
         const RobotModel &model = *scene_->robot();
-        armForwardKinematics(model, td.robot, q);
-        const Eigen::Isometry3d X_WG0 = td.robot.X_WL[model.graspFrame()];
-        ArmVector prev = q;
-        for (int k = 1; k <= kSteps; ++k)
-        {
-            IkRequest req;
-            req.X_WF = X_WG0;
-            req.X_WF.translation().z() += options_.liftCheckHeight * k / kSteps;
-            req.seed = &prev;
-            req.maxAttempts = 1;  // from the previous step only: the arm stays on its IK branch
-            req.reach = &reach_;
-            if (options_.analyticIk && analytic_.valid)
-            {
-                req.analytic = &analytic_;
-                req.maxSeedDistance = 0.5;  // rad per step (liftCheckHeight / 5): the same branch, no reconfiguration
-            }
-            IkResult res;
-            if (!solveIk(model, td.robot, req, td.rng, res))
-                return false;
-            const ArmVector d = res.q - prev;
-            const int n = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().maxCoeff() / kResolution)));
-            for (int i = 1; i <= n; ++i)
-            {
-                const ArmVector qi = prev + d * (static_cast<double>(i) / n);
-                if (!model.withinArmLimits(qi) || inCollision(*liftScene_, td.liftCollision, qi, qHand))
-                    return false;
-            }
-            prev = res.q;
-        }
-        return true;
+        attachObject(*liftScene_, td.liftCollision, targetIndex_, static_cast<int>(model.graspFrame()), q, qHand,
+                     postGrasp_.attach, td.held);
+        PostGraspContext context;
+        context.scene = liftScene_.get();
+        context.held = &td.held;
+        context.reach = &reach_;
+        context.analytic = options_.analyticIk && analytic_.valid ? &analytic_ : nullptr;
+        PostGraspOptions o = postGrasp_;
+        o.thin = false;  // feasibility only: the execution plans its own (thinned) waypoints
+        return planPostGrasp(context, td.liftCollision, td.robot, td.rng, q, qHand, o, td.postGrasp);
     }
 
     bool GraspGoalRegion::findGrasp(Grasp &grasp, const std::function<bool()> &interrupted,

@@ -1,5 +1,6 @@
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -50,18 +51,34 @@ namespace ompl_grasp
         ss_->setStateValidityChecker(checker_);
         ss_->setGoal(goal_);
 
-        if (config_.start)
-        {
-            if (config_.start->size() != static_cast<std::size_t>(kArmDof))
-                throwError("GraspProblem: Config::start: expected ", kArmDof, " values, got ", config_.start->size());
-        }
+        if (config_.start && config_.start->size() != static_cast<std::size_t>(kArmDof))
+            throwError("GraspProblem: Config::start: expected ", kArmDof, " values, got ", config_.start->size());
         const std::vector<double> *start = config_.start ? &*config_.start : (scene_.start ? &*scene_.start : nullptr);
-        if (!start)
-            throwError(config_.scene, ": no start configuration (set Config::start or ompl_grasp.start in the scene)");
-        ArmVector q;
-        for (int i = 0; i < kArmDof; ++i)
-            q[i] = (*start)[i];
-        setStartState(q);
+        if (start)
+        {
+            ArmVector q;
+            for (int i = 0; i < kArmDof; ++i)
+                q[i] = (*start)[i];
+            setStartState(q);
+        }
+    }
+
+    bool GraspProblem::hasStartState() const
+    {
+        return ss_->getProblemDefinition()->getStartStateCount() > 0;
+    }
+
+    ArmVector GraspProblem::startState() const
+    {
+        requireStartState();
+        return ArmStateSpace::toArm(ss_->getProblemDefinition()->getStartState(0));
+    }
+
+    void GraspProblem::requireStartState() const
+    {
+        if (!hasStartState())
+            throwError(config_.scene, ": no start configuration (set Config::start, ompl_grasp.start in the scene, "
+                       "GraspProblem::setStartState or SimpleSetup::setStartState)");
     }
 
     void GraspProblem::setStartState(const ArmVector &q)
@@ -80,7 +97,6 @@ namespace ompl_grasp
         CollisionReport report;
         if (!checker_->isValid(q, &report))
             throwError("GraspProblem: start state in collision: ", report.describe(*collision_));
-        start_ = q;
         ompl::base::ScopedState<> s(space_);
         ArmStateSpace::copyFromArm(q, s.get());
         ss_->clearStartStates();
@@ -165,6 +181,39 @@ namespace ompl_grasp
         }
         si->freeState(pre);
         return path;
+    }
+
+    PostGraspMotion GraspProblem::postGraspMotion(const GraspResult &grasp) const
+    {
+        PostGraspOptions o = config_.goal.postGrasp;
+        o.liftHeight = config_.goal.liftCheckHeight > 0.0 ? config_.goal.liftCheckHeight : 0.1;
+        o.minLiftHeight = std::min(o.minLiftHeight, o.liftHeight);
+        return postGraspMotion(grasp, o);
+    }
+
+    PostGraspMotion GraspProblem::postGraspMotion(const GraspResult &grasp, const PostGraspOptions &options) const
+    {
+        PostGraspMotion motion;
+        if (!grasp.valid)
+        {
+            motion.reason = "no valid grasp: " + grasp.reason;
+            return motion;
+        }
+        options.validate();
+        const auto scene = collision_->withObjectMode(config_.target, ObjectMode::Ignored);
+        CollisionData cd(*scene);
+        RobotData rd(*model_);
+        const AttachedObject held = attachObject(*scene, cd, scene->objectIndex(config_.target),
+                                                 static_cast<int>(model_->graspFrame()), grasp.graspState,
+                                                 grasp.handJoints, options.attach);
+        PostGraspContext context;
+        context.scene = scene.get();
+        context.held = &held;
+        context.reach = &goal_->armReach();
+        context.analytic = &goal_->analyticIk();
+        ompl::RNG rng(1);  // unused: every IK step is seeded, without restarts
+        planPostGrasp(context, cd, rd, rng, grasp.graspState, grasp.handJoints, options, motion);
+        return motion;
     }
 
     void GraspProblem::clear()

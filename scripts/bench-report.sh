@@ -2,7 +2,8 @@
 # Turn an ompl_grasp_benchmark log into an SQLite database and a PDF of plots (ompl_benchmark_statistics), print
 # a per-planner table: runs, success rate, median / p95 plan time, median breakdown, grasp quality, execution
 # duration, median solve() time (time_solve, when the log has it) (and the physics pass rate of a --validate-physics log), and draw a summary PNG: success rate bars,
-# plan time box plot, stacked median breakdown bars (time_rrt, time_approach, time_scoring, time_ik).
+# plan time box plot (log axis, median labelled), median breakdown bars (time_rrt, time_approach, time_scoring,
+# time_ik; grouped on a log axis, the sum labelled).
 #
 #   scripts/bench-report.sh FILE.log     -> FILE.db, FILE.pdf, FILE.png, table on stdout
 #
@@ -127,16 +128,30 @@ a1.set_yticks(range(0, 101, 20))
 a1.set_ylabel("%")
 a1.set_title("success rate")
 a1.legend(loc="upper center", ncol=2, fontsize=8)
-a2.boxplot([p["times"] or [0.0] for p in planners], positions=x)
-a2.set_ylabel("plan time (s)")
+# log axes: GraspRRT's 0.1-1 s and the others' milliseconds in one picture (a linear axis flattens the fast ones)
+floor = 1e-5  # s; an impossible 0 s time is drawn at this floor
+a2.boxplot([[max(t, floor) for t in p["times"]] or [floor] for p in planners], positions=x)
+a2.set_yscale("log")
+a2.set_ylabel("plan time (s, log)")
 a2.set_title("plan time (all runs)")
-bottom = [0.0] * len(planners)
-for key, label in parts:
+for i, p in enumerate(planners):
+    if p["times"]:
+        m = statistics.median(p["times"])
+        a2.annotate(f"{m * 1e3:.3g} ms", (i, max(m, floor)), textcoords="offset points", xytext=(14, 0),
+                    fontsize=7, va="center")
+# grouped (not stacked) bars on a log axis: every component stays visible; the label is the median total
+bw = 0.8 / len(parts)
+for k, (key, label) in enumerate(parts):
     v = [med(p["ok"], key) or 0.0 for p in planners]
-    a3.bar(x, v, 0.6, bottom=bottom, label=label)
-    bottom = [s + t for s, t in zip(bottom, v)]
-a3.set_ylabel("median time (s)")
-a3.set_title("median breakdown (solved runs)")
+    a3.bar([i - 0.4 + bw * (k + 0.5) for i in x], [max(t, floor) if t > 0 else 0.0 for t in v], bw, label=label)
+for i, p in enumerate(planners):
+    total = sum(med(p["ok"], key) or 0.0 for key, _ in parts)
+    if total > 0:
+        a3.annotate(f"{total * 1e3:.3g} ms", (i, total), textcoords="offset points", xytext=(0, 4), fontsize=7,
+                    ha="center")
+a3.set_yscale("log")
+a3.set_ylabel("median time (s, log)")
+a3.set_title("median breakdown (solved runs; label: sum)")
 a3.legend(fontsize=8)
 for a in (a1, a2, a3):
     a.set_xticks(x)

@@ -10,9 +10,13 @@ build="${OMPL_GRASP_BUILD_DIR:-$root/build}"
 out="${OMPL_GRASP_DEMO_DIR:-$build/demo}"
 "$root/scripts/install-deps.sh"
 if [ ! -f "$build/CMakeCache.txt" ]; then
+  echo "== configuring the build in $build (cmake)"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE:-Release}" >/dev/null
 fi
-cmake --build "$build" -j2 --target ompl_grasp_plan ompl_grasp_benchmark >/dev/null
+# The build's own progress lines ("[ 42%] Building CXX object ..."): a first build takes a few minutes.
+echo "== building ompl_grasp_plan and ompl_grasp_benchmark in $build"
+cmake --build "$build" -j2 --target ompl_grasp_plan ompl_grasp_benchmark
+echo
 mkdir -p "$out"
 robot="$root/robots/wam7_bh280.urdf"
 scene="$root/scenes/motion_bench_maker/table.yaml"

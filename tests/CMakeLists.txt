@@ -28,11 +28,13 @@ ompl_grasp_add_test(test_certified_motion_alloc validity/test_certified_motion_a
 ompl_grasp_add_test(test_goals
   goals/test_primitives.cpp
   goals/test_approach_rules.cpp
-  goals/test_goal_region.cpp)
+  goals/test_goal_region.cpp
+  goals/test_post_grasp.cpp)
 ompl_grasp_add_test(test_ompl_plugins
   ompl_plugins/test_time_parameterization.cpp
   ompl_plugins/test_path_shortcut.cpp
-  ompl_plugins/test_planners.cpp)
+  ompl_plugins/test_planners.cpp
+  ompl_plugins/test_problem_start.cpp)
 
 # scripts/run-benchmarks.sh rejects bad run counts before building anything
 add_test(NAME run_benchmarks_bad_arguments

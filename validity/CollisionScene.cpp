@@ -95,6 +95,15 @@ namespace ompl_grasp
             return "no collision";
         const auto &links = scene.robot()->links();
         std::ostringstream os;
+        if (heldObject >= 0)
+        {
+            os << "held object '" << scene.objects()[heldObject].id << "' collides with ";
+            if (object >= 0)
+                os << "object '" << scene.objects()[object].id << "'";
+            else
+                os << "link '" << links[linkA].name << "'";
+            return os.str();
+        }
         if (selfCollision)
             os << "self-collision between links '" << links[linkA].name << "' and '" << links[linkB].name << "'";
         else

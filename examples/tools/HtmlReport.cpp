@@ -243,6 +243,20 @@ namespace ompl_grasp
                 for (std::size_t k = 0; k < record.treePoints.size(); ++k)
                     if (!finite3(record.treePoints[k]))
                         throwError(pre, "treePoints[", k, "]: must be finite");
+                for (std::size_t k = 0; k < record.foundGrasps.size(); ++k)
+                {
+                    const FoundGrasp &f = record.foundGrasps[k];
+                    if (!finitePose(f.X_WG))
+                        throwError(pre, "foundGrasps[", k, "].X_WG: pose must be finite");
+                    for (std::size_t h = 0; h < f.hand.size(); ++h)
+                    {
+                        if (f.hand[h].first >= record.links.size())
+                            throwError(pre, "foundGrasps[", k, "].hand[", h, "]: link index ", f.hand[h].first,
+                                       " not below links.size() ", record.links.size());
+                        if (!finitePose(f.hand[h].second))
+                            throwError(pre, "foundGrasps[", k, "].hand[", h, "]: pose must be finite");
+                    }
+                }
             }
 
             /** Indices of the trajectory samples embedded in the page: the first, then each sample at least
@@ -268,6 +282,7 @@ namespace ompl_grasp
                 std::string out;
                 out.reserve(1 << 16);
                 out += "{\"target\":" + jsonString(record.target);
+                out += std::string(",\"success\":") + (record.success ? "true" : "false");
 
                 // scene objects
                 out += ",\"objects\":[";
@@ -372,6 +387,24 @@ namespace ompl_grasp
                 }
                 out += "]}";
 
+                // grasps a failed run found: grasp frame and the closed hand's primitives (by link index)
+                out += ",\"found\":[";
+                for (std::size_t k = 0; k < record.foundGrasps.size(); ++k)
+                {
+                    const FoundGrasp &f = record.foundGrasps[k];
+                    if (k)
+                        out += ',';
+                    out += "{\"X\":" + jsonPose(f.X_WG) + ",\"quality\":" + jsonNumberOrNull(f.quality) + ",\"hand\":[";
+                    for (std::size_t h = 0; h < f.hand.size(); ++h)
+                    {
+                        if (h)
+                            out += ',';
+                        out += "{\"i\":" + std::to_string(f.hand[h].first) + ",\"X\":" + jsonPose(f.hand[h].second) + "}";
+                    }
+                    out += "]}";
+                }
+                out += ']';
+
                 // tree points (1e-4 m units), thinned with a fixed stride above kMaxTreePoints
                 const std::size_t n = record.treePoints.size();
                 const std::size_t stride = n > kMaxTreePoints ? (n + kMaxTreePoints - 1) / kMaxTreePoints : 1;
@@ -426,6 +459,9 @@ namespace ompl_grasp
                 out += row("robot", htmlEscape(record.robot));
                 out += row("scene", htmlEscape(record.scene));
                 out += row("target", htmlEscape(record.target));
+                if (!record.success)
+                    out += row("grasps found", std::to_string(record.foundGrasps.size()) +
+                                                   (record.foundGrasps.empty() ? "" : " (drawn as blue hands)"));
                 out += row("planner", htmlEscape(record.planner));
                 out += row("seed", std::to_string(record.seed));
                 out += row("time limit", seconds(record.timeLimit));
@@ -637,7 +673,9 @@ window.onerror = function (message) {
     D.objects.forEach(function (o) {
         var isTarget = o.id === D.target;
         o.prims.forEach(function (p) {
-            var mesh = new THREE.Mesh(geometryFor(p.t, p.d), material(isTarget ? 0xe8833a : 0xa7b1bd, 1));
+            // a failed plan shows the obstacles translucent, so that a target inside a cage or a shelf is seen
+            var mesh = new THREE.Mesh(geometryFor(p.t, p.d),
+                                      material(isTarget ? 0xe8833a : 0xa7b1bd, isTarget || D.success ? 1 : 0.35));
             mesh.position.fromArray(p.X.p);
             mesh.quaternion.fromArray(p.X.q);
             mesh.name = o.id;
@@ -714,6 +752,37 @@ window.onerror = function (message) {
         graspGroup.add(axes);
     }
 
+    // failed plan: the target marked (a box around it and an arrow down onto it), the grasps found as ghost hands
+    if (!D.success) {
+        var targetBox = new THREE.Box3();
+        objectGroup.children.forEach(function (m) { if (m.name === D.target) targetBox.union(tmpBox.setFromObject(m)); });
+        if (!targetBox.isEmpty()) {
+            var marker = new THREE.Box3Helper(targetBox.clone().expandByScalar(0.01), 0xd62728);
+            marker.name = 'target-marker';
+            scene.add(marker);
+            var top = targetBox.getCenter(new THREE.Vector3());
+            top.z = targetBox.max.z + 0.02;
+            var arrowLen = Math.max(0.1, targetBox.getSize(new THREE.Vector3()).length());
+            scene.add(new THREE.ArrowHelper(new THREE.Vector3(0, 0, -1), top.clone().add(new THREE.Vector3(0, 0, arrowLen)),
+                                            arrowLen, 0xd62728, 0.04, 0.025));
+        }
+        var ghost = material(0x2a7fd4, 0.35);
+        D.found.forEach(function (f) {
+            f.hand.forEach(function (h) {
+                var l = D.links[h.i];
+                var m = new THREE.Mesh(geometryFor(l.t, l.d), ghost);
+                m.position.fromArray(h.X.p);
+                m.quaternion.fromArray(h.X.q);
+                m.name = 'found-grasp';
+                graspGroup.add(m);
+            });
+            var a = new THREE.AxesHelper(0.04);
+            a.position.fromArray(f.X.p);
+            a.quaternion.fromArray(f.X.q);
+            graspGroup.add(a);
+        });
+    }
+
     // planner tree: grasp-frame positions
     var treeObject = null;
     if (D.tree.length) {
@@ -734,7 +803,9 @@ window.onerror = function (message) {
     grid.position.set(Math.round(center.x), Math.round(center.y), 0);
     scene.add(grid);
     scene.add(new THREE.AxesHelper(0.2));
-    camera.position.copy(center).add(new THREE.Vector3(1.1, -1.5, 0.9).normalize().multiplyScalar(radius * 2.3));
+    // outside the bounding sphere of everything drawn (objects and robot), far enough for the 45 deg view to hold it
+    camera.position.copy(center).add(new THREE.Vector3(1.1, -1.5, 0.9).normalize()
+                                     .multiplyScalar(radius / Math.sin(Math.PI / 8) * 1.05));
     camera.near = radius / 200; camera.far = radius * 50; camera.updateProjectionMatrix();
     var controls = new THREE.OrbitControls(camera, renderer.domElement);
     controls.target.copy(center);

@@ -28,6 +28,10 @@ namespace ompl_grasp
               the normal, which points into the object (the arrow tip is at the contact),
             - the planner tree (record.treePoints, positions of the grasp frame in W) as points; more than
               20000 points are thinned with a fixed stride (the panel says how many are shown),
+            - for a failed plan (record.success false): the obstacles translucent, the target marked (a box
+              around it, an arrow onto it), the robot at its start state when record.links has one pose each,
+              and the grasps the goal region found (record.foundGrasps) as translucent hands with their grasp
+              frames, so the page shows why no path was found; the view frames the objects and the robot,
             - a side panel: success/reason, robot, scene, target, planner, seed, plan time (s) with a stacked
               bar of its breakdown (RRT, approach, scoring, IK, other), grasp quality and scorer, contact
               count, path length (rad), execution duration vs its lower bound (s), physics result if run.
@@ -45,7 +49,7 @@ namespace ompl_grasp
             Throws ompl_grasp::Error (message naming the field, e.g. "PlanRecord.links[2].X_WS: expected 50
             poses (one per trajectory sample), got 49") for: a link pose count that breaks the rule above;
             a shape that fails ShapeSpec::validate(); a non-finite pose, contact position/normal, tree
-            point or sample time; sample times that decrease; three.js files that are missing or
+            point, found-grasp pose or sample time; a found-grasp link index not below links.size(); sample times that decrease; three.js files that are missing or
             unreadable; a \a path that cannot be written. */
         void writeHtmlReport(const PlanRecord &record, const std::string &path);
     }  // namespace tools

@@ -101,6 +101,16 @@ namespace ompl_grasp
                 lift.push_back(vec(q));
             j["lift"] = lift;
             j["lift_ok"] = r.liftOk;
+            Json retreat = Json::array(), raise = Json::array();
+            for (const ArmVector &q : r.retreat)
+                retreat.push_back(vec(q));
+            for (const ArmVector &q : r.raise)
+                raise.push_back(vec(q));
+            j["retreat"] = retreat;
+            j["raise"] = raise;
+            j["lift_height"] = r.liftHeight;
+            j["retreat_distance"] = r.retreatDistance;
+            j["raise_height"] = r.raiseHeight;
 
             const bool haveTrajectory = !r.trajectory.points.empty();
             j["execution_duration"] = haveTrajectory ? Json(r.executionDuration) : Json();

@@ -21,6 +21,16 @@ namespace ompl_grasp
             std::vector<Eigen::Isometry3d> X_WS;  ///< one per trajectory sample
         };
 
+        /** \brief A grasp the goal region found (drawn in the report of a failed plan): its grasp frame and the
+            hand's collision primitives at it, closed. */
+        struct FoundGrasp
+        {
+            Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+            double quality = 0.0;
+            /** \brief (index into PlanRecord::links, world pose of that primitive) for each hand primitive. */
+            std::vector<std::pair<std::size_t, Eigen::Isometry3d>> hand;
+        };
+
         /** \brief The outcome of one ompl_grasp_plan run. Filled by the planning tool; read by the writers. */
         struct PlanRecord
         {
@@ -51,6 +61,9 @@ namespace ompl_grasp
             // scene for drawing
             std::vector<SceneObject> objects;
             std::vector<LinkTrack> links;  ///< robot primitives along the trajectory (same sampling as trajectory.points)
+            /** \brief Grasps found by a failed run (best quality first, at most kMaxFoundGrasps); empty on success. */
+            std::vector<FoundGrasp> foundGrasps;
+            static constexpr std::size_t kMaxFoundGrasps = 12;
 
             // physics validation (filled by --validate-physics)
             bool physicsRan = false;
@@ -64,10 +77,13 @@ namespace ompl_grasp
             long goalRoots = 0;                ///< goal roots / grasps found during the solve
             double postTime = 0.0;             ///< s, wall time of path simplification, time parameterisation, lift IK
             bool approachVerified = false;     ///< the path ends pre-grasp -> grasp (straight approach verified)
-            bool liftOk = false;               ///< lift IK solved, lift free of obstacle contacts (target ignored)
+            bool liftOk = false;               ///< post-grasp motion planned, free with the target attached
             std::string executionNote;         ///< warnings about the execution trajectory (empty if none)
             std::size_t rawPathStates = 0;     ///< states of GraspProblem::executionPath() before simplification
             std::vector<ArmVector> lift;       ///< lift waypoints (rad), from the grasp state
+            std::vector<ArmVector> retreat;    ///< retreat waypoints (rad), from the lift's end (empty: none)
+            std::vector<ArmVector> raise;      ///< raise waypoints (rad), from the retreat's end (empty: none)
+            double liftHeight = 0.0, retreatDistance = 0.0, raiseHeight = 0.0;  ///< m
             std::vector<std::string> robotLinkNames;  ///< robot link names by link index (Contact::link)
         };
     }  // namespace tools

@@ -137,129 +137,6 @@ namespace ompl_grasp
                 return motor / speed;
             }
 
-            struct LiftContext
-            {
-                LiftContext(const RobotModel &m, double tol) : model(m), data(m), tolerance(tol)
-                {
-                }
-                const RobotModel &model;
-                RobotData data;
-                Eigen::Isometry3d X_WG0 = Eigen::Isometry3d::Identity();  ///< grasp frame at the grasp state
-                double tolerance;
-                double orientationTolerance = 1e-3;  ///< rad, of each IK waypoint
-                double orientationWeight = 1.0;      ///< weight of the orientation rows in the IK
-                double angleWeight = 1.0 / 20.0;     ///< m per rad in the deviation test
-                bool failed = false;
-                std::string reason;
-            };
-
-            /** IK for the grasp frame \a height m above the grasp pose, from \a seed (no random restarts, so the
-                arm stays on the seed's IK branch): damped least squares with the orientation rows weighted by
-                c.orientationWeight (1: keep the orientation; small: let the hand tilt where keeping it would run
-                into a joint limit). Converged when within 1e-4 m and c.orientationTolerance. */
-            bool liftIk(LiftContext &c, double height, const ArmVector &seed, ArmVector &q)
-            {
-                Eigen::Isometry3d target = c.X_WG0;
-                target.translation().z() += height;
-                const ArmVector &lo = c.model.armLower(), &hi = c.model.armUpper();
-                q = seed;
-                Jacobian6 J;
-                Eigen::Matrix<double, 6, 1> e;
-                const double w = c.orientationWeight;
-                for (int it = 0; it < 300; ++it)
-                {
-                    armForwardKinematics(c.model, c.data, q);
-                    e = poseError(framePose(c.data, c.model.graspFrame()), target);
-                    if (e.head<3>().norm() <= 1e-4 && e.tail<3>().norm() <= c.orientationTolerance)
-                        return true;
-                    computeFrameJacobian(c.model, c.data, c.model.graspFrame(), J);
-                    J.bottomRows<3>() *= w;
-                    e.tail<3>() *= w;
-                    // a joint at its limit that the step would push further out is taken out of the Jacobian
-                    // (else the clamp undoes the step every iteration and the IK stalls)
-                    ArmVector dq;
-                    for (int pass = 0; pass < kArmDof; ++pass)
-                    {
-                        const Eigen::Matrix<double, 6, 6> A =
-                            J * J.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity();
-                        dq = J.transpose() * A.ldlt().solve(e);
-                        bool locked = false;
-                        for (int j = 0; j < kArmDof; ++j)
-                            if ((q[j] <= lo[j] + 1e-9 && dq[j] < 0.0) || (q[j] >= hi[j] - 1e-9 && dq[j] > 0.0))
-                                if (J.col(j).squaredNorm() > 0.0)
-                                {
-                                    J.col(j).setZero();
-                                    locked = true;
-                                }
-                        if (!locked)
-                            break;
-                    }
-                    const double m = dq.cwiseAbs().maxCoeff();
-                    if (m > 0.05)
-                        dq *= 0.05 / m;
-                    q = (q + dq).cwiseMax(lo).cwiseMin(hi);
-                }
-                armForwardKinematics(c.model, c.data, q);
-                e = poseError(framePose(c.data, c.model.graspFrame()), target);
-                std::ostringstream os;
-                os << "lift IK failed at " << height << " m (error " << e.head<3>().norm() * 1000 << " mm, "
-                   << e.tail<3>().norm() << " rad)";
-                c.reason = os.str();
-                return false;
-            }
-
-            /** Largest deviation of the grasp frame from the vertical lift line along the straight joint-space
-                segment qa -> qb (position m + orientation rad / 20). */
-            double liftDeviation(LiftContext &c, const ArmVector &qa, const ArmVector &qb)
-            {
-                double worst = 0.0;
-                const int n = 8;
-                for (int k = 1; k < n; ++k)
-                {
-                    const ArmVector q = qa + (qb - qa) * (static_cast<double>(k) / n);
-                    armForwardKinematics(c.model, c.data, q);
-                    const Eigen::Isometry3d &X = framePose(c.data, c.model.graspFrame());
-                    const Eigen::Vector3d d = X.translation() - c.X_WG0.translation();
-                    const double lateral = std::hypot(d.x(), d.y());
-                    const double angle = Eigen::AngleAxisd(X.linear() * c.X_WG0.linear().transpose()).angle();
-                    worst = std::max(worst, std::max(lateral, angle * c.angleWeight));
-                }
-                return worst;
-            }
-
-            /** Lift waypoints from the grasp state: IK by continuation (kLiftSteps equal height steps, each
-                seeded from the previous solution, so the arm stays on one IK branch), then a greedy pass that keeps
-                only the waypoints needed for every straight joint-space segment to stay within the tolerance of
-                the vertical line. Appends after out.back() (the grasp state). */
-            void solveLift(LiftContext &c, double height, std::vector<ArmVector> &out)
-            {
-                constexpr int kLiftSteps = 10;
-                std::vector<ArmVector> chain{out.back()};
-                for (int k = 1; k <= kLiftSteps; ++k)
-                {
-                    ArmVector q;
-                    if (!liftIk(c, height * k / kLiftSteps, chain.back(), q))
-                    {
-                        c.failed = true;
-                        return;
-                    }
-                    chain.push_back(q);
-                }
-                std::size_t i = 0;
-                while (i + 1 < chain.size())
-                {
-                    std::size_t next = i + 1;
-                    for (std::size_t j = chain.size() - 1; j > i + 1; --j)
-                        if (liftDeviation(c, chain[i], chain[j]) <= c.tolerance)
-                        {
-                            next = j;
-                            break;
-                        }
-                    out.push_back(chain[next]);
-                    i = next;
-                }
-            }
-
             /** Turn the hand linearly in time from \a from to \a to over [t0, t1] within the transfer phase [0, T]
                 (held at \a from before t0, at \a to after t1): pieces and samples of [0, T] get that hand (a piece
                 across t0 or t1 moves its hand linearly between its ends: continuous, never faster). */
@@ -487,72 +364,33 @@ namespace ompl_grasp
                 ex.pathLength += d.norm();  // RealVectorStateSpace distance (L2)
             }
 
-            // lift: IK waypoints seeded from the grasp state, straight joint segments
-            LiftContext lc(model, options.liftTolerance);
-            armForwardKinematics(model, lc.data, qGrasp);
-            lc.X_WG0 = framePose(lc.data, model.graspFrame());
-            ex.lift.push_back(qGrasp);
+            // post-grasp motion (goals/PostGraspMotion.h): lift by the free height above, retreat out of a confined
+            // space, raise; the target attached to the hand and checked against the scene and the arm
+            ex.lift.assign(1, qGrasp);
             ex.liftOk = true;
             if (options.liftHeight > 0.0)
             {
-                solveLift(lc, options.liftHeight, ex.lift);
-                if (lc.failed)
+                PostGraspOptions po = problem.config().goal.postGrasp;
+                po.liftHeight = options.liftHeight;
+                po.minLiftHeight = std::min(po.minLiftHeight, po.liftHeight);
+                po.pathTolerance = options.liftTolerance;
+                GraspResult held = grasp;
+                held.graspState = qGrasp;
+                const PostGraspMotion motion = problem.postGraspMotion(held, po);
+                if (motion.ok)
                 {
-                    // keeping the orientation runs into a joint limit on this IK branch: let the hand tilt
-                    const std::string strict = lc.reason;
-                    lc.failed = false;
-                    lc.orientationTolerance = 0.35;
-                    lc.orientationWeight = 0.05;
-                    lc.angleWeight = 1.0 / 200.0;
-                    ex.lift.resize(1);
-                    solveLift(lc, options.liftHeight, ex.lift);
-                    if (!lc.failed)
-                    {
-                        double tilt = 0.0;
-                        for (const ArmVector &q : ex.lift)
-                        {
-                            armForwardKinematics(model, lc.data, q);
-                            const Eigen::Matrix3d R =
-                                framePose(lc.data, model.graspFrame()).linear() * lc.X_WG0.linear().transpose();
-                            tilt = std::max(tilt, Eigen::AngleAxisd(R).angle());
-                        }
-                        std::ostringstream os;
-                        os << "orientation-keeping " << strict << "; lifted with the hand tilting up to " << tilt
-                           << " rad; ";
-                        ex.reason += os.str();
-                    }
-                }
-                if (lc.failed)
-                {
-                    ex.liftOk = false;
-                    ex.lift.resize(1);
-                    ex.reason += lc.reason + "; the trajectory ends after closing";
+                    if (motion.lift.size() >= 2)
+                        ex.lift = motion.lift;
+                    ex.retreat = motion.retreat;
+                    ex.raise = motion.raise;
+                    ex.liftHeight = motion.liftHeight;
+                    ex.retreatDistance = motion.retreatDistance;
+                    ex.raiseHeight = motion.raiseHeight;
                 }
                 else
                 {
-                    // the closed hand holds the target: check the lift against the other objects only
-                    const auto liftScene = problem.collisionScene()->withObjectMode(problem.config().target,
-                                                                                     ObjectMode::Ignored);
-                    CollisionData cd(*liftScene);
-                    const double step = 0.01;  // rad
-                    for (std::size_t i = 0; i + 1 < ex.lift.size() && ex.liftOk; ++i)
-                    {
-                        const ArmVector d = ex.lift[i + 1] - ex.lift[i];
-                        const int n = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().maxCoeff() / step)));
-                        for (int k = 1; k <= n; ++k)
-                        {
-                            const ArmVector q = ex.lift[i] + d * (static_cast<double>(k) / n);
-                            CollisionReport report;
-                            if (!model.withinArmLimits(q) || inCollision(*liftScene, cd, q, grasp.handJoints, &report))
-                            {
-                                ex.liftOk = false;
-                                ex.reason += "lift leaves the joint limits or collides (" +
-                                             (report.collision ? report.describe(*liftScene) : std::string("limits")) +
-                                             "); ";
-                                break;
-                            }
-                        }
-                    }
+                    ex.liftOk = false;
+                    ex.reason += "post-grasp motion: " + motion.reason + "; the trajectory ends after closing; ";
                 }
             }
 
@@ -589,6 +427,10 @@ namespace ompl_grasp
                 builder.addArmPath({prefix.back(), qGrasp}, grasp.preshape, "approach");
                 builder.addHandMotion(grasp.preshape, grasp.handJoints, closeSpeed, "close");
                 builder.addArmPath(ex.lift, grasp.handJoints, "lift");
+                if (ex.retreat.size() >= 2)
+                    builder.addArmPath(ex.retreat, grasp.handJoints, "retreat");
+                if (ex.raise.size() >= 2)
+                    builder.addArmPath(ex.raise, grasp.handJoints, "raise");
                 return builder.build();
             };
             bool overlapped = false;
@@ -651,6 +493,45 @@ namespace ompl_grasp
                 forwardKinematics(model, data, p.q, p.hand);
                 for (std::size_t g = 0; g < geoms.size(); ++g)
                     record.links[g].X_WS.push_back(data.X_WL[geoms[g].link] * geoms[g].X_LS);
+            }
+        }
+
+        void fillFailureView(const GraspProblem &problem, PlanRecord &record)
+        {
+            const RobotModel &model = *problem.robotModel();
+            const auto &geoms = problem.collisionScene()->robotGeometries();
+            record.links.assign(geoms.size(), LinkTrack());
+            for (std::size_t g = 0; g < geoms.size(); ++g)
+            {
+                record.links[g].link = model.links()[geoms[g].link].name;
+                record.links[g].shape = geoms[g].shape;
+            }
+            RobotData data(model);
+            if (problem.hasStartState())
+            {
+                forwardKinematics(model, data, problem.startState(), problem.validityChecker()->handConfiguration());
+                for (std::size_t g = 0; g < geoms.size(); ++g)
+                    record.links[g].X_WS.push_back(data.X_WL[geoms[g].link] * geoms[g].X_LS);
+            }
+            const GraspGoalRegion &region = *problem.goalRegion();
+            std::vector<Grasp> grasps;
+            for (std::size_t i = 0; i < region.graspCount(); ++i)
+                grasps.push_back(region.grasp(i));
+            std::stable_sort(grasps.begin(), grasps.end(),
+                             [](const Grasp &a, const Grasp &b) { return a.quality > b.quality; });
+            if (grasps.size() > PlanRecord::kMaxFoundGrasps)
+                grasps.resize(PlanRecord::kMaxFoundGrasps);
+            record.foundGrasps.clear();
+            for (const Grasp &g : grasps)
+            {
+                FoundGrasp f;
+                f.X_WG = g.X_WG;
+                f.quality = g.quality;
+                forwardKinematics(model, data, g.q, g.handClosed);
+                for (std::size_t k = 0; k < geoms.size(); ++k)
+                    if (geoms[k].isHand)
+                        f.hand.emplace_back(k, data.X_WL[geoms[k].link] * geoms[k].X_LS);
+                record.foundGrasps.push_back(std::move(f));
             }
         }
 
@@ -760,6 +641,7 @@ namespace ompl_grasp
             if (options.validatePhysics && !physicsAvailable())
                 throwError(physicsUnavailableMessage());
             GraspProblem problem(makeProblemConfig(options));
+            problem.requireStartState();  // the tool plans at once: --start or the scene's start
             auto &ss = problem.simpleSetup();
             auto planner = makePlanner(options.planner, problem.spaceInformation());
             if (isGraspPlanner(options.planner) && !options.scorer.empty())
@@ -828,6 +710,7 @@ namespace ompl_grasp
                 if (ss.haveExactSolutionPath() && !r.grasp.reason.empty())
                     os << " (" << r.grasp.reason << ")";
                 r.reason = os.str();
+                fillFailureView(problem, r);
             }
             else
             {
@@ -839,6 +722,11 @@ namespace ompl_grasp
                 r.rawPathStates = ex.rawStates;
                 r.path = ex.path;
                 r.lift = ex.lift;
+                r.retreat = ex.retreat;
+                r.raise = ex.raise;
+                r.liftHeight = ex.liftHeight;
+                r.retreatDistance = ex.retreatDistance;
+                r.raiseHeight = ex.raiseHeight;
                 r.pathLength = ex.pathLength;
                 if (ex.ok)
                 {

@@ -94,9 +94,9 @@ namespace ompl_grasp
                 with the hand where it is then); if none is (or the transfer is too short) the turn is a separate
                 "preshape" phase at the pre-grasp. */
             bool overlapPreshape = true;
-            /** \brief The lift is solved by IK in 10 equal height steps (each seeded from the previous one); of
+            /** \brief The post-grasp motion is solved by IK in 1 cm steps (each seeded from the previous one); of
                 these waypoints only those are kept that are needed for every straight joint-space segment to keep
-                the grasp frame within this distance of the vertical line (m, or 20x this in rad of orientation). */
+                the grasp frame within this distance of the straight line (m, or 20x this in rad of orientation). */
             double liftTolerance = 5e-3;
             /** \brief Pass the real corners of the transfer in parabolic blends (CornerBlending) instead of
                 stopping at each: every blend is checked against the collision scene with the travel hand and,
@@ -114,12 +114,17 @@ namespace ompl_grasp
             bool ok = false;           ///< a trajectory was built (it may still carry a lift warning)
             std::string reason;        ///< why not / warnings
             bool approachVerified = false;  ///< GraspProblem::executionPath() found the pre-grasp connection
-            bool liftOk = false;       ///< lift IK solved and the lift is free of obstacle contacts (target ignored)
+            bool liftOk = false;       ///< the post-grasp motion (lift, retreat, raise) was planned and is free
             std::size_t rawStates = 0;  ///< states of the execution path before simplification
             std::vector<ArmVector> path;  ///< executed arm path: start ... pre-grasp, grasp (rad)
             std::vector<ArmVector> lift;  ///< lift waypoints, from the grasp state (rad)
+            std::vector<ArmVector> retreat;  ///< retreat waypoints from the lift's end (empty: no retreat)
+            std::vector<ArmVector> raise;    ///< raise waypoints from the retreat's end (empty: none)
+            double liftHeight = 0.0;       ///< m, of the lift
+            double retreatDistance = 0.0;  ///< m, of the retreat
+            double raiseHeight = 0.0;      ///< m, of the raise
             double pathLength = 0.0;   ///< rad, of path
-            Trajectory trajectory;     ///< phases transfer, preshape, approach, close, lift
+            Trajectory trajectory;     ///< phases transfer, preshape, approach, close, lift[, retreat, raise]
             double armMotionDuration = 0.0;  ///< s, transfer + approach (the arm motion before the grasp)
             double lowerBound = 0.0;   ///< s, their velocity-limited lower bound
             double seconds = 0.0;      ///< s, wall time spent here (simplification, parameterisation, IK)
@@ -134,17 +139,24 @@ namespace ompl_grasp
             the travel hand to the grasp's preshape during it when ExecutionOptions::overlapPreshape allows),
             "preshape" (the spread turn at the pre-grasp, zero length when done during the transfer), "approach" (straight stand-off to the grasp state), "close"
             (hand from the preshape to \a grasp.handJoints; duration from the finger motor: per finger proximal
-            travel plus the distal's travel after breakaway, at handSpeed), "lift" (liftHeight up along world z,
-            IK waypoints from the grasp state, checked against the other objects with the closed hand).
-            Randomness (simplifier) from ompl::RNG. A failed lift is not an error: liftOk is false and reason
-            says why (after an IK failure the lift phase is empty; a colliding lift is kept but flagged). Throws
-            ompl_grasp::Error only for invalid options. */
+            travel plus the distal's travel after breakaway, at handSpeed), then the post-grasp motion of
+            planPostGrasp() (goals/PostGraspMotion.h, with the problem's GraspGoalOptions::postGrasp and liftHeight):
+            "lift" (up along world z by the free height above, at most liftHeight), and where an obstacle above limits
+            it "retreat" (along -z of the grasp frame until the way up is free) and "raise" (up to liftHeight above
+            the grasp), all with the target attached to the hand and checked against the scene and the arm.
+            Randomness (simplifier) from ompl::RNG. A post-grasp motion that cannot be planned is not an error:
+            liftOk is false, the trajectory ends after closing and reason says why. Throws ompl_grasp::Error only
+            for invalid options. */
         Execution computeExecution(const GraspProblem &problem, const GraspResult &grasp,
                                    const ExecutionOptions &options = {});
 
         /** \brief Fill record.links (world pose of every robot collision primitive at every trajectory sample)
             from record.trajectory. */
         void fillLinkTracks(const GraspProblem &problem, PlanRecord &record);
+
+        /** \brief For a failed run: record.links with one pose each, the robot at its start state with the
+            travel hand (so the report draws it), and record.foundGrasps from the goal region's stored grasps. */
+        void fillFailureView(const GraspProblem &problem, PlanRecord &record);
 
         /** \brief Grasp-frame positions (world, m) of the vertices of \a planner's PlannerData. */
         std::vector<Eigen::Vector3d> treePoints(const GraspProblem &problem, const ompl::base::Planner &planner);

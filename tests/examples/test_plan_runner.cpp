@@ -434,6 +434,32 @@ TEST_F(PlanRunnerTest, UnreachableTargetFailsWithAReason)
     EXPECT_NE(r.reason.find("closest IK error"), std::string::npos) << r.reason;
     EXPECT_TRUE(r.trajectory.points.empty());
     EXPECT_NE(summaryText(r).find("success: no"), std::string::npos);
+    // the report draws the robot at its start state (one pose per primitive) and no grasps (none was found)
+    ASSERT_FALSE(r.links.empty());
+    for (const auto &link : r.links)
+        EXPECT_EQ(link.X_WS.size(), 1u) << link.link;
+    EXPECT_TRUE(r.foundGrasps.empty());
+}
+
+TEST_F(PlanRunnerTest, FailedPlanKeepsTheGraspsItFound)
+{
+    // a failed run whose goal region holds a grasp: the view lists it with the closed hand's primitives
+    PlanOptions o = tableOptions("BiGraspRRT");
+    GraspProblem problem(makeProblemConfig(o));
+    ompl::RNG::setSeed(1);
+    Grasp g;
+    ASSERT_TRUE(problem.goalRegion()->findGrasp(g));
+    problem.goalRegion()->addGrasp(g);
+    PlanRecord r;
+    fillFailureView(problem, r);
+    ASSERT_EQ(r.foundGrasps.size(), problem.goalRegion()->graspCount());
+    ASSERT_FALSE(r.foundGrasps.empty());
+    EXPECT_LT((r.foundGrasps[0].X_WG.translation() - g.X_WG.translation()).norm(), 1e-9);
+    EXPECT_FALSE(r.foundGrasps[0].hand.empty());
+    for (const auto &h : r.foundGrasps[0].hand)
+        EXPECT_LT(h.first, r.links.size());
+    for (const auto &link : r.links)
+        EXPECT_EQ(link.X_WS.size(), 1u);
 }
 
 TEST_F(PlanRunnerTest, OracleSolvesToTheKnownGrasp)

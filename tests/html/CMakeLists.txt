@@ -13,3 +13,8 @@ add_test(NAME html_report_chromium
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_html_chromium.sh
     $<TARGET_FILE:html_report_sample> ${CMAKE_CURRENT_BINARY_DIR}/chromium_check)
 set_tests_properties(html_report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The page of a failed plan (robot at its start, found grasps, target marker) also renders without errors.
+add_test(NAME html_report_chromium_failed
+  COMMAND bash -c "$<TARGET_FILE:html_report_sample> ${CMAKE_CURRENT_BINARY_DIR}/failed.html failed && bash ${CMAKE_CURRENT_SOURCE_DIR}/check_html_chromium.sh --page ${CMAKE_CURRENT_BINARY_DIR}/failed.html ${CMAKE_CURRENT_BINARY_DIR}/chromium_check_failed")
+set_tests_properties(html_report_chromium_failed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,7 +1,7 @@
 /* Writes the synthetic plan report page used by check_html_chromium.sh:
-   html_report_sample OUT.html [full|static|empty]
+   html_report_sample OUT.html [full|static|failed|empty]
    full (default): tests/html/sample_record.h; static: failed run without trajectory, robot drawn at one pose,
-   no grasp; empty: nothing to draw. */
+   no grasp; failed: the same with two found grasps drawn as hands; empty: nothing to draw. */
 #include <exception>
 #include <iostream>
 #include <string>
@@ -12,9 +12,10 @@
 int main(int argc, char **argv)
 {
     const std::string variant = argc == 3 ? argv[2] : "full";
-    if ((argc != 2 && argc != 3) || (variant != "full" && variant != "static" && variant != "empty"))
+    if ((argc != 2 && argc != 3) || (variant != "full" && variant != "static" && variant != "failed" &&
+                                       variant != "empty"))
     {
-        std::cerr << "usage: " << argv[0] << " OUT.html [full|static|empty]\n";
+        std::cerr << "usage: " << argv[0] << " OUT.html [full|static|failed|empty]\n";
         return 2;
     }
     try
@@ -29,6 +30,8 @@ int main(int argc, char **argv)
             for (auto &link : record.links)
                 link.X_WS.resize(1);
         }
+        if (variant == "failed")
+            record.foundGrasps = ompl_grasp_test::sampleFoundGrasps(record);
         if (variant == "empty")
         {
             record.objects.clear();

@@ -153,6 +153,26 @@ namespace ompl_grasp_test
         }
         return r;
     }
+    /** Two grasps of the sample can for a failed record: the record's last-sample poses of its palm and fingers
+        (links 3..6) moved 5 cm to either side. */
+    inline std::vector<ompl_grasp::tools::FoundGrasp> sampleFoundGrasps(const ompl_grasp::tools::PlanRecord &record)
+    {
+        std::vector<ompl_grasp::tools::FoundGrasp> out;
+        for (double dy : {-0.05, 0.05})
+        {
+            ompl_grasp::tools::FoundGrasp f;
+            f.X_WG = pose(0.85, dy, 0.8);
+            f.quality = 0.05 + dy;
+            for (std::size_t i = 3; i < 7 && i < record.links.size(); ++i)
+            {
+                Eigen::Isometry3d X = record.links[i].X_WS.empty() ? Eigen::Isometry3d::Identity() : record.links[i].X_WS.back();
+                X.translation().y() += dy;
+                f.hand.emplace_back(i, X);
+            }
+            out.push_back(f);
+        }
+        return out;
+    }
 }  // namespace ompl_grasp_test
 
 #endif

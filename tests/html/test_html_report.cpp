@@ -255,6 +255,30 @@ TEST(HtmlReport, WithoutTrajectoryDrawsStaticRobotOrNone)
     EXPECT_TRUE(contains(html, "<th>contacts</th><td>0</td>"));
 }
 
+TEST(HtmlReport, FailedPlanShowsRobotTargetAndFoundGrasps)
+{
+    PlanRecord r = ompl_grasp_test::sampleRecord();
+    r.success = false;
+    r.reason = "found 2 grasp(s) but no collision-free path to one";
+    r.trajectory = ompl_grasp::Trajectory();
+    r.grasp = ompl_grasp::GraspResult();
+    for (auto &link : r.links)
+        link.X_WS.resize(1);
+    r.foundGrasps = ompl_grasp_test::sampleFoundGrasps(r);
+    const std::string html = writeAndRead(r, "failed.html");
+    EXPECT_TRUE(contains(html, "\"success\":false"));
+    EXPECT_TRUE(contains(html, "\"frames\":{\"t\":[0],\"drawn\":[1,1,1,1,1,1,1],\"pose\":["));
+    EXPECT_TRUE(contains(html, "\"found\":[{\"X\":"));
+    EXPECT_TRUE(contains(html, "\"hand\":[{\"i\":3,"));
+    EXPECT_TRUE(contains(html, "<th>grasps found</th><td>2 (drawn as blue hands)</td>"));
+    EXPECT_TRUE(contains(html, "target-marker"));
+    // a successful page has no found grasps and says so
+    const std::string ok = writeAndRead(ompl_grasp_test::sampleRecord(), "ok.html");
+    EXPECT_TRUE(contains(ok, "\"success\":true"));
+    EXPECT_TRUE(contains(ok, "\"found\":[]"));
+    EXPECT_FALSE(contains(ok, "<th>grasps found</th>"));
+}
+
 TEST(HtmlReport, StringsCannotBreakOutOfTheScript)
 {
     PlanRecord r = ompl_grasp_test::sampleRecord();
@@ -375,6 +399,19 @@ TEST(HtmlReport, BadRecordThrowsNamingTheField)
         PlanRecord r = good;
         r.treePoints[10].y() = kNaN;
         EXPECT_ERROR_MATCHES(writeHtmlReport(r, out), "PlanRecord.treePoints\\[10\\]: must be finite");
+    }
+    {
+        PlanRecord r = good;
+        r.foundGrasps = ompl_grasp_test::sampleFoundGrasps(r);
+        r.foundGrasps[1].hand[2].first = 99;
+        EXPECT_ERROR_MATCHES(writeHtmlReport(r, out),
+                             "PlanRecord.foundGrasps\\[1\\].hand\\[2\\]: link index 99 not below links.size\\(\\) 7");
+    }
+    {
+        PlanRecord r = good;
+        r.foundGrasps = ompl_grasp_test::sampleFoundGrasps(r);
+        r.foundGrasps[0].X_WG.translation().z() = kNaN;
+        EXPECT_ERROR_MATCHES(writeHtmlReport(r, out), "PlanRecord.foundGrasps\\[0\\].X_WG: pose must be finite");
     }
     std::ifstream never(out);
     EXPECT_FALSE(never.good()) << "no file is written for a bad record";

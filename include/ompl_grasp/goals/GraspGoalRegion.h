@@ -14,6 +14,7 @@
 
 #include "ompl_grasp/detail/PerThread.h"
 #include "ompl_grasp/goals/ApproachRules.h"
+#include "ompl_grasp/goals/PostGraspMotion.h"
 #include "ompl_grasp/goals/Primitive.h"
 #include "ompl_grasp/state_spaces/IkSolver.h"
 #include "ompl_grasp/validity/GraspValidityChecker.h"
@@ -104,15 +105,16 @@ namespace ompl_grasp
             top with the fingertips. Closing still rejects fingers that stop at the obstacle
             (GraspValidityOptions::rejectObstacleContact). */
         double obstacleStopDistance = 0.02;
-        /** \brief The grasp must be liftable (m, >= 0; 0 disables): the grasp frame raised vertically by this much
-            in 5 equal steps, each solved by IK from the previous step's configuration (no random restarts, the
-            orientation kept within 1e-2 rad), every step and the straight joint-space motion between steps
-            (checked every 0.01 rad) inside the joint limits and collision-free with the closed hand, the target
-            counted as held (ignored). Default 0.1 m, the lift ompl_grasp_plan executes. It rejects about one
-            grasp in four on the bookshelf scene (the shelf above) and one in twenty on the table scene (the elbow
-            meets a box), and costs about 0.1 ms per checked grasp. */
+        /** \brief The grasp must be liftable (m, >= 0; 0 disables): the post-grasp motion of planPostGrasp()
+            (goals/PostGraspMotion.h) with postGrasp's settings and this lift height: a vertical lift by the free
+            height above (at least postGrasp.minLiftHeight), then, when an obstacle limits it, a retreat along -z of
+            the grasp frame and a raise to this height above the grasp, with the target attached to the hand and
+            checked against the scene and the arm. Default 0.1 m, the height ompl_grasp_plan's execution ends at. */
         double liftCheckHeight = 0.1;
         /** \brief Grasps with fewer contacts than this are passed over until the fallback (fallbackAttempts) is
+        /** \brief Settings of the post-grasp check (lift clearance, retreat; postGrasp.liftHeight is replaced by
+            liftCheckHeight). */
+        PostGraspOptions postGrasp;
             active; <= grasp.minContacts disables the preference. Default 4: the physics check (bench/physics_rate,
             MuJoCo lift and shake) holds about 96 % of the grasps with >= 4 hand-link contacts (palm and/or
             proximal links enclosing the object) but only about 60 % of three-fingertip pinches, which tip cones
@@ -158,10 +160,10 @@ namespace ompl_grasp
         long armInCollision = 0;
         long graspRejected = 0;
         long preGraspFailed = 0;    ///< pre-grasp IK, validity or straight approach failed
-        long liftFailed = 0;        ///< the vertical lift (GraspGoalOptions::liftCheckHeight) is infeasible
+        long liftFailed = 0;        ///< the post-grasp motion (GraspGoalOptions::liftCheckHeight) is infeasible
         long found = 0;
         double closestIkError = -1.0;  ///< m, best position error among failed IK calls (-1: none)
-        std::string lastRejection;     ///< last GraspValidityChecker reason
+        std::string lastRejection;     ///< last GraspValidityChecker or post-grasp (lift, retreat) reason
         double timeIk = 0.0;           ///< s
         double timeScoring = 0.0;      ///< s (hand closing + force closure + scorer)
         double timeTotal = 0.0;        ///< s inside sampleGoal
@@ -226,6 +228,17 @@ namespace ompl_grasp
         void clear();
 
         GraspGoalStatistics statistics() const;
+        /** \brief The reachability prefilter and the closed-form IK of the robot's grasp frame the region uses
+            (the latter may be invalid: then solveIk ignores it). */
+        const ArmReach &armReach() const
+        {
+            return reach_;
+        }
+        const AnalyticArmIk &analyticIk() const
+        {
+            return analytic_;
+        }
+
         /** \brief Human-readable reason why no grasp was found (empty if one was). */
         std::string failureReason() const;
 
@@ -328,6 +341,8 @@ namespace ompl_grasp
             CollisionData collision;
             CollisionData liftCollision;  ///< for liftScene_
             ompl::RNG rng;
+            PostGraspMotion postGrasp;    ///< scratch of liftFeasible()
+            AttachedObject held;          ///< scratch of liftFeasible(): the target attached at the grasp
             std::vector<Eigen::Isometry3d> X_GL;  ///< hand link poses in G for the current preshape
             double cachedSpread = -1.0;
             std::vector<Eigen::Isometry3d> X_GL_plan;  ///< hand link poses in G for the planning hand vector
@@ -360,7 +375,8 @@ namespace ompl_grasp
         bool handTouchesTarget(ThreadData &td, const Eigen::Isometry3d &X_WG,
                                const std::vector<Eigen::Isometry3d> &X_GL) const;
         bool planningHandClear(ThreadData &td, const Eigen::Isometry3d &X_WG) const;
-        /** The vertical lift of liftCheckHeight from grasp state \a q with the closed hand \a qHand. */
+        /** The post-grasp motion (lift, retreat, raise; GraspGoalOptions::liftCheckHeight) from grasp state \a q with
+            the closed hand \a qHand, the target attached. */
         bool liftFeasible(ThreadData &td, const ArmVector &q, const Eigen::VectorXd &qHand) const;
         /** Longest open-hand slide from the stand-off (m). */
         double slideTravel() const;
@@ -378,6 +394,7 @@ namespace ompl_grasp
         std::vector<Eigen::Vector3d> ruleOffsets_G_;  ///< approachOffset() per rule
         std::shared_ptr<const CollisionScene> liftScene_;  ///< the scene with the target held (ignored)
         ArmReach reach_;  ///< reachability prefilter of the robot's grasp frame (computeArmReach)
+        PostGraspOptions postGrasp_;  ///< options_.postGrasp with liftHeight = liftCheckHeight
         AnalyticArmIk analytic_;  ///< closed-form IK of the grasp frame (used when options_.analyticIk and valid)
 
         mutable std::mutex mutex_;  ///< protects grasps_, stats_, seedRng_

@@ -10,6 +10,7 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include "ompl_grasp/goals/GraspGoalRegion.h"
+#include "ompl_grasp/goals/PostGraspMotion.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"
 #include "ompl_grasp/validity/ArmValidityChecker.h"
 #include "ompl_grasp/validity/Scene.h"
@@ -57,14 +58,19 @@ namespace ompl_grasp
             std::string target;                     ///< object id; empty: the scene's ompl_grasp.target
             std::optional<BasePose> basePose;       ///< default: the scene's base_pose, else the origin
             std::optional<double> handYaw;          ///< default: the scene's hand_yaw, else 0
-            std::optional<std::vector<double>> start;  ///< default: the scene's start
+            /** \brief Default: the scene's start; with neither the problem has no start state until
+                setStartState() or simpleSetup().setStartState() gives one. */
+            std::optional<std::vector<double>> start;
             GraspGoalOptions goal;                  ///< goal region options (scorer, approach, acceptance)
             /** \brief SpaceInformation::setStateValidityCheckingResolution (fraction of the space extent,
                 ~13 rad for the WAM: 0.001 ~ 0.013 rad between checks). */
             double validityResolution = 0.001;
         };
 
-        /** \brief Throws ompl_grasp::Error for bad files, unknown targets, a missing/invalid start. */
+        /** \brief Throws ompl_grasp::Error for bad files, unknown targets, an invalid start. A missing start is
+            allowed: the goal region, validity checking and planners are usable, and solve() without a start
+            state fails through OMPL's own check (ompl::Exception "<planner>: No start states specified";
+            requireStartState() gives our error for tools). */
         explicit GraspProblem(const Config &config);
 
         ompl::geometric::SimpleSetup &simpleSetup()
@@ -103,10 +109,15 @@ namespace ompl_grasp
         {
             return checker_;
         }
-        const ArmVector &startState() const
-        {
-            return start_;
-        }
+        /** \brief Whether the problem definition holds a start state (from the config, the scene,
+            setStartState() or simpleSetup().setStartState()). */
+        bool hasStartState() const;
+        /** \brief The first start state of the problem definition (however it was set). Throws Error when there
+            is none. */
+        ArmVector startState() const;
+        /** \brief Throws Error naming the scene file when there is no start state ("no start configuration
+            ..."); for tools that must plan at once. */
+        void requireStartState() const;
         /** \brief Replace the start state (validated; throws Error if out of limits or in collision). */
         void setStartState(const ArmVector &q);
 
@@ -122,6 +133,14 @@ namespace ompl_grasp
             raw solution path is returned. Empty path if there is no solution. */
         ompl::geometric::PathGeometric executionPath(bool *approachVerified = nullptr) const;
 
+        /** \brief The motion after the hand has closed on \a grasp (planPostGrasp(), goals/PostGraspMotion.h): lift
+            by the free height above, retreat and raise where something above limits the lift, with the target
+            attached to the hand. \a options default to the goal region's (Config::goal.postGrasp with
+            liftHeight = Config::goal.liftCheckHeight, or 0.1 m when that is 0). Deterministic. Result not ok (with
+            the reason) for an invalid grasp or when no such motion exists. */
+        PostGraspMotion postGraspMotion(const GraspResult &grasp) const;
+        PostGraspMotion postGraspMotion(const GraspResult &grasp, const PostGraspOptions &options) const;
+
         /** \brief Forget stored grasps and the last solution (keeps the setup); for repeated runs. */
         void clear();
 
@@ -134,7 +153,6 @@ namespace ompl_grasp
         ompl::geometric::SimpleSetupPtr ss_;
         ArmValidityCheckerPtr checker_;
         GraspGoalRegionPtr goal_;
-        ArmVector start_ = ArmVector::Zero();
     };
 }  // namespace ompl_grasp
 

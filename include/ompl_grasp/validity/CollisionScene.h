@@ -99,6 +99,8 @@ namespace ompl_grasp
         int linkA = -1;    ///< robot link
         int linkB = -1;    ///< second robot link for self-collisions
         int object = -1;   ///< scene object for world collisions
+        /** \brief The held object (heldObject: its index) hit robot link linkA or scene object \a object. */
+        int heldObject = -1;
         std::string describe(const class CollisionScene &scene) const;
     };
 
