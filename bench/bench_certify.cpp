@@ -309,7 +309,7 @@ int main(int argc, char **argv)
                             approachNote = std::string("; approach ") + ompl_grasp::certifyStatusName(ac.status) +
                                            (da.collides ? ", dense COLLIDES" : ", dense free");
                         }
-                        if (verbose || (d.collides && pc.certified))
+                        if (verbose || d.collides || !pc.certified)
                             std::cout << scene << " run " << run << " A: plan " << 1e3 * planCpu << " ms, transfer "
                                       << path.getStateCount() << " states, " << path.length() << " rad, discrete "
                                       << (discreteOk ? "accepts" : "REJECTS") << "; "

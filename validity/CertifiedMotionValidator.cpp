@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "ompl_grasp/Error.h"
@@ -29,6 +30,8 @@ namespace ompl_grasp
             double r = 0.0;                                ///< radius (bottom radius of a frustum)
             double rTop = 0.0;                             ///< top radius of a truncated cone
             double hz = 0.0;                               ///< half height along z (half segment of a capsule)
+            /** When set, the shape is this convex polytope (FCL's frustum), its vertices in S. */
+            const std::vector<Eigen::Vector3d> *vertices = nullptr;
         };
 
         Support makeSupport(const ShapeSpec &s)
@@ -62,9 +65,17 @@ namespace ompl_grasp
             return out;
         }
 
-        /** max over the shape of n.x, n in S. A frustum is bounded by its circles (FCL's polygon lies inside). */
+        /** max over the shape of n.x, n in S. A frustum without its vertices is bounded by its circles (FCL's polygon
+            lies inside). */
         inline double supportLocal(const Support &s, const Eigen::Vector3d &n)
         {
+            if (s.vertices)
+            {
+                double best = -kInf;
+                for (const Eigen::Vector3d &v : *s.vertices)
+                    best = std::max(best, n.dot(v));
+                return best;
+            }
             switch (s.type)
             {
                 case ShapeType::Box:
@@ -241,6 +252,10 @@ namespace ompl_grasp
         std::vector<Body> bodies;
         std::vector<Pair> pairs;
         std::vector<Support> objectSupport;  ///< per object geometry of the scene
+        /** Vertices of the polytope geometries (FCL's frustums) the supports point to: per object geometry, then the
+            attached object (empty when not a polytope). */
+        std::vector<std::vector<Eigen::Vector3d>> polytopes;
+        std::vector<int> geometryBody;       ///< per robot geometry: its body with the main hand
         int stride = 1;  ///< max dofs per body + 1 (per-body suffix arrays)
         std::shared_ptr<fcl::CollisionGeometry<double>> attachedGeometry;
     };
@@ -599,8 +614,22 @@ namespace ompl_grasp
                         ++p.first;
                     m->pairs.push_back(p);
                 }
-            for (const auto &og : objs)
-                m->objectSupport.push_back(makeSupport(og.shape));
+            // FCL's frustums are polytopes inscribed in the circles: their vertices give the exact support
+            m->polytopes.resize(objs.size() + 1);
+            auto vertices = [](const fcl::CollisionGeometry<double> *g, std::vector<Eigen::Vector3d> &out) {
+                if (const auto *convex = dynamic_cast<const fcl::Convex<double> *>(g))
+                    out.assign(convex->getVertices().begin(), convex->getVertices().end());
+                return out.empty() ? nullptr : &out;
+            };
+            for (std::size_t o = 0; o < objs.size(); ++o)
+            {
+                m->objectSupport.push_back(makeSupport(objs[o].shape));
+                m->objectSupport.back().vertices = vertices(objs[o].geometry.get(), m->polytopes[o]);
+            }
+            for (auto &b : m->bodies)
+                if (b.attached)
+                    b.support.vertices = vertices(b.geometry, m->polytopes[objs.size()]);
+            m->geometryBody = bodyOf[0];
             for (const auto &b : m->bodies)
                 m->stride = std::max(m->stride, static_cast<int>(b.dofs.size()) + 1);
             return std::shared_ptr<const Model>(m);
@@ -933,6 +962,91 @@ namespace ompl_grasp
         }
     }  // namespace
 
+    namespace
+    {
+        /** Sets the workspace up for the segment q0 -> q1 (hand0 -> hand1 when the hand moves): the joint rates and
+            the per-body segment terms of the motion bounds. Returns the segment's length (rad). */
+        double setupSegment(const Model &m, Workspace &ws, const ArmVector &q0, const ArmVector &q1,
+                            const Eigen::VectorXd *hand0, const Eigen::VectorXd *hand1)
+        {
+            ws.q0 = q0;
+            ws.q1 = q1;
+            double len2 = (q1 - q0).squaredNorm();
+            for (int i = 0; i < kArmDof; ++i)
+            {
+                ws.dq[i] = q1[i] - q0[i];
+                ws.w[i] = std::abs(ws.dq[i]);
+            }
+            if (hand0)
+            {
+                ws.hand0 = *hand0;
+                ws.hand1 = *hand1;
+                for (Eigen::Index k = 0; k < hand0->size(); ++k)
+                {
+                    ws.dq[kArmDof + k] = (*hand1)[k] - (*hand0)[k];
+                    ws.w[kArmDof + k] = std::abs(ws.dq[kArmDof + k]);
+                }
+                len2 += (*hand1 - *hand0).squaredNorm();
+            }
+            else
+                for (std::size_t k = kArmDof; k < ws.w.size(); ++k)
+                    ws.w[k] = ws.dq[k] = 0.0;
+            ws.length = std::sqrt(len2);
+
+            // per body: suffix sums of w_j R_j and of w_j S_j, S_j = sum_{k after j} R_k w_k
+            for (std::size_t bi = 0; bi < m.bodies.size(); ++bi)
+            {
+                const Model::Body &b = m.bodies[bi];
+                double *rc = &ws.segRc[bi * m.stride];
+                double *sb = &ws.segB[bi * m.stride];
+                const int k = static_cast<int>(b.dofs.size());
+                rc[k] = sb[k] = 0.0;
+                for (int i = k - 1; i >= 0; --i)
+                {
+                    const double wj = ws.w[b.dofs[i]];
+                    rc[i] = rc[i + 1] + wj * b.R[i];
+                    sb[i] = sb[i + 1] + wj * rc[i + 1];
+                }
+                // K = sum_j w_j (2 W_<j R_j + sum_{k >= j} w_k R_k), W_<j = sum of w over the joints before j
+                double K = 0.0, before = 0.0;
+                for (int i = 0; i < k; ++i)
+                {
+                    const double wj = ws.w[b.dofs[i]];
+                    K += wj * (2.0 * before * b.R[i] + rc[i]);
+                    before += wj;
+                }
+                ws.segK[bi] = K;
+            }
+            return ws.length;
+        }
+
+        /** A new node at t of the segment set up in ws (placed, bounds not computed yet); returns its index. */
+        int addNode(const CollisionScene &scene, const Model &m, Workspace &ws, double t)
+        {
+            const int i = ws.allocNode();
+            Node &n = ws.nodes[i];
+            n.t = t;
+            n.refs = 0;
+            if (t <= 0.0)
+                ws.q = ws.q0;
+            else if (t >= 1.0)
+                ws.q = ws.q1;
+            else
+                ws.q = ws.q0 + t * (ws.q1 - ws.q0);
+            if (m.movingHand)
+            {
+                if (t >= 1.0)
+                    ws.hand = ws.hand1;
+                else
+                    ws.hand = ws.hand0 + t * (ws.hand1 - ws.hand0);
+                n.hand = ws.hand;
+            }
+            n.q = ws.q;
+            placeNode(scene, m, ws, n);
+            return i;
+        }
+    }  // namespace
+
     SegmentCertificate CertifiedMotionValidator::run(const ArmVector &q0, const ArmVector &q1,
                                                      const Eigen::VectorXd *hand0, const Eigen::VectorXd *hand1) const
     {
@@ -954,81 +1068,11 @@ namespace ompl_grasp
         const bool carryEnd = !hand0 && ws.previousFixedHand && ws.endValid && q0 == ws.q1;
         ws.previousFixedHand = !hand0;
         ws.stats = CertifyStats();
-        ws.q0 = q0;
-        ws.q1 = q1;
-        double len2 = (q1 - q0).squaredNorm();
-        for (int i = 0; i < kArmDof; ++i)
-        {
-            ws.dq[i] = q1[i] - q0[i];
-            ws.w[i] = std::abs(ws.dq[i]);
-        }
-        if (hand0)
-        {
-            ws.hand0 = *hand0;
-            ws.hand1 = *hand1;
-            for (int k = 0; k < robot.handDof(); ++k)
-            {
-                ws.dq[kArmDof + k] = (*hand1)[k] - (*hand0)[k];
-                ws.w[kArmDof + k] = std::abs(ws.dq[kArmDof + k]);
-            }
-            len2 += (*hand1 - *hand0).squaredNorm();
-        }
-        else
-            for (std::size_t k = kArmDof; k < ws.w.size(); ++k)
-                ws.w[k] = ws.dq[k] = 0.0;
-        const double length = std::sqrt(len2);
-        ws.length = length;
+        const double length = setupSegment(m, ws, q0, q1, hand0, hand1);
         const double margin = options_.safetyMargin;
         const double minLen = length > 0.0 ? options_.minStep / length : kInf;  // min step in segment fraction
 
-        // per body: suffix sums of w_j R_j and of w_j S_j, S_j = sum_{k after j} R_k w_k
-        for (std::size_t bi = 0; bi < m.bodies.size(); ++bi)
-        {
-            const Model::Body &b = m.bodies[bi];
-            double *rc = &ws.segRc[bi * m.stride];
-            double *sb = &ws.segB[bi * m.stride];
-            const int k = static_cast<int>(b.dofs.size());
-            rc[k] = sb[k] = 0.0;
-            for (int i = k - 1; i >= 0; --i)
-            {
-                const double wj = ws.w[b.dofs[i]];
-                rc[i] = rc[i + 1] + wj * b.R[i];
-                sb[i] = sb[i + 1] + wj * rc[i + 1];
-            }
-            // K = sum_j w_j (2 W_<j R_j + sum_{k >= j} w_k R_k), W_<j = sum of w over the joints before j
-            double K = 0.0, before = 0.0;
-            for (int i = 0; i < k; ++i)
-            {
-                const double wj = ws.w[b.dofs[i]];
-                K += wj * (2.0 * before * b.R[i] + rc[i]);
-                before += wj;
-            }
-            ws.segK[bi] = K;
-        }
-
-        auto makeNode = [&](double t) {
-            const int i = ws.allocNode();
-            Node &n = ws.nodes[i];
-            n.t = t;
-            n.refs = 0;
-            if (t <= 0.0)
-                ws.q = q0;
-            else if (t >= 1.0)
-                ws.q = q1;
-            else
-                ws.q = q0 + t * (q1 - q0);
-            if (hand0)
-            {
-                if (t >= 1.0)
-                    ws.hand = ws.hand1;
-                else
-                    ws.hand = ws.hand0 + t * (ws.hand1 - ws.hand0);
-                n.hand = ws.hand;
-            }
-            n.q = ws.q;
-            placeNode(*scene_, m, ws, n);
-            return i;
-        };
+        auto makeNode = [&](double t) { return addNode(*scene_, m, ws, t); };
 
         ws.stack.clear();
         ws.freeNodes.clear();
@@ -1222,6 +1266,53 @@ namespace ompl_grasp
         s.invalidStates = out.stats.invalidStates;
         out.stats = s;
         return out;
+    }
+
+    double CertifiedMotionValidator::motionBound(const ArmVector &q0, const ArmVector &q1, int geometry, double t,
+                                                 double h) const
+    {
+        return bound(q0, q1, nullptr, nullptr, geometry, t, h);
+    }
+
+    double CertifiedMotionValidator::motionBoundMovingHand(const ArmVector &q0, const ArmVector &q1,
+                                                           const Eigen::VectorXd &hand0, const Eigen::VectorXd &hand1,
+                                                           int geometry, double t, double h) const
+    {
+        const int dof = scene_->robot()->handDof();
+        if (hand0.size() != dof || hand1.size() != dof)
+            throwError("CertifiedMotionValidator::motionBoundMovingHand: expected ", dof, " hand values, got ",
+                       hand0.size(), " and ", hand1.size());
+        return bound(q0, q1, &hand0, &hand1, geometry, t, h);
+    }
+
+    double CertifiedMotionValidator::bound(const ArmVector &q0, const ArmVector &q1, const Eigen::VectorXd *hand0,
+                                           const Eigen::VectorXd *hand1, int geometry, double t, double h) const
+    {
+        if (geometry < 0 || geometry >= static_cast<int>(scene_->robotGeometries().size()))
+            throwError("CertifiedMotionValidator::motionBound: geometry ", geometry, " is not in [0, ",
+                       scene_->robotGeometries().size(), ")");
+        if (!(t >= 0.0 && t <= 1.0) || !(h >= 0.0) || !std::isfinite(h))
+            throwError("CertifiedMotionValidator::motionBound: t must be in [0, 1] and h >= 0, got t = ", t,
+                       ", h = ", h);
+        const Model &m = hand0 ? *movingModel_ : *fixedModel_;
+        Workspace &ws = work_->local();
+        ws.prepare(m);
+        ws.endValid = false;  // this call leaves no segment end to carry
+        ws.previousFixedHand = false;
+        setupSegment(m, ws, q0, q1, hand0, hand1);
+        ws.freeNodes.clear();
+        for (int i = 0; i < static_cast<int>(ws.nodes.size()); ++i)
+            ws.freeNodes.push_back(i);
+        Node &n = ws.nodes[addNode(*scene_, m, ws, t)];
+        const int b = m.geometryBody[geometry];
+        axisBounds(m, ws, n, b);
+        Motion mo;
+        mo.Ac = ws.segRc[b * m.stride];
+        mo.B = ws.segB[b * m.stride];
+        mo.A = n.sufA[b * m.stride];
+        mo.V = n.speed[b];
+        mo.K = ws.segK[b];
+        return mo.at(h);
     }
 
     SegmentCertificate CertifiedMotionValidator::certify(const ArmVector &q0, const ArmVector &q1) const

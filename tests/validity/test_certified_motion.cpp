@@ -133,6 +133,33 @@ namespace
         return false;
     }
 
+    /** Points of a robot link primitive in its frame: a box's corners, points spread over a sphere, a cylinder's
+        rims (the URDF primitives). */
+    std::vector<Eigen::Vector3d> surfacePoints(const ShapeSpec &shape)
+    {
+        std::vector<Eigen::Vector3d> out;
+        const auto &d = shape.dimensions;
+        if (shape.type == ShapeType::Box)
+            for (int c = 0; c < 8; ++c)
+                out.emplace_back((c & 1) ? d[0] / 2 : -d[0] / 2, (c & 2) ? d[1] / 2 : -d[1] / 2,
+                                 (c & 4) ? d[2] / 2 : -d[2] / 2);
+        else if (shape.type == ShapeType::Sphere)
+        {
+            for (int x = -1; x <= 1; ++x)
+                for (int y = -1; y <= 1; ++y)
+                    for (int z = -1; z <= 1; ++z)
+                        if (x || y || z)
+                            out.push_back(d[0] * Eigen::Vector3d(x, y, z).normalized());
+        }
+        else if (shape.type == ShapeType::Cylinder)
+            for (int k = 0; k < 16; ++k)
+            {
+                const double a = M_PI * k / 8.0;
+                out.emplace_back(d[1] * std::cos(a), d[1] * std::sin(a), k % 2 ? d[0] / 2 : -d[0] / 2);
+            }
+        return out;
+    }
+
     SceneObject singlePrimitive(const std::string &id, const ShapeSpec &shape, const Eigen::Isometry3d &X_WS)
     {
         SceneObject o;
@@ -350,6 +377,63 @@ TEST(CertifiedMotionValidator, SeparatingPlaneBoundsAreLowerBoundsAndTightAlongT
     EXPECT_NEAR(shapeSupport(ShapeSpec{ShapeType::Box, {0.2, 0.4, 0.6}}, Eigen::Vector3d(1, -1, 1)), 0.6, 1e-12);
 }
 
+TEST(CertifiedMotionValidator, MotionBoundsContainTheTrueMotion)
+{
+    // Over random pieces of random segments, no point of any robot geometry (box corners, points on spheres and on
+    // cylinder rims, the centre) moves farther than the proof's bound, with the hand fixed and with the hand moving.
+    World w({});
+    CertifiedMotionValidator cmv(w.si, *w.checker);
+    const RobotModel &model = *w.model;
+    const auto &geoms = w.scene->robotGeometries();
+    RobotData rd(model);
+    ompl::RNG rng(21);
+    double worst = 0.0;
+    for (int trial = 0; trial < 400; ++trial)
+    {
+        const ArmVector q0 = w.randomState(rng);
+        ArmVector q1;
+        for (int i = 0; i < kArmDof; ++i)
+            q1[i] = q0[i] + rng.uniformReal(-1.0, 1.0);
+        const bool moving = trial % 2 == 1;
+        Eigen::VectorXd h0 = w.checker->handConfiguration(), h1 = h0;
+        if (moving)
+            for (Eigen::Index k = 0; k < h0.size(); ++k)
+            {
+                h0[k] = rng.uniformReal(0.0, 1.5);
+                h1[k] = rng.uniformReal(0.0, 1.5);
+            }
+        const double t = rng.uniformReal(0.0, 1.0);
+        const double h = (1.0 - t) * rng.uniformReal(0.0, 1.0) * (trial % 3 == 0 ? 0.02 : 1.0);
+        auto placed = [&](double s) {
+            forwardKinematics(model, rd, ArmVector(q0 + s * (q1 - q0)), Eigen::VectorXd(h0 + s * (h1 - h0)));
+            std::vector<Eigen::Isometry3d> X;
+            for (const auto &g : geoms)
+                X.push_back(rd.X_WL[g.link] * g.X_LS);
+            return X;
+        };
+        const auto X0 = placed(t);
+        for (int k = 1; k <= 4; ++k)
+        {
+            const double dh = h * k / 4.0;
+            const auto X1 = placed(t + dh);
+            for (std::size_t g = 0; g < geoms.size(); ++g)
+            {
+                const double bound = moving ? cmv.motionBoundMovingHand(q0, q1, h0, h1, static_cast<int>(g), t, dh)
+                                            : cmv.motionBound(q0, q1, static_cast<int>(g), t, dh);
+                double disp = (X1[g].translation() - X0[g].translation()).norm();
+                for (const Eigen::Vector3d &p : surfacePoints(geoms[g].shape))
+                    disp = std::max(disp, (X1[g] * p - X0[g] * p).norm());
+                EXPECT_LE(disp, bound + 1e-12) << geoms[g].link << " t " << t << " h " << dh;
+                if (bound > 1e-9)
+                    worst = std::max(worst, disp / bound);
+            }
+        }
+    }
+    EXPECT_GT(worst, 0.3) << "the bound should not be hopelessly loose";
+    EXPECT_ERROR_MATCHES(cmv.motionBound(ArmVector::Zero(), ArmVector::Zero(), 999, 0.0, 0.1), "geometry 999");
+    EXPECT_ERROR_MATCHES(cmv.motionBound(ArmVector::Zero(), ArmVector::Zero(), 0, 1.5, 0.1), "t must be in");
+}
+
 TEST(CertifiedMotionValidator, GrazeMissedByDiscreteCheckingIsRejected)
 {
     // a 0.5 mm ball clipped by a finger corner between two samples 13 mm apart
@@ -392,46 +476,59 @@ TEST(CertifiedMotionValidator, FreeSpaceSegmentsAreCertified)
     EXPECT_TRUE(cmv.certify(b, c).certified());
 }
 
+namespace
+{
+    /** \a count short segments starting near the obstacles of a bundled scene (and the robot itself): the certified
+        ones are brute-force checked every 1e-5 rad and must be free; a reported collision must be one. */
+    void expectAgreementWithDenseCheck(const std::string &sceneName, int count, unsigned seed)
+    {
+        World w = World::bundled(sceneName);
+        CertifiedMotionValidator cmv(w.si, *w.checker);
+        ompl::RNG rng(seed);
+        int segments = 0, certified = 0, denseHits = 0, rejectedFree = 0;
+        while (segments < count)
+        {
+            ArmVector q0, q1;
+            if (!nearBoundarySegment(w, rng, 0.002, 0.01, q0, q1))
+                continue;
+            ++segments;
+            const SegmentCertificate c = cmv.certify(q0, q1);
+            if (!c.certified())
+            {
+                EXPECT_NE(c.status, CertifyStatus::InvalidState);
+                if (c.status == CertifyStatus::Collision)
+                {
+                    EXPECT_FALSE(w.checker->isValid(ArmVector(q0 + c.failureTime * (q1 - q0))));
+                }
+                else
+                    ++rejectedFree;
+                continue;
+            }
+            ++certified;
+            const double hit = denseFirstHit(*w.checker, q0, q1, 1e-5);
+            if (hit >= 0.0)
+                ++denseHits;
+            EXPECT_LT(hit, 0.0) << sceneName << ": certified segment collides at t = " << hit;
+        }
+        EXPECT_EQ(denseHits, 0);
+        EXPECT_GT(certified, segments / 4) << "the proof should cover most free segments";
+        EXPECT_LT(rejectedFree, segments / 50 + 1) << "rejections without a found collision";
+        std::cout << sceneName << ": " << segments << " segments, " << certified << " certified, " << rejectedFree
+                  << " rejected without a collision\n";
+    }
+}  // namespace
+
 TEST(CertifiedMotionValidator, NeverCertifiesWhatTheDenseCheckHits)
 {
-    // 2000 short segments starting near the table scene's obstacles (and the robot itself): the certified ones are
-    // brute-force checked every 1e-5 rad.
-    World w = World::bundled("motion_bench_maker/table");
-    CertifiedMotionValidator cmv(w.si, *w.checker);
-    ompl::RNG rng(2024);
-    int segments = 0, certified = 0, denseHits = 0, rejectedFree = 0;
-    while (segments < 2000)
-    {
-        ArmVector q0, q1;
-        if (!nearBoundarySegment(w, rng, 0.002, 0.01, q0, q1))
-            continue;
-        ++segments;
-        const SegmentCertificate c = cmv.certify(q0, q1);
-        if (!c.certified())
-        {
-            EXPECT_NE(c.status, CertifyStatus::InvalidState);
-            // a collision is reported only when the configuration there really collides
-            if (c.status == CertifyStatus::Collision)
-            {
-                EXPECT_FALSE(w.checker->isValid(ArmVector(q0 + c.failureTime * (q1 - q0))));
-            }
-            else
-                ++rejectedFree;
-            continue;
-        }
-        ++certified;
-        const double hit = denseFirstHit(*w.checker, q0, q1, 1e-5);
-        if (hit >= 0.0)
-            ++denseHits;
-        EXPECT_LT(hit, 0.0) << "certified segment collides at t = " << hit;
-    }
-    EXPECT_EQ(denseHits, 0);
-    EXPECT_GT(certified, segments / 4) << "the proof should cover most free segments";
-    EXPECT_LT(rejectedFree, segments / 50) << "rejections without a found collision";
-    RecordProperty("certified", certified);
-    RecordProperty("segments", segments);
-    std::cout << segments << " segments: " << certified << " certified, " << rejectedFree
-              << " rejected without a collision\n";
+    // 2000 segments of 0.002 - 0.01 rad near the table scene's obstacles
+    expectAgreementWithDenseCheck("motion_bench_maker/table", 2000, 2024);
+}
+
+TEST(CertifiedMotionValidator, NeverCertifiesWhatTheDenseCheckHitsNearPrimitives)
+{
+    // the cone, the truncated cone (FCL's polytope) and the ellipsoid targets
+    for (const char *scene : {"shape_cone", "shape_truncated_cone", "shape_ellipsoid"})
+        expectAgreementWithDenseCheck(scene, 250, 7);
 }
 
 TEST(CertifiedMotionValidator, SelfCollisionIsCovered)

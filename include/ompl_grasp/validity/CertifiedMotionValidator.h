@@ -129,22 +129,31 @@ namespace ompl_grasp
         certified when every pair is covered on every piece.
 
         Motion bound. A point p of a geometry moves with velocity sum_j dq_j a_j x (p - o_j) over the movable
-        joints j before its link (axis a_j through o_j), so |dp| <= sum_j r_j |dq_j| with r_j an upper bound of
-        p's distance from axis j over the piece. Two bounds are used, the larger reach wins: (1) r_j = R_j, the
-        length of the chain of fixed offsets from joint j to the geometry plus its bounding radius (configuration
-        independent); (2) r_j(t) <= min(R_j, D_j) + t S_j, with D_j the distance of the geometry's centre from
-        axis j at the piece's end plus its bounding radius, and S_j = sum_{k after j} R_k |dq_k| the bound on how
-        far the geometry moves relative to axis j (only joints after j move it relative to that axis); integrated
-        over the piece this gives M(h) = A h + B h^2 / 2. Self pairs use only the joints that are not shared by
-        both links (shared joints move them rigidly together).
+        joints j before its link (axis a_j through o_j; dq constant along the straight segment), so
+        |dp| <= sum_j r_j |dq_j| with r_j an upper bound of p's distance from axis j over the piece. Three bounds
+        of the motion M(h) over [t, t + h] are used, the largest reach wins: (1) r_j = R_j, the length of the chain
+        of fixed offsets from joint j to the geometry plus its bounding radius (configuration independent):
+        M = sum_j R_j |dq_j| h; (2) r_j(t + s) <= min(R_j, D_j) + s S_j, with D_j the distance of the geometry's
+        centre from axis j at the node plus its bounding radius, and S_j = sum_{k after j} R_k |dq_k| the bound on
+        how far the geometry moves relative to axis j (only joints after j move it relative to that axis):
+        M = A h + B h^2 / 2; (3) a Taylor bound M = V h + K h^2 / 2 with V the largest speed of the geometry's
+        points at the node (|centre velocity| + |angular velocity| x radius, the joints' contributions partly
+        cancel) and K = sum_j |dq_j| (2 W_j R_j + sum_{k >= j} |dq_k| R_k), W_j = sum_{k before j} |dq_k|, a bound
+        of their acceleration (the axis a_j turns at most W_j, p moves relative to o_j at most W_j R_j +
+        sum_{k >= j} |dq_k| R_k). Self pairs: (1) and (2) use only the joints the two links do not share (shared
+        joints move them rigidly together), (3) adds both geometries' bounds.
 
         Clearance. Every lower bound is a separating-plane bound: for a unit n, min over B of n.b minus max over A
-        of n.a, evaluated with the shapes' exact support functions (a frustum by its circles, which contain FCL's
-        inscribed polygon), so it holds for any n. n comes from the closest point of the obstacle's oriented box
-        to the geometry's centre, from the last FCL result of the pair (cheap bounds), or from FCL's nearest
-        points (a distance query, only when the cheap bounds do not cover the piece). FCL's distance value itself
-        is never trusted (GJK can overestimate); a pair it reports intersecting (and whose bounds are <= 0) is a
-        collision. FCL's own GJK (GST_INDEP) is used: no allocation, faster than libccd on these primitives.
+        of n.a, evaluated with the shapes' exact support functions (FCL's frustum polytope by its vertices), so it
+        holds for any n. In order of cost: bounding sphere against the obstacle's world
+        box (or the other sphere); planes along the direction from the geometry's centre to the closest point of
+        the obstacle's oriented box and along the pair's last FCL direction; the plane along FCL's nearest points
+        (a distance query). A query is made only where the cheaper bounds do not cover the piece and may be far
+        off: no positive bound (a possible contact), or no FCL direction found within two piece lengths (rad) of
+        the node, in this segment or an earlier one (a direction from nearby gives nearly the distance already).
+        FCL's distance value itself is never trusted (GJK can overestimate); a pair it reports intersecting (and
+        whose bounds are <= 0) is a collision. FCL's own GJK (GST_INDEP) is used: no allocation, faster than
+        libccd on these primitives. A segment that starts where the previous one ended takes its bounds there.
 
         Hands. The fixed-hand case (the hand vector of an ArmValidityChecker and its hand variants, hand links
         only) is the OMPL interface; certifyMovingHand() also interpolates the hand vector linearly (fingers
@@ -180,6 +189,15 @@ namespace ompl_grasp
                                              const Eigen::VectorXd &hand1) const;
         /** \brief Certify every segment of \a path in order, stopping at the first that fails. */
         PathCertificate certifyPath(const ompl::geometric::PathGeometric &path) const;
+
+        /** \brief The proof's upper bound (m) of how far any point of robot geometry \a geometry (an index into
+            CollisionScene::robotGeometries(), placed with the fixed hand) moves over the piece [t, t + h] of the
+            segment q0 -> q1 (t, h in segment fractions); for tests and diagnostics. Throws Error for a bad index, t
+            outside [0, 1] or h < 0. */
+        double motionBound(const ArmVector &q0, const ArmVector &q1, int geometry, double t, double h) const;
+        /** \brief The same with the hand vector moving linearly from \a hand0 to \a hand1. */
+        double motionBoundMovingHand(const ArmVector &q0, const ArmVector &q1, const Eigen::VectorXd &hand0,
+                                     const Eigen::VectorXd &hand1, int geometry, double t, double h) const;
 
         const CollisionScenePtr &scene() const
         {
@@ -223,6 +241,8 @@ namespace ompl_grasp
         void rebuild();
         SegmentCertificate run(const ArmVector &q0, const ArmVector &q1, const Eigen::VectorXd *hand0,
                                const Eigen::VectorXd *hand1) const;
+        double bound(const ArmVector &q0, const ArmVector &q1, const Eigen::VectorXd *hand0,
+                     const Eigen::VectorXd *hand1, int geometry, double t, double h) const;
         void record(const SegmentCertificate &c) const;
 
         CollisionScenePtr scene_;
