@@ -257,7 +257,7 @@ namespace ompl_grasp
         std::vector<std::vector<Eigen::Vector3d>> polytopes;
         std::vector<int> geometryBody;       ///< per robot geometry: its body with the main hand
         int stride = 1;  ///< max dofs per body + 1 (per-body suffix arrays)
-        std::shared_ptr<fcl::CollisionGeometry<double>> attachedGeometry;
+        std::shared_ptr<const CertifiedMotionValidator::Attachment> attachment;  ///< keeps its geometries alive
     };
 
     namespace
@@ -478,6 +478,22 @@ namespace ompl_grasp
         rebuild();
     }
 
+    /** What is attached: primitives fixed to one link and what they are checked against. */
+    struct CertifiedMotionValidator::Attachment
+    {
+        struct Part
+        {
+            ShapeSpec shape;
+            Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< the part's frame in the link frame
+            std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+        };
+        int link = -1;
+        std::vector<Part> parts;
+        int heldObject = -1;          ///< the held scene object (AttachedObject), -1 for an attached shape
+        std::vector<char> skipObject; ///< per scene object: not checked against the parts (held object only)
+        std::vector<char> mayTouch;   ///< per robot geometry: 1 = not checked (empty: no robot geometry checked)
+    };
+
     void CertifiedMotionValidator::attachObject(const std::string &link, const ShapeSpec &shape,
                                                 const Eigen::Isometry3d &X_LS)
     {
@@ -487,8 +503,42 @@ namespace ompl_grasp
             throwError("CertifiedMotionValidator::attachObject: X_LS must be finite");
         auto a = std::make_shared<Attachment>();
         a->link = l;
-        a->shape = shape;
-        a->X_LS = X_LS;
+        a->parts.push_back({shape, X_LS, createCollisionGeometry(shape)});
+        attached_ = a;
+        rebuild();
+    }
+
+    void CertifiedMotionValidator::attachObject(const AttachedObject &held, bool checkSupports)
+    {
+        const auto &objs = scene_->objectGeometries();
+        if (!held.valid() || held.object >= static_cast<int>(scene_->objects().size()) ||
+            held.link >= static_cast<int>(scene_->robot()->links().size()))
+            throwError("CertifiedMotionValidator::attachObject: invalid AttachedObject (object ", held.object,
+                       ", link ", held.link, ")");
+        if (held.geometries.size() != held.X_LS.size() || held.geometries.empty())
+            throwError("CertifiedMotionValidator::attachObject: AttachedObject has ", held.geometries.size(),
+                       " geometries and ", held.X_LS.size(), " poses");
+        if (!held.mayTouch.empty() && held.mayTouch.size() != scene_->robotGeometries().size())
+            throwError("CertifiedMotionValidator::attachObject: AttachedObject::mayTouch has ", held.mayTouch.size(),
+                       " entries, expected ", scene_->robotGeometries().size());
+        auto a = std::make_shared<Attachment>();
+        a->link = held.link;
+        a->heldObject = held.object;
+        for (std::size_t k = 0; k < held.geometries.size(); ++k)
+        {
+            const int g = held.geometries[k];
+            if (g < 0 || g >= static_cast<int>(objs.size()) || objs[g].object != held.object)
+                throwError("CertifiedMotionValidator::attachObject: AttachedObject geometry ", g,
+                           " is not a primitive of object ", held.object);
+            a->parts.push_back({objs[g].shape, held.X_LS[k], objs[g].geometry});
+        }
+        a->skipObject.assign(scene_->objects().size(), 0);
+        a->skipObject[held.object] = 1;
+        if (!checkSupports)
+            for (int o : held.supports)
+                if (o >= 0 && o < static_cast<int>(a->skipObject.size()))
+                    a->skipObject[o] = 1;
+        a->mayTouch = held.mayTouch.empty() ? std::vector<char>(scene_->robotGeometries().size(), 0) : held.mayTouch;
         attached_ = a;
         rebuild();
     }
@@ -521,9 +571,6 @@ namespace ompl_grasp
             dofOfJoint[model.handJoints()[k]] = kArmDof + k;
             dofJoint.push_back(model.handJoints()[k]);
         }
-        std::shared_ptr<fcl::CollisionGeometry<double>> attachedGeometry;
-        if (attached_)
-            attachedGeometry = createCollisionGeometry(attached_->shape);
 
         auto build = [&](bool moving) {
             auto m = std::make_shared<Model>();
@@ -531,7 +578,7 @@ namespace ompl_grasp
             m->movingHand = moving;
             m->hand = qHand_;
             m->dofJoint = dofJoint;
-            m->attachedGeometry = attachedGeometry;
+            m->attachment = attached_;
             // Hand sets: the main hand, then (fixed model only) the variants.
             std::vector<const Eigen::VectorXd *> hands{&qHand_};
             if (!moving)
@@ -571,51 +618,70 @@ namespace ompl_grasp
                     m->bodies.push_back(b);
                 }
             }
+            const std::size_t robotBodies = m->bodies.size();
             if (attached_)
             {
                 forwardKinematics(model, data, ArmVector::Zero(), qHand_);
-                Model::Body b;
-                b.link = attached_->link;
-                b.attached = true;
-                b.geometry = attachedGeometry.get();
-                b.support = makeSupport(attached_->shape);
-                b.radius = boundingRadius(attached_->shape);
-                b.poseLink = attached_->link;
-                if (!moving)
-                    while (model.links()[b.poseLink].isHand && model.links()[b.poseLink].parentJoint >= 0)
-                        b.poseLink = model.joints()[model.links()[b.poseLink].parentJoint].parentLink;
-                b.X_PB = data.X_WL[b.poseLink].inverse() * data.X_WL[attached_->link] * attached_->X_LS;
-                chainBounds(model, moving, dofOfJoint, b);
-                m->bodies.push_back(b);
+                for (const auto &part : attached_->parts)
+                {
+                    Model::Body b;
+                    b.link = attached_->link;
+                    b.attached = true;
+                    b.geometry = part.geometry.get();
+                    b.support = makeSupport(part.shape);
+                    b.radius = boundingRadius(part.shape);
+                    b.poseLink = attached_->link;
+                    if (!moving)
+                        while (model.links()[b.poseLink].isHand && model.links()[b.poseLink].parentJoint >= 0)
+                            b.poseLink = model.joints()[model.links()[b.poseLink].parentJoint].parentLink;
+                    b.X_PB = data.X_WL[b.poseLink].inverse() * data.X_WL[attached_->link] * part.X_LS;
+                    chainBounds(model, moving, dofOfJoint, b);
+                    m->bodies.push_back(b);
+                }
             }
-            // Obstacle pairs by the object modes (the attached object is not a hand link).
+            // Obstacle pairs by the object modes (an attached shape is not a hand link); a held object is checked
+            // against every other object, Ignored ones too, except the ones it skips (its supports on request).
             for (std::size_t bi = 0; bi < m->bodies.size(); ++bi)
                 for (std::size_t o = 0; o < objs.size(); ++o)
                 {
                     const ObjectMode mode = scene_->objectMode(objs[o].object);
-                    if (mode == ObjectMode::Ignored || (mode == ObjectMode::HandAllowed && m->bodies[bi].isHand))
+                    if (m->bodies[bi].attached && attached_->heldObject >= 0)
+                    {
+                        if (attached_->skipObject[objs[o].object])
+                            continue;
+                    }
+                    else if (mode == ObjectMode::Ignored || (mode == ObjectMode::HandAllowed && m->bodies[bi].isHand))
                         continue;
                     Model::Pair p;
                     p.a = static_cast<int>(bi);
                     p.object = static_cast<int>(o);
                     m->pairs.push_back(p);
                 }
+            // A held object against the robot geometries that may not touch it (with the main hand).
+            auto selfPair = [&](int a, int b) {
+                Model::Pair p;
+                p.a = a;
+                p.b = b;
+                const auto &da = m->bodies[p.a].dofs, &db = m->bodies[p.b].dofs;
+                while (p.first < static_cast<int>(std::min(da.size(), db.size())) && da[p.first] == db[p.first])
+                    ++p.first;
+                m->pairs.push_back(p);
+            };
+            if (attached_ && !attached_->mayTouch.empty())
+                for (std::size_t bi = robotBodies; bi < m->bodies.size(); ++bi)
+                    for (std::size_t g = 0; g < geoms.size(); ++g)
+                        if (!attached_->mayTouch[g])
+                            selfPair(static_cast<int>(bi), bodyOf[0][g]);
             // Self pairs: the filtered pairs with the main hand, and those with a hand member per variant.
             for (std::size_t h = 0; h < hands.size(); ++h)
                 for (const auto &sp : scene_->selfPairs())
                 {
                     if (h > 0 && !geoms[sp.first].isHand && !geoms[sp.second].isHand)
                         continue;
-                    Model::Pair p;
-                    p.a = bodyOf[h][sp.first];
-                    p.b = bodyOf[h][sp.second];
-                    const auto &da = m->bodies[p.a].dofs, &db = m->bodies[p.b].dofs;
-                    while (p.first < static_cast<int>(std::min(da.size(), db.size())) && da[p.first] == db[p.first])
-                        ++p.first;
-                    m->pairs.push_back(p);
+                    selfPair(bodyOf[h][sp.first], bodyOf[h][sp.second]);
                 }
             // FCL's frustums are polytopes inscribed in the circles: their vertices give the exact support
-            m->polytopes.resize(objs.size() + 1);
+            m->polytopes.resize(objs.size() + m->bodies.size() - robotBodies);
             auto vertices = [](const fcl::CollisionGeometry<double> *g, std::vector<Eigen::Vector3d> &out) {
                 if (const auto *convex = dynamic_cast<const fcl::Convex<double> *>(g))
                     out.assign(convex->getVertices().begin(), convex->getVertices().end());
@@ -626,9 +692,9 @@ namespace ompl_grasp
                 m->objectSupport.push_back(makeSupport(objs[o].shape));
                 m->objectSupport.back().vertices = vertices(objs[o].geometry.get(), m->polytopes[o]);
             }
-            for (auto &b : m->bodies)
-                if (b.attached)
-                    b.support.vertices = vertices(b.geometry, m->polytopes[objs.size()]);
+            for (std::size_t bi = robotBodies; bi < m->bodies.size(); ++bi)
+                m->bodies[bi].support.vertices =
+                    vertices(m->bodies[bi].geometry, m->polytopes[objs.size() + bi - robotBodies]);
             m->geometryBody = bodyOf[0];
             for (const auto &b : m->bodies)
                 m->stride = std::max(m->stride, static_cast<int>(b.dofs.size()) + 1);

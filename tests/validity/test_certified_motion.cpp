@@ -21,6 +21,7 @@
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"
 #include "ompl_grasp/validity/ArmValidityChecker.h"
+#include "ompl_grasp/validity/AttachedObject.h"
 #include "ompl_grasp/validity/CertifiedMotionValidator.h"
 #include "ompl_grasp/validity/CollisionScene.h"
 #include "ompl_grasp/validity/Scene.h"
@@ -910,6 +911,77 @@ TEST(CertifiedMotionValidator, AttachedObjectIsChecked)
     EXPECT_TRUE(cmv.certify(far0, far1).certified()) << cmv.certify(far0, far1).describe(*w.scene);
     cmv.detachObject();
     EXPECT_TRUE(cmv.certify(q0, q1).certified());
+}
+
+TEST(CertifiedMotionValidator, HeldObjectAgreesWithInCollisionHolding)
+{
+    // The table scene plus a box held in the hand (AttachedObject): certified segments are free for
+    // inCollisionHolding() at every 1e-4 rad, with and without the supports checked.
+    const Scene sc = loadScene(ompl_grasp_test::sourcePath("scenes/motion_bench_maker/table.yaml"));
+    RobotModelOptions opt;
+    opt.X_WB = sc.basePose->toIsometry();
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), opt);
+    ArmVector qHold;
+    qHold << 0.0, 0.9, 0.0, 1.3, 0.0, 0.6, 0.0;
+    RobotData rd(*model);
+    forwardKinematics(*model, rd, qHold, model->openHand());
+    std::vector<SceneObject> objects = sc.objects;
+    const Eigen::Isometry3d X_WG = rd.X_WL[model->graspFrame()];
+    objects.push_back(singlePrimitive("Held", ShapeSpec{ShapeType::Box, {0.05, 0.05, 0.2}}, X_WG));
+    CollisionSceneOptions so;
+    so.objectModes["Held"] = ObjectMode::Ignored;  // the robot's own checks skip it; the attachment checks it
+    auto scene = std::make_shared<CollisionScene>(model, objects, so);
+    World w(model, scene);
+    ASSERT_TRUE(w.checker->isValid(qHold));
+    CollisionData cd(*scene);
+    const AttachedObject held =
+        attachObject(*scene, cd, scene->objectIndex("Held"), model->graspFrame(), qHold, model->openHand());
+    ASSERT_TRUE(held.valid());
+    ASSERT_FALSE(inCollisionHolding(*scene, cd, held, qHold, model->openHand(), true));
+    for (const bool checkSupports : {true, false})
+    {
+        CertifiedMotionValidator cmv(w.si, *w.checker);
+        cmv.attachObject(held, checkSupports);
+        ompl::RNG rng(checkSupports ? 91 : 92);
+        int segments = 0, certified = 0, collisions = 0, withHeld = 0;
+        while (segments < 80)
+        {
+            ArmVector d;
+            for (int i = 0; i < kArmDof; ++i)
+                d[i] = rng.gaussian01();
+            const ArmVector q0 = qHold + rng.uniformReal(0.0, 0.3) * d.normalized();
+            for (int i = 0; i < kArmDof; ++i)
+                d[i] = rng.gaussian01();
+            const ArmVector q1 = q0 + rng.uniformReal(0.02, 0.3) * d.normalized();
+            if (!model->withinArmLimits(q0) || !model->withinArmLimits(q1) ||
+                inCollisionHolding(*scene, cd, held, q0, model->openHand(), checkSupports))
+                continue;
+            ++segments;
+            const SegmentCertificate c = cmv.certify(q0, q1);
+            collisions += c.status == CertifyStatus::Collision;
+            withHeld += c.status == CertifyStatus::Collision && c.attached;
+            if (!c.certified())
+                continue;
+            ++certified;
+            const int n = static_cast<int>(std::ceil((q1 - q0).norm() / 1e-4));
+            bool hit = false;
+            for (int k = 0; k <= n && !hit; ++k)
+                hit = inCollisionHolding(*scene, cd, held, ArmVector(q0 + (static_cast<double>(k) / n) * (q1 - q0)),
+                                         model->openHand(), checkSupports);
+            EXPECT_FALSE(hit) << "certified segment collides while holding";
+        }
+        EXPECT_GT(certified, 10);
+        EXPECT_GT(withHeld, 0) << collisions << " collisions, none of the held object";
+        std::cout << segments << " segments, " << certified << " certified, " << collisions << " collisions, " << withHeld << " of the held object\n";
+    }
+    CertifiedMotionValidator cmv(w.si, *w.checker);
+    AttachedObject bad = held;
+    bad.X_LS.clear();
+    EXPECT_ERROR_MATCHES(cmv.attachObject(bad), "geometries and 0 poses");
+    bad = held;
+    bad.mayTouch.resize(3);
+    EXPECT_ERROR_MATCHES(cmv.attachObject(bad), "mayTouch");
+    EXPECT_ERROR_MATCHES(cmv.attachObject(AttachedObject()), "invalid AttachedObject");
 }
 
 TEST(CertifiedMotionValidator, ThreadSafeAndDeterministic)

@@ -14,6 +14,7 @@
 #include <ompl/util/ClassForward.h>
 
 #include "ompl_grasp/detail/PerThread.h"
+#include "ompl_grasp/validity/AttachedObject.h"
 #include "ompl_grasp/validity/CollisionScene.h"
 
 namespace ompl_grasp
@@ -158,7 +159,8 @@ namespace ompl_grasp
         Hands. The fixed-hand case (the hand vector of an ArmValidityChecker and its hand variants, hand links
         only) is the OMPL interface; certifyMovingHand() also interpolates the hand vector linearly (fingers
         closing), the hand joints then count in the motion bound. An attached object (a shape rigidly fixed to a
-        link, e.g. the grasped target) is checked against the scene obstacles (not against the robot).
+        link, checked against the scene obstacles; or a held scene object, AttachedObject, checked as the post-grasp
+        motion checks it, also against the robot) moves with its link.
 
         Thread-safe: checkMotion() and the certify functions use per-thread scratch (created on a thread's first
         call, no allocation afterwards); the setters are not thread-safe (call them before planning). */
@@ -226,6 +228,12 @@ namespace ompl_grasp
             against the scene obstacles (ObjectMode Obstacle and HandAllowed; give the grasped object's scene
             copy ObjectMode::Ignored). Not thread-safe. Throws Error for an unknown link or an invalid shape. */
         void attachObject(const std::string &link, const ShapeSpec &shape, const Eigen::Isometry3d &X_LS);
+        /** \brief Attach a held scene object as the post-grasp motion checks it (AttachedObject,
+            validity/AttachedObject.h): its primitives move with held.link and are checked against every other scene
+            object (Ignored ones too; its supports only when \a checkSupports) and against the robot geometries that
+            may not touch it (held.mayTouch). Replaces any attached shape. Not thread-safe. Throws Error for an
+            invalid or mismatched AttachedObject. */
+        void attachObject(const AttachedObject &held, bool checkSupports = true);
         void detachObject();
         bool hasAttachedObject() const;
 
@@ -249,13 +257,8 @@ namespace ompl_grasp
         CertifyOptions options_;
         Eigen::VectorXd qHand_;
         std::vector<Eigen::VectorXd> variants_;
-        struct Attachment
-        {
-            int link = -1;
-            ShapeSpec shape;
-            Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
-        };
-        std::shared_ptr<Attachment> attached_;
+        struct Attachment;
+        std::shared_ptr<const Attachment> attached_;
         std::shared_ptr<const Model> fixedModel_;   ///< bodies with the hand rigid (the hand vector and variants)
         std::shared_ptr<const Model> movingModel_;  ///< bodies with the hand joints moving (certifyMovingHand)
         std::unique_ptr<detail::PerThread<Workspace>> work_;
