@@ -13,9 +13,15 @@ option(OMPL_GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(OMPL_GRASP_BUILD_EXAMPLES "Build the examples and command-line tools" ON)
 option(OMPL_GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+set(OMPL_GRASP_SANITIZER_FLAGS -fsanitize=address,undefined)
 if(OMPL_GRASP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(${OMPL_GRASP_SANITIZER_FLAGS} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(${OMPL_GRASP_SANITIZER_FLAGS})
+  # GCC's sanitizers make -Wmaybe-uninitialized report false positives (its manual says so; here inside
+  # libstdc++'s <regex>): off in this build only, the Release build keeps it
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 include(GNUInstallDirs)
@@ -65,6 +71,18 @@ set_target_properties(ompl_grasp PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   EXPORT_NAME ompl_grasp)
 target_compile_options(ompl_grasp PRIVATE -Wall -Wextra)
+# Eigen's heap convention of the Debian libraries we link (libompl, libfcl: built for baseline x86-64 / arm64 with
+# glibc and no sanitizer, so EIGEN_MAX_ALIGN_BYTES 16 and malloc used directly). Eigen derives it per translation
+# unit: -fsanitize=address (__SANITIZE_ADDRESS__) or -mavx and up switch it to handmade_aligned_malloc, and since
+# Eigen's inline functions in our code and theirs are merged at run time, memory one side allocates the other frees
+# with the other convention. Pinned for every build type, PUBLIC so consumers and our own programs compile the same.
+if(CMAKE_SIZEOF_VOID_P EQUAL 8)
+  target_compile_definitions(ompl_grasp PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+# A sanitized libompl_grasp needs the sanitizer runtime linked into every program that uses it, consumers too.
+if(OMPL_GRASP_SANITIZE)
+  target_link_options(ompl_grasp INTERFACE ${OMPL_GRASP_SANITIZER_FLAGS})
+endif()
 target_include_directories(ompl_grasp
   PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
