@@ -45,8 +45,8 @@ set(OMPL_GRASP_SOURCES
   validity/CollisionScene.cpp
   validity/ArmValidityChecker.cpp
   validity/CertifiedMotionValidator.cpp
-  validity/grasp_quality.cpp
   validity/AttachedObject.cpp
+  validity/grasp_quality.cpp
   validity/grasp_quality_lp.cpp
   validity/grasp_quality_simplex.cpp
   validity/grasp_quality_epsilon.cpp
@@ -56,13 +56,14 @@ set(OMPL_GRASP_SOURCES
   goals/Primitive.cpp
   goals/ApproachRules.cpp
   goals/GraspGoalRegion.cpp
-  ompl_plugins/GraspProblem.cpp
   goals/PostGraspMotion.cpp
+  ompl_plugins/GraspProblem.cpp
   ompl_plugins/GraspApproach.cpp
   ompl_plugins/BiGraspRRT.cpp
   ompl_plugins/GraspRRT.cpp
   ompl_plugins/TimeParameterization.cpp
   ompl_plugins/PathShortcut.cpp
+  ompl_plugins/TrajectoryCertification.cpp
 )
 
 add_library(ompl_grasp SHARED ${OMPL_GRASP_SOURCES})

@@ -206,7 +206,7 @@ int main(int argc, char **argv)
                 run["grasp_attempts INTEGER"] = std::to_string(b.graspAttempts);
                 run["goal_roots INTEGER"] = std::to_string(planner->getName() == "Oracle" ? 1 : b.goalRoots);
             }
-            std::string quality, exec, bound, arm, totalTime, liftOk, physicsPass, physicsDrift;
+            std::string quality, exec, bound, arm, totalTime, liftOk, physicsPass, physicsDrift, certified, certifyTime;
             const bool exact = ss.haveExactSolutionPath();
             bool graspValid = false;
             if (exact)
@@ -226,6 +226,11 @@ int main(int argc, char **argv)
                             arm = num(ex.armMotionDuration);
                             totalTime = num(planTime + ex.seconds + ex.trajectory.duration);
                             liftOk = ex.liftOk ? "1" : "0";
+                            if (common.execution.certify != tools::CertifyMode::Off)
+                            {
+                                certified = ex.certified ? "1" : "0";
+                                certifyTime = num(ex.certifyTime);
+                            }
                         }
                     }
                     if (common.validatePhysics)
@@ -251,6 +256,8 @@ int main(int argc, char **argv)
             run["arm_motion_duration REAL"] = arm;
             run["plan_and_execute_time REAL"] = totalTime;
             run["lift_ok BOOLEAN"] = liftOk;
+            run["certified BOOLEAN"] = certified;
+            run["time_certify REAL"] = certifyTime;
             if (common.validatePhysics)
             {
                 run["physics_pass BOOLEAN"] = physicsPass;

@@ -139,6 +139,13 @@ namespace ompl_grasp
         if (options_.analyticIk)
             analytic_ = computeAnalyticArmIk(*scene_->robot());
         liftScene_ = scene_->withObjectMode(target_, ObjectMode::Ignored);
+        postGrasp_ = options_.postGrasp;
+        if (options_.liftCheckHeight > 0.0)
+        {
+            postGrasp_.liftHeight = options_.liftCheckHeight;
+            postGrasp_.minLiftHeight = std::min(postGrasp_.minLiftHeight, postGrasp_.liftHeight);
+            postGrasp_.validate();
+        }
     }
 
     void GraspGoalRegion::setAcceptance(const std::string &scorer, double minQuality, int minContacts)
@@ -148,13 +155,6 @@ namespace ompl_grasp
         if (!std::isfinite(minQuality))
             throwError("GraspGoalRegion::setAcceptance: min_quality must be finite");
         createGraspScorer(scorer);  // validates the name
-        postGrasp_ = options_.postGrasp;
-        if (options_.liftCheckHeight > 0.0)
-        {
-            postGrasp_.liftHeight = options_.liftCheckHeight;
-            postGrasp_.minLiftHeight = std::min(postGrasp_.minLiftHeight, postGrasp_.liftHeight);
-            postGrasp_.validate();
-        }
         if (scorer == options_.scorer && minQuality == options_.grasp.minScore && minContacts == options_.grasp.minContacts)
             return;
         options_.scorer = scorer;
@@ -679,6 +679,7 @@ namespace ompl_grasp
         if (options_.liftCheckHeight > 0.0 && !liftFeasible(td, q, qHand))
         {
             liftFailed = true;
+            local.lastRejection = td.postGrasp.reason;  // e.g. "no clearance to lift: ..."
             return false;
         }
         preGrasp = pre.q;
@@ -693,7 +694,6 @@ namespace ompl_grasp
             ++at;
         if (at >= cap)
             return;
-            local.lastRejection = td.postGrasp.reason;  // e.g. "no clearance to lift: ..."
         if (list.size() < cap)
             list.emplace_back();
         for (std::size_t i = list.size() - 1; i > at; --i)

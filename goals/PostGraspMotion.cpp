@@ -68,7 +68,8 @@ namespace ompl_grasp
                         return false;
                     }
                     CollisionReport report;
-                    const bool supports = ha + (hb - ha) * t >= o.supportRelease;
+                    const bool supports =
+                        ha + (hb - ha) * t >= o.supportRelease + (c.held ? c.held->supportDepth : 0.0);
                     const bool hit = c.held ? inCollisionHolding(*c.scene, data, *c.held, q, qHand, supports, &report)
                                             : inCollision(*c.scene, data, q, qHand, &report);
                     if (hit)

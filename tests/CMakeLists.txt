@@ -64,7 +64,7 @@ set_tests_properties(cmake_export PROPERTIES TIMEOUT 600)
 # Command-line tools, per-shape examples and the embedding example (targets from examples/).
 if(TARGET ompl_grasp_tools)
   find_package(nlohmann_json 3 REQUIRED)
-  ompl_grasp_add_test(test_examples examples/test_plan_runner.cpp)
+  ompl_grasp_add_test(test_examples examples/test_plan_runner.cpp examples/test_certify_execution.cpp)
   target_link_libraries(test_examples PRIVATE ompl_grasp_tools nlohmann_json::nlohmann_json)
   add_test(NAME examples_plan_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_cli.sh $<TARGET_FILE:ompl_grasp_plan>

@@ -62,6 +62,7 @@ namespace ompl_grasp
         held.geometries.clear();
         held.X_LS.clear();
         held.supports.clear();
+        held.supportDepth = 0.0;
         const auto &objs = scene.objectGeometries();
         for (std::size_t k = 0; k < objs.size(); ++k)
             if (objs[k].object == object)
@@ -100,6 +101,14 @@ namespace ompl_grasp
                     held.supports.push_back(o);
                     break;
                 }
+        }
+        held.supportDepth = 0.0;
+        for (const ObjectGeometry &og : objs)
+        {
+            if (std::find(held.supports.begin(), held.supports.end(), og.object) == held.supports.end())
+                continue;
+            for (int k : held.geometries)
+                held.supportDepth = std::max(held.supportDepth, og.aabb.max_.z() - objs[k].aabb.min_.z());
         }
     }
 

@@ -26,6 +26,11 @@ namespace ompl_grasp
             app.add_option("--param", values.params, paramHelp);
             app.add_option("--scorer", p.scorer, "grasp scorer: epsilon, lp or harada (default epsilon)");
             app.add_flag("--validate-physics", values.validatePhysics, physicsHelp);
+            app.add_option("--certify", values.certify,
+                           "off | final | all: prove the returned trajectory collision-free with the conservative "
+                           "motion validator (final, the default: after planning, re-planning once with certified "
+                           "motions if it fails; all: every motion the planner checks; off: discrete checks only)")
+                ->check(CLI::IsMember({"off", "final", "all"}));
             app.add_flag("--no-blend", values.noBlend,
                          "stop at every corner of the transfer (default: parabolic corner blends, each checked for "
                          "collisions; a rejected one becomes a stop)");
@@ -64,6 +69,7 @@ namespace ompl_grasp
             if (!values.start.empty())
                 values.plan.start = values.start;
             values.execution.blendCorners = !values.noBlend;
+            values.execution.certify = parseCertifyMode(values.certify);
         }
     }  // namespace tools
 }  // namespace ompl_grasp

@@ -24,6 +24,7 @@ namespace ompl_grasp
             unsigned int seed = 1;            ///< --seed, >= 1
             bool validatePhysics = false;     ///< --validate-physics
             bool noBlend = false;             ///< --no-blend
+            std::string certify = "final";    ///< --certify off|final|all
             bool verbose = false;             ///< --verbose
             /** \brief Execution options for computeExecution() / runPlan(): the defaults, with
                 blendCorners = !noBlend after applyCommonOptions(). */
@@ -45,7 +46,8 @@ namespace ompl_grasp
             ("--seed must be >= 1"), --validate-physics in a build without MuJoCo (message
             physicsUnavailableMessage()); then ompl::RNG::setSeed(seed) (call before anything random is created),
             OMPL's log level (warnings, or information with --verbose), copies base and start into
-            values.plan and sets values.execution.blendCorners = !noBlend. */
+            values.plan and sets values.execution.blendCorners = !noBlend and values.execution.certify (throws Error for a
+            --certify other than off, final, all). */
         void applyCommonOptions(CommonOptions &values);
     }  // namespace tools
 }  // namespace ompl_grasp

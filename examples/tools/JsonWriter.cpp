@@ -108,6 +108,11 @@ namespace ompl_grasp
                 raise.push_back(vec(q));
             j["retreat"] = retreat;
             j["raise"] = raise;
+            j["certify_mode"] = r.certifyMode;
+            j["certified"] = r.certified;
+            j["certify_time"] = r.certifyTime;
+            j["certify_note"] = r.certifyNote;
+            j["replanned_for_certification"] = r.replanned;
             j["lift_height"] = r.liftHeight;
             j["retreat_distance"] = r.retreatDistance;
             j["raise_height"] = r.raiseHeight;

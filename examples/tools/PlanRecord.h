@@ -78,6 +78,11 @@ namespace ompl_grasp
             double postTime = 0.0;             ///< s, wall time of path simplification, time parameterisation, lift IK
             bool approachVerified = false;     ///< the path ends pre-grasp -> grasp (straight approach verified)
             bool liftOk = false;               ///< post-grasp motion planned, free with the target attached
+            std::string certifyMode = "off";   ///< --certify
+            bool certified = false;            ///< the returned trajectory is certified collision-free
+            double certifyTime = 0.0;          ///< s, certification (all attempts)
+            std::string certifyNote;           ///< why not certified, or that a certified re-plan was needed
+            bool replanned = false;            ///< --certify final: the first plan failed certification
             std::string executionNote;         ///< warnings about the execution trajectory (empty if none)
             std::size_t rawPathStates = 0;     ///< states of GraspProblem::executionPath() before simplification
             std::vector<ArmVector> lift;       ///< lift waypoints (rad), from the grasp state

@@ -3,6 +3,9 @@
 #include "tools/Physics.h"
 #include "tools/SolveClock.h"
 
+#include <ompl_grasp/ompl_plugins/TrajectoryCertification.h>
+#include <ompl_grasp/validity/CertifiedMotionValidator.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -267,6 +270,31 @@ namespace ompl_grasp
             }
         }
 
+        CertifyMode parseCertifyMode(const std::string &text)
+        {
+            if (text == "off")
+                return CertifyMode::Off;
+            if (text == "final")
+                return CertifyMode::Final;
+            if (text == "all")
+                return CertifyMode::All;
+            throwError("--certify: expected off, final or all, got '", text, "'");
+        }
+
+        const char *certifyModeName(CertifyMode mode)
+        {
+            switch (mode)
+            {
+                case CertifyMode::Off:
+                    return "off";
+                case CertifyMode::Final:
+                    return "final";
+                case CertifyMode::All:
+                    return "all";
+            }
+            return "?";
+        }
+
         GraspProblem::Config makeProblemConfig(const PlanOptions &options)
         {
             GraspProblem::Config cfg;
@@ -469,6 +497,14 @@ namespace ompl_grasp
                     ex.lowerBound += p.lowerBound;
                 }
             ex.ok = true;
+            if (options.certify != CertifyMode::Off)
+            {
+                const TrajectoryCertificate c = certifyTrajectory(problem, grasp, ex.trajectory);
+                ex.certified = c.certified && ex.liftOk;
+                ex.certifyTime = c.seconds;
+                ex.certifyNote = !c.certified ? "not certified: " + c.reason
+                                              : (ex.liftOk ? std::string() : "not certified: no post-grasp motion");
+            }
             if (!ex.reason.empty() && ex.reason.size() >= 2 && ex.reason.compare(ex.reason.size() - 2, 2, "; ") == 0)
                 ex.reason.resize(ex.reason.size() - 2);
             ex.seconds = since(t0);
@@ -665,6 +701,14 @@ namespace ompl_grasp
             for (const RobotLink &l : model.links())
                 r.robotLinkNames.push_back(l.name);
 
+            r.certifyMode = certifyModeName(execution.certify);
+            // every motion the planner checks proven free: the certified validator replaces the discrete one
+            auto certifyAll = [&problem] {
+                const auto si = problem.spaceInformation();
+                si->setMotionValidator(std::make_shared<CertifiedMotionValidator>(si, *problem.validityChecker()));
+            };
+            if (execution.certify == CertifyMode::All)
+                certifyAll();
             const GraspGoalStatistics before = problem.goalRegion()->statistics();
             const auto t0 = Clock::now();
             ss.solve(options.timeLimit);
@@ -714,7 +758,32 @@ namespace ompl_grasp
             }
             else
             {
-                const Execution ex = computeExecution(problem, r.grasp, execution);
+                Execution ex = computeExecution(problem, r.grasp, execution);
+                r.certifyTime = ex.certifyTime;
+                r.certifyNote = ex.certifyNote;
+                if (execution.certify == CertifyMode::Final && ex.ok && !ex.certified)
+                {
+                    // repair: plan once more with every motion certified, then certify that trajectory
+                    const std::string first = ex.certifyNote;
+                    problem.clear();
+                    certifyAll();
+                    const auto t1 = Clock::now();
+                    ss.solve(options.timeLimit);
+                    r.planTime += since(t1);
+                    const GraspResult again = problem.graspResult();
+                    if (ss.haveExactSolutionPath() && again.valid)
+                    {
+                        r.grasp = again;
+                        ex = computeExecution(problem, r.grasp, execution);
+                        r.replanned = true;
+                        r.certifyTime += ex.certifyTime;
+                        r.certifyNote = "first plan " + first + "; re-planned with certified motions" +
+                                        (ex.certified ? std::string() : ": " + ex.certifyNote);
+                    }
+                    else
+                        r.certifyNote = first + "; the re-plan with certified motions found no solution";
+                }
+                r.certified = ex.ok && ex.certified;
                 r.postTime = ex.seconds;
                 r.approachVerified = ex.approachVerified;
                 r.liftOk = ex.liftOk;
@@ -797,6 +866,9 @@ namespace ompl_grasp
                << fixed(r.planTime + r.postTime + r.executionDuration, 3) << " s\n";
             if (!r.executionNote.empty())
                 os << "note: " << r.executionNote << "\n";
+            if (r.certifyMode != "off")
+                os << "certified: " << (r.certified ? "yes" : "NO") << " (--certify " << r.certifyMode << ", "
+                   << fixed(r.certifyTime, 4) << " s)" << (r.certifyNote.empty() ? "" : "; " + r.certifyNote) << "\n";
             os << physicsSummary(r);
             return os.str();
         }

@@ -78,9 +78,22 @@ namespace ompl_grasp
         Breakdown computeBreakdown(const ompl::base::Planner &planner, double planTime,
                                    const GraspGoalStatistics &before, const GraspGoalStatistics &after);
 
+        /** \brief --certify: how the returned motion is proven collision-free (CertifiedMotionValidator). */
+        enum class CertifyMode
+        {
+            Off,    ///< discrete checks only; the trajectory is reported as not certified
+            Final,  ///< plan with discrete checks, certify the trajectory (certifyTrajectory); if that fails, plan
+                    ///< once more with every motion certified (All) and certify again
+            All     ///< every motion the planner and the shortcutting check is certified, and the trajectory
+        };
+        /** \brief "off" | "final" | "all"; throws Error naming --certify otherwise. */
+        CertifyMode parseCertifyMode(const std::string &text);
+        const char *certifyModeName(CertifyMode mode);
+
         /** \brief Options of the executable trajectory. */
         struct ExecutionOptions
         {
+            CertifyMode certify = CertifyMode::Final;   ///< see CertifyMode
             double liftHeight = 0.1;                    ///< m, vertical (world +z) lift of the grasp frame
             double dt = 0.01;                           ///< s, trajectory sampling period
             double handSpeed = kBarrettHandCloseSpeed;  ///< rad/s, finger motor speed (proximal joint)
@@ -128,6 +141,9 @@ namespace ompl_grasp
             double armMotionDuration = 0.0;  ///< s, transfer + approach (the arm motion before the grasp)
             double lowerBound = 0.0;   ///< s, their velocity-limited lower bound
             double seconds = 0.0;      ///< s, wall time spent here (simplification, parameterisation, IK)
+            bool certified = false;    ///< the whole trajectory is certified (certifyTrajectory)
+            double certifyTime = 0.0;  ///< s, wall time of the certification
+            std::string certifyNote;   ///< why not certified ("" when certified or not asked)
         };
 
         /** \brief Turn the current solution of \a problem into an executable trajectory:

@@ -111,10 +111,10 @@ namespace ompl_grasp
             the grasp frame and a raise to this height above the grasp, with the target attached to the hand and
             checked against the scene and the arm. Default 0.1 m, the height ompl_grasp_plan's execution ends at. */
         double liftCheckHeight = 0.1;
-        /** \brief Grasps with fewer contacts than this are passed over until the fallback (fallbackAttempts) is
         /** \brief Settings of the post-grasp check (lift clearance, retreat; postGrasp.liftHeight is replaced by
             liftCheckHeight). */
         PostGraspOptions postGrasp;
+        /** \brief Grasps with fewer contacts than this are passed over until the fallback (fallbackAttempts) is
             active; <= grasp.minContacts disables the preference. Default 4: the physics check (bench/physics_rate,
             MuJoCo lift and shake) holds about 96 % of the grasps with >= 4 hand-link contacts (palm and/or
             proximal links enclosing the object) but only about 60 % of three-fingertip pinches, which tip cones
@@ -227,7 +227,6 @@ namespace ompl_grasp
         /** \brief Forget stored grasps, statistics and exhaustion (keeps options). */
         void clear();
 
-        GraspGoalStatistics statistics() const;
         /** \brief The reachability prefilter and the closed-form IK of the robot's grasp frame the region uses
             (the latter may be invalid: then solveIk ignores it). */
         const ArmReach &armReach() const
@@ -239,6 +238,7 @@ namespace ompl_grasp
             return analytic_;
         }
 
+        GraspGoalStatistics statistics() const;
         /** \brief Human-readable reason why no grasp was found (empty if one was). */
         std::string failureReason() const;
 
@@ -340,9 +340,9 @@ namespace ompl_grasp
             RobotData robot;
             CollisionData collision;
             CollisionData liftCollision;  ///< for liftScene_
-            ompl::RNG rng;
             PostGraspMotion postGrasp;    ///< scratch of liftFeasible()
             AttachedObject held;          ///< scratch of liftFeasible(): the target attached at the grasp
+            ompl::RNG rng;
             std::vector<Eigen::Isometry3d> X_GL;  ///< hand link poses in G for the current preshape
             double cachedSpread = -1.0;
             std::vector<Eigen::Isometry3d> X_GL_plan;  ///< hand link poses in G for the planning hand vector
@@ -393,8 +393,8 @@ namespace ompl_grasp
         std::vector<int> handGeoms_;
         std::vector<Eigen::Vector3d> ruleOffsets_G_;  ///< approachOffset() per rule
         std::shared_ptr<const CollisionScene> liftScene_;  ///< the scene with the target held (ignored)
-        ArmReach reach_;  ///< reachability prefilter of the robot's grasp frame (computeArmReach)
         PostGraspOptions postGrasp_;  ///< options_.postGrasp with liftHeight = liftCheckHeight
+        ArmReach reach_;  ///< reachability prefilter of the robot's grasp frame (computeArmReach)
         AnalyticArmIk analytic_;  ///< closed-form IK of the grasp frame (used when options_.analyticIk and valid)
 
         mutable std::mutex mutex_;  ///< protects grasps_, stats_, seedRng_

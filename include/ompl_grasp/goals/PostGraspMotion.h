@@ -35,8 +35,8 @@ namespace ompl_grasp
         double cartesianStep = 0.01;
         /** \brief Largest joint step (rad, > 0) between checked states on the straight joint segments. */
         double jointResolution = 0.01;
-        /** \brief The held object's supports are ignored until the grasp frame has risen this far (m, >= 0),
-            so that lifting a can off its table does not count as hitting the table. */
+        /** \brief The held object's supports are ignored until the grasp frame has risen this far (m, >= 0) above
+            AttachedObject::supportDepth, so that lifting a can off its table does not count as hitting the table. */
         double supportRelease = 0.005;
         /** \brief How close (m) the grasp frame stays to the straight Cartesian line between kept waypoints
             (the IK chain is thinned to the fewest waypoints within it). */

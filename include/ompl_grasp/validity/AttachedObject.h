@@ -37,6 +37,10 @@ namespace ompl_grasp
         std::vector<Eigen::Isometry3d> X_LS;    ///< pose of each of those geometries in the link frame
         std::vector<char> mayTouch;             ///< per robot geometry: 1 if it may touch the object
         std::vector<int> supports;              ///< objects within AttachOptions::supportDistance at attaching
+        /** \brief How far (m, >= 0) the object reaches down into its supports at attaching (world z overlap of
+            their bounding boxes; scenes may sink a can into its shelf board): it must rise this much plus the
+            release height before the supports count. */
+        double supportDepth = 0.0;
         Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();  ///< the link's world pose at attaching
 
         bool valid() const

@@ -1,0 +1,55 @@
+/* ompl_grasp: certify a whole pick trajectory (transfer, approach, close, lift, retreat, raise) collision-free with
+   the conservative motion validator, hand motion and held object included. */
+#ifndef OMPL_GRASP_OMPL_PLUGINS_TRAJECTORY_CERTIFICATION_H
+#define OMPL_GRASP_OMPL_PLUGINS_TRAJECTORY_CERTIFICATION_H
+
+#include <string>
+
+#include "ompl_grasp/ompl_plugins/GraspProblem.h"
+#include "ompl_grasp/ompl_plugins/TimeParameterization.h"
+#include "ompl_grasp/validity/CertifiedMotionValidator.h"
+
+namespace ompl_grasp
+{
+    /** \brief Settings of certifyTrajectory(). */
+    struct TrajectoryCertifyOptions
+    {
+        /** \brief Of the segment proofs; safetyMargin is raised by the sampling bound (see certifyTrajectory()). */
+        CertifyOptions certify;
+        /** \brief Time (s, > 0) between the certified samples of the exact trajectory. */
+        double resolution = 0.002;
+        /** \brief The held object's supports are ignored until it has risen this far (m, >= 0) above
+            AttachedObject::supportDepth, like PostGraspOptions::supportRelease (the robot is still checked against
+            them). */
+        double supportRelease = 0.005;
+        /** \brief Throws Error naming the field when out of range. */
+        void validate() const;
+    };
+
+    /** \brief The outcome of certifyTrajectory(). */
+    struct TrajectoryCertificate
+    {
+        bool certified = false;
+        std::string reason;       ///< "" when certified, else the phase, time and SegmentCertificate::describe()
+        std::string phase;        ///< phase of the failed segment ("" when certified)
+        double failureTime = -1;  ///< s, start of the failed segment
+        std::size_t segments = 0; ///< segments certified (or tried)
+        double margin = 0.0;      ///< m, the sampling bound added to the safety margin
+        double seconds = 0.0;     ///< wall time
+    };
+
+    /** \brief Prove \a trajectory (of a solution of \a problem ending in \a grasp) collision-free between every pair of
+        consecutive samples taken every options.resolution seconds of the exact trajectory (Trajectory::sample, the
+        pieces; phase boundaries are samples). Each segment joins two samples straight in arm and hand space, the hand
+        moving with the arm (CertifiedMotionValidator::certifyMovingHand). The exact curve departs from that chord by
+        at most |acc_j| dt^2 / 8 per joint (constant acceleration in every piece); that bound times the robot's
+        reach is added to the safety margin, so a certified chord proves the curve. Phases: transfer, preshape and
+        approach against the whole scene; close with the hand allowed to touch the target; lift, retreat and raise
+        with the target attached to the grasp frame (checked against every other object; its supports only once it
+        has risen supportRelease) and the robot checked against everything but the target. Stops at the first
+        failure. Throws Error for bad options or a trajectory without points. */
+    TrajectoryCertificate certifyTrajectory(const GraspProblem &problem, const GraspResult &grasp,
+                                            const Trajectory &trajectory, const TrajectoryCertifyOptions &options = {});
+}  // namespace ompl_grasp
+
+#endif

@@ -1,0 +1,105 @@
+/* --certify: the returned trajectory proven collision-free (certifyTrajectory, issue 18). */
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <ompl/util/Console.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/ompl_plugins/TrajectoryCertification.h"
+#include "tools/JsonWriter.h"
+#include "tools/PlanRunner.h"
+#include "../bundled_scenes.h"
+
+using namespace ompl_grasp;
+using namespace ompl_grasp::tools;
+
+namespace
+{
+    PlanOptions tableOptions()
+    {
+        PlanOptions o;
+        o.robot = ompl_grasp_test::robotUrdf();
+        o.scene = ompl_grasp_test::sourcePath("scenes/motion_bench_maker/table.yaml");
+        o.planner = "BiGraspRRT";
+        o.timeLimit = 30.0;  // a cap only: the table needs a few ms
+        return o;
+    }
+}  // namespace
+
+TEST(CertifyExecution, ModesParseAndBadOnesAreErrors)
+{
+    EXPECT_EQ(parseCertifyMode("off"), CertifyMode::Off);
+    EXPECT_EQ(parseCertifyMode("final"), CertifyMode::Final);
+    EXPECT_EQ(parseCertifyMode("all"), CertifyMode::All);
+    EXPECT_STREQ(certifyModeName(CertifyMode::All), "all");
+    EXPECT_ERROR_MATCHES(parseCertifyMode("yes"), "--certify: expected off, final or all, got 'yes'");
+    TrajectoryCertifyOptions o;
+    o.resolution = 0.0;
+    EXPECT_ERROR_MATCHES(o.validate(), "TrajectoryCertifyOptions.resolution");
+}
+
+TEST(CertifyExecution, TablePlanIsCertifiedAndSaysSo)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    for (CertifyMode mode : {CertifyMode::Final, CertifyMode::All})
+    {
+        ompl::RNG::setSeed(2);
+        ExecutionOptions e;
+        e.certify = mode;
+        const PlanRecord r = runPlan(tableOptions(), e);
+        ASSERT_TRUE(r.success) << r.reason;
+        EXPECT_TRUE(r.certified) << r.certifyNote;
+        EXPECT_GT(r.certifyTime, 0.0);
+        EXPECT_EQ(r.certifyMode, certifyModeName(mode));
+        EXPECT_NE(summaryText(r).find("certified: yes"), std::string::npos);
+        const nlohmann::json j = nlohmann::json::parse(planRecordToJson(r));
+        EXPECT_TRUE(j.at("certified").get<bool>());
+        EXPECT_GT(j.at("certify_time").get<double>(), 0.0);
+    }
+    ompl::RNG::setSeed(2);
+    ExecutionOptions off;
+    off.certify = CertifyMode::Off;
+    const PlanRecord r = runPlan(tableOptions(), off);
+    ASSERT_TRUE(r.success);
+    EXPECT_FALSE(r.certified);
+    EXPECT_EQ(summaryText(r).find("certified:"), std::string::npos);
+}
+
+TEST(CertifyExecution, AThinPlateOnTheTransferIsFound)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(2);
+    ExecutionOptions e;
+    e.certify = CertifyMode::Off;
+    const PlanOptions o = tableOptions();
+    GraspProblem problem(makeProblemConfig(o));
+    problem.simpleSetup().setPlanner(makePlanner("BiGraspRRT", problem.spaceInformation()));
+    ASSERT_TRUE(problem.simpleSetup().solve(30.0));
+    const GraspResult g = problem.graspResult();
+    const Execution ex = computeExecution(problem, g, e);
+    ASSERT_TRUE(ex.ok);
+    const TrajectoryPhase *transfer = ex.trajectory.findPhase("transfer");
+    ASSERT_NE(transfer, nullptr);
+    // a 1 mm plate through the wrist at the middle of the transfer, in a copy of the scene
+    const RobotModel &model = *problem.robotModel();
+    RobotData rd(model);
+    armForwardKinematics(model, rd, ex.trajectory.sample(0.5 * (transfer->start + transfer->end)));
+    const Eigen::Vector3d p = framePose(rd, model.graspFrame()).translation();
+    std::string text = ompl_grasp_test::readFile(o.scene);
+    std::ostringstream plate;
+    plate << "    - header: {frame_id: base_link}\n      id: plate\n      primitives:\n        - type: box\n"
+          << "          dimensions: [0.3, 0.3, 0.001]\n      primitive_poses:\n        - position: [" << p.x() << ", "
+          << p.y() << ", " << p.z() << "]\n          orientation: [0, 0, 0, 1]\n";
+    text.insert(text.find("\nompl_grasp:") + 1, plate.str());
+    PlanOptions o2 = o;
+    o2.scene = ompl_grasp_test::writeTemp("table_with_plate.yaml", text);
+    GraspProblem withPlate(makeProblemConfig(o2));
+    const TrajectoryCertificate c = certifyTrajectory(withPlate, g, ex.trajectory);
+    EXPECT_FALSE(c.certified);
+    EXPECT_EQ(c.phase, "transfer");
+    EXPECT_NE(c.reason.find("plate"), std::string::npos) << c.reason;
+    // the unchanged scene certifies the same trajectory
+    EXPECT_TRUE(certifyTrajectory(problem, g, ex.trajectory).certified);
+}
