@@ -39,7 +39,7 @@ namespace ompl_grasp
     };
 
     /** \brief Support function of \a shape in its own frame S: the largest n.x over the shape's points x (m; n in S, any
-        length). Frustums (cone, truncated cone) are bounded by their circles, which contain FCL's polygon. */
+        length). A truncated cone is bounded by its circles, which contain FCL's inscribed polytope. */
     double shapeSupport(const ShapeSpec &shape, const Eigen::Vector3d &n);
 
     /** \brief Separating-plane lower bound (m) of the distance between shape \a a at X_WA and \a b at X_WB for the
@@ -171,7 +171,8 @@ namespace ompl_grasp
             null scene, a wrong hand size, or bad options. */
         CertifiedMotionValidator(const ompl::base::SpaceInformationPtr &si, CollisionScenePtr scene,
                                  const Eigen::VectorXd &qHand = Eigen::VectorXd(), const CertifyOptions &options = {});
-        /** \brief The scene, hand configuration and hand variants of \a checker. */
+        /** \brief The scene, hand configuration and hand variants of \a checker (copied: later changes to the
+            checker's hands are not followed). */
         CertifiedMotionValidator(const ompl::base::SpaceInformationPtr &si, const ArmValidityChecker &checker,
                                  const CertifyOptions &options = {});
         ~CertifiedMotionValidator() override;
