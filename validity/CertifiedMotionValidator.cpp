@@ -483,11 +483,11 @@ namespace ompl_grasp
     {
         struct Part
         {
+            int link = -1;                                           ///< robot link it is fixed to
             ShapeSpec shape;
             Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< the part's frame in the link frame
             std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
         };
-        int link = -1;
         std::vector<Part> parts;
         int heldObject = -1;          ///< the held scene object (AttachedObject), -1 for an attached shape
         std::vector<char> skipObject; ///< per scene object: not checked against the parts (held object only)
@@ -501,9 +501,10 @@ namespace ompl_grasp
         shape.validate("CertifiedMotionValidator::attachObject: shape");
         if (!X_LS.matrix().allFinite())
             throwError("CertifiedMotionValidator::attachObject: X_LS must be finite");
-        auto a = std::make_shared<Attachment>();
-        a->link = l;
-        a->parts.push_back({shape, X_LS, createCollisionGeometry(shape)});
+        // shapes add up; a held object (the other overload) is replaced
+        auto a = attached_ && attached_->heldObject < 0 ? std::make_shared<Attachment>(*attached_)
+                                                        : std::make_shared<Attachment>();
+        a->parts.push_back({l, shape, X_LS, createCollisionGeometry(shape)});
         attached_ = a;
         rebuild();
     }
@@ -522,7 +523,6 @@ namespace ompl_grasp
             throwError("CertifiedMotionValidator::attachObject: AttachedObject::mayTouch has ", held.mayTouch.size(),
                        " entries, expected ", scene_->robotGeometries().size());
         auto a = std::make_shared<Attachment>();
-        a->link = held.link;
         a->heldObject = held.object;
         for (std::size_t k = 0; k < held.geometries.size(); ++k)
         {
@@ -530,7 +530,7 @@ namespace ompl_grasp
             if (g < 0 || g >= static_cast<int>(objs.size()) || objs[g].object != held.object)
                 throwError("CertifiedMotionValidator::attachObject: AttachedObject geometry ", g,
                            " is not a primitive of object ", held.object);
-            a->parts.push_back({objs[g].shape, held.X_LS[k], objs[g].geometry});
+            a->parts.push_back({held.link, objs[g].shape, held.X_LS[k], objs[g].geometry});
         }
         a->skipObject.assign(scene_->objects().size(), 0);
         a->skipObject[held.object] = 1;
@@ -625,16 +625,16 @@ namespace ompl_grasp
                 for (const auto &part : attached_->parts)
                 {
                     Model::Body b;
-                    b.link = attached_->link;
+                    b.link = part.link;
                     b.attached = true;
                     b.geometry = part.geometry.get();
                     b.support = makeSupport(part.shape);
                     b.radius = boundingRadius(part.shape);
-                    b.poseLink = attached_->link;
+                    b.poseLink = part.link;
                     if (!moving)
                         while (model.links()[b.poseLink].isHand && model.links()[b.poseLink].parentJoint >= 0)
                             b.poseLink = model.joints()[model.links()[b.poseLink].parentJoint].parentLink;
-                    b.X_PB = data.X_WL[b.poseLink].inverse() * data.X_WL[attached_->link] * part.X_LS;
+                    b.X_PB = data.X_WL[b.poseLink].inverse() * data.X_WL[part.link] * part.X_LS;
                     chainBounds(model, moving, dofOfJoint, b);
                     m->bodies.push_back(b);
                 }

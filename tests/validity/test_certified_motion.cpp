@@ -911,6 +911,13 @@ TEST(CertifiedMotionValidator, AttachedObjectIsChecked)
     EXPECT_TRUE(cmv.certify(far0, far1).certified()) << cmv.certify(far0, far1).describe(*w.scene);
     cmv.detachObject();
     EXPECT_TRUE(cmv.certify(q0, q1).certified());
+    // shapes add up: a harmless ball at the grasp frame, then the box
+    cmv.attachObject("grasp_frame", ShapeSpec{ShapeType::Sphere, {0.01}}, Eigen::Isometry3d::Identity());
+    EXPECT_TRUE(cmv.certify(q0, q1).certified());
+    cmv.attachObject("grasp_frame", held, X_LS);
+    EXPECT_EQ(cmv.certify(q0, q1).status, CertifyStatus::Collision);
+    cmv.detachObject();
+    EXPECT_FALSE(cmv.hasAttachedObject());
 }
 
 TEST(CertifiedMotionValidator, HeldObjectAgreesWithInCollisionHolding)

@@ -227,14 +227,17 @@ namespace ompl_grasp
         }
         /** \brief Attach a shape rigidly to robot link \a link (X_LS: the shape's pose in the link frame), checked
             against the scene obstacles (ObjectMode Obstacle and HandAllowed; give the grasped object's scene
-            copy ObjectMode::Ignored). Not thread-safe. Throws Error for an unknown link or an invalid shape. */
+            copy ObjectMode::Ignored), not against the robot. Shapes add up (one call per primitive of an object);
+            an attached AttachedObject is replaced. Not thread-safe. Throws Error for an unknown link or an invalid
+            shape. */
         void attachObject(const std::string &link, const ShapeSpec &shape, const Eigen::Isometry3d &X_LS);
         /** \brief Attach a held scene object as the post-grasp motion checks it (AttachedObject,
             validity/AttachedObject.h): its primitives move with held.link and are checked against every other scene
             object (Ignored ones too; its supports only when \a checkSupports) and against the robot geometries that
-            may not touch it (held.mayTouch). Replaces any attached shape. Not thread-safe. Throws Error for an
+            may not touch it (held.mayTouch). Replaces whatever was attached. Not thread-safe. Throws Error for an
             invalid or mismatched AttachedObject. */
         void attachObject(const AttachedObject &held, bool checkSupports = true);
+        /** \brief Remove everything attached. */
         void detachObject();
         bool hasAttachedObject() const;
 
