@@ -349,7 +349,6 @@ namespace ompl_grasp
         std::vector<ArmVector, Eigen::aligned_allocator<ArmVector>> dirQ;
         std::vector<double> dirH;
         double length = 0.0;  ///< the current segment's length (rad)
-        bool previousFixedHand = false;  ///< the previous call had the hand fixed (ws.q0 / ws.q1 are its ends)
         /** The previous segment's bounds at its end q1 (node arrays, swapped in and out), valid for this model. */
         std::vector<double> endLb, endDist;
         std::vector<unsigned char> endLevel;
@@ -366,7 +365,6 @@ namespace ompl_grasp
                 return;
             generation = m.generation;
             model = &m;
-            previousFixedHand = false;
             const std::size_t nb = m.bodies.size(), np = m.pairs.size();
             for (Node &n : nodes)
                 sizeNode(n);
@@ -438,6 +436,8 @@ namespace ompl_grasp
             c.store(0);
         const CollisionScene *s = scene_.get();
         work_ = std::make_unique<detail::PerThread<Workspace>>([s] { return std::make_unique<Workspace>(*s->robot()); });
+        workMoving_ =
+            std::make_unique<detail::PerThread<Workspace>>([s] { return std::make_unique<Workspace>(*s->robot()); });
         setHandConfiguration(qHand.size() == 0 ? scene_->robot()->openHand() : qHand);
     }
 
@@ -1129,10 +1129,11 @@ namespace ompl_grasp
             return out;
         }
         const Model &m = hand0 ? *movingModel_ : *fixedModel_;
-        Workspace &ws = work_->local();
+        Workspace &ws = (hand0 ? workMoving_ : work_)->local();  // each model keeps its caches
         ws.prepare(m);
-        const bool carryEnd = !hand0 && ws.previousFixedHand && ws.endValid && q0 == ws.q1;
-        ws.previousFixedHand = !hand0;
+        // the previous call of this model ended where this segment starts (a path's next segment, a trajectory's
+        // next chord): its bounds there hold as they are
+        const bool carryEnd = ws.endValid && q0 == ws.q1 && (!hand0 || *hand0 == ws.hand1);
         ws.stats = CertifyStats();
         const double length = setupSegment(m, ws, q0, q1, hand0, hand1);
         const double margin = options_.safetyMargin;
@@ -1300,7 +1301,7 @@ namespace ompl_grasp
             std::swap(n.lb, ws.endLb);
             std::swap(n.dist, ws.endDist);
             std::swap(n.level, ws.endLevel);
-            ws.endValid = !hand0;
+            ws.endValid = true;
         }
 
         switch (out.status)
@@ -1361,10 +1362,9 @@ namespace ompl_grasp
             throwError("CertifiedMotionValidator::motionBound: t must be in [0, 1] and h >= 0, got t = ", t,
                        ", h = ", h);
         const Model &m = hand0 ? *movingModel_ : *fixedModel_;
-        Workspace &ws = work_->local();
+        Workspace &ws = (hand0 ? workMoving_ : work_)->local();  // each model keeps its caches
         ws.prepare(m);
         ws.endValid = false;  // this call leaves no segment end to carry
-        ws.previousFixedHand = false;
         setupSegment(m, ws, q0, q1, hand0, hand1);
         ws.freeNodes.clear();
         for (int i = 0; i < static_cast<int>(ws.nodes.size()); ++i)

@@ -861,6 +861,30 @@ TEST(CertifiedMotionValidator, MovingHandAgreesWithDenseCheck)
     }
     EXPECT_GT(certified, 20);
     EXPECT_GT(collisions, 3);
+    // chords of one motion in a row (each starts where the last ended and takes its bounds there) certify as
+    // they do one by one
+    {
+        ArmVector a, b;
+        ompl::RNG rng3(43);
+        while (!nearBoundarySegment(w, rng3, 0.2, 0.3, a, b))
+        {
+        }
+        Eigen::VectorXd ha = model.openHand(), hb = ha;
+        for (const char *j : {"bh_j12", "bh_j22", "bh_j32"})
+            hb[model.handJointIndex(j)] = 1.0;
+        model.applyMimic(hb);
+        CertifiedMotionValidator chained(w.si, *w.checker), single(w.si, *w.checker);
+        const int chords = 20;
+        for (int k = 0; k < chords; ++k)
+        {
+            const double s0 = static_cast<double>(k) / chords, s1 = static_cast<double>(k + 1) / chords;
+            const ArmVector qa = a + s0 * (b - a), qb = a + s1 * (b - a);
+            const Eigen::VectorXd h0c = ha + s0 * (hb - ha), h1c = ha + s1 * (hb - ha);
+            const CertifyStatus inChain = chained.certifyMovingHand(qa, qb, h0c, h1c).status;
+            single.certifyMovingHand(b, b, hb, hb);  // another call in between: nothing to carry
+            EXPECT_EQ(inChain, single.certifyMovingHand(qa, qb, h0c, h1c).status) << "chord " << k;
+        }
+    }
     // a fixed hand given as a "moving" one: same answer as certify()
     ArmVector a, b;
     ompl::RNG rng2(42);

@@ -265,7 +265,8 @@ namespace ompl_grasp
         std::shared_ptr<const Attachment> attached_;
         std::shared_ptr<const Model> fixedModel_;   ///< bodies with the hand rigid (the hand vector and variants)
         std::shared_ptr<const Model> movingModel_;  ///< bodies with the hand joints moving (certifyMovingHand)
-        std::unique_ptr<detail::PerThread<Workspace>> work_;
+        std::unique_ptr<detail::PerThread<Workspace>> work_;        ///< scratch of the fixed-hand model
+        std::unique_ptr<detail::PerThread<Workspace>> workMoving_;  ///< scratch of the moving-hand model
 
         static constexpr int kCounters = 10;
         mutable std::atomic<std::uint64_t> counters_[kCounters];
