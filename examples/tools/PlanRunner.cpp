@@ -767,9 +767,20 @@ namespace ompl_grasp
                     const std::string first = ex.certifyNote;
                     problem.clear();
                     certifyAll();
+                    const GraspGoalStatistics before2 = problem.goalRegion()->statistics();
                     const auto t1 = Clock::now();
                     ss.solve(options.timeLimit);
-                    r.planTime += since(t1);
+                    const double replanTime = since(t1);
+                    r.planTime += replanTime;
+                    // the breakdown covers both solves, so its buckets still add up to the plan time
+                    const Breakdown b2 =
+                        computeBreakdown(*planner, replanTime, before2, problem.goalRegion()->statistics());
+                    r.timeRrt += b2.rrt;
+                    r.timeApproach += b2.approach;
+                    r.timeScoring += b2.scoring;
+                    r.timeIk += b2.ik;
+                    r.graspAttempts += b2.graspAttempts;
+                    r.goalRoots += b2.goalRoots;
                     const GraspResult again = problem.graspResult();
                     if (ss.haveExactSolutionPath() && again.valid)
                     {
