@@ -1,13 +1,21 @@
 /* ompl_grasp: physics pass rate of BiGraspRRT grasps on the bundled per-shape scenes (a program, not a test).
 
-   For each scenes/shape_*.yaml and each scorer (epsilon, lp, harada) it plans --runs grasps with BiGraspRRT and
-   validates each returned grasp with validateGraspPhysics() (lift 0.1 m, shake +-0.05 m at 1 Hz for 2 s), then
-   prints a Markdown table of the pass rates and the failure reasons.
+   For each scene (default every scenes/shape_*.yaml) and each scorer (epsilon, lp, harada) it plans --runs grasps
+   with BiGraspRRT and validates each returned grasp with validateGraspPhysics(): the planned post-grasp motion
+   (GraspProblem::postGraspMotion: lift, retreat, raise) replayed, then a shake of +-0.05 m at 1 Hz for 2 s fitted
+   into the scene with the object attached; then it prints Markdown tables of the pass rates, the outcomes and the
+   failure reasons.
 
    Usage: physics_rate [--runs N] [--time SECONDS] [--seed S] [--scenes a,b,...] [--scorers a,b,...]
                        [--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N]
                        [--lock] [--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre]
-                       [--circle-weight W] [--fallbacks PINCH,CIRCLE] [--fallback-pinches N] [--verbose]
+                       [--circle-weight W] [--fallbacks PINCH,CIRCLE] [--fallback-pinches N]
+                       [--vertical-lift] [--fixed-shake] [--verbose]
+   A scene name is a file under scenes/ without .yaml (shape_box, confined_cupboard) or under
+   scenes/motion_bench_maker/ (box, bookshelf_small).
+   --vertical-lift validates with a plain 0.1 m vertical lift instead of the planned post-grasp motion, and
+   --fixed-shake shakes along world z by 0.05 m unchecked (PhysicsOptions::adaptShake = false): the validation of
+   before issue 20, for comparison.
    --min-contacts N sets BiGraspRRT's min_contacts (default: the planner's 3); --lock sets
    PhysicsOptions::lockProximalOnBreakaway = true; --mu-safety, --obstacle-stop, --prefer-contacts and --no-centre
    set GraspValidityOptions::frictionSafetyFactor, GraspGoalOptions::obstacleStopDistance (< 0 disables),
@@ -124,9 +132,20 @@ namespace
     struct Cell
     {
         int planned = 0, notPlanned = 0, pass = 0;
-        double driftSum = 0.0, cpuSum = 0.0, simSum = 0.0;
+        int retreats = 0;       // grasps whose post-grasp motion retreats (a lift limited by something above)
+        int shakeAdjusted = 0;  // shakes moved to another axis, reduced or dropped
+        double driftSum = 0.0, cpuSum = 0.0, simSum = 0.0, postCpuSum = 0.0;
         std::map<std::string, int> reasons;
+        std::map<std::string, int> outcomes;  // toString(PhysicsOutcome) of the failures
     };
+
+    /** scenes/<name>.yaml, else scenes/motion_bench_maker/<name>.yaml when that exists. */
+    std::string scenePath(const std::string &root, const std::string &name)
+    {
+        const std::string direct = root + "/scenes/" + name + ".yaml";
+        const std::string mbm = root + "/scenes/motion_bench_maker/" + name + ".yaml";
+        return !std::filesystem::exists(direct) && std::filesystem::exists(mbm) ? mbm : direct;
+    }
 }  // namespace
 
 int run(int argc, char **argv)
@@ -136,6 +155,7 @@ int run(int argc, char **argv)
     unsigned long seed = 1;
     bool verbose = false;
     bool centre = true;
+    bool verticalLift = false;
     // ablations: unset = the library's default; set values are passed on as given (the library rejects bad ones)
     std::optional<int> minContacts, preferContacts, fallback, circleFallback, fallbackPinches;
     std::optional<double> muSafety, obstacleStop, circleWeight;
@@ -201,6 +221,10 @@ int run(int argc, char **argv)
         }
         else if (a == "--lock")
             options.lockProximalOnBreakaway = true;
+        else if (a == "--vertical-lift")
+            verticalLift = true;
+        else if (a == "--fixed-shake")
+            options.adaptShake = false;
         else if (a == "--close-speed")
             options.closeSpeed = doubleArg(a, next());
         else if (a == "--verbose")
@@ -210,7 +234,7 @@ int run(int argc, char **argv)
             std::cerr << "usage: physics_rate [--runs N] [--time S] [--seed S] [--scenes a,b] [--scorers a,b] "
                          "[--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N] [--lock] "
                          "[--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre] [--circle-weight W] [--fallbacks A,B] "
-                         "[--fallback-pinches N] [--verbose]\n";
+                         "[--fallback-pinches N] [--vertical-lift] [--fixed-shake] [--verbose]\n";
             return 2;
         }
     }
@@ -248,7 +272,7 @@ int run(int argc, char **argv)
             {
                 ompl_grasp::GraspProblem::Config cfg;
                 cfg.robot = root + "/robots/wam7_bh280.urdf";
-                cfg.scene = root + "/scenes/" + scene + ".yaml";
+                cfg.scene = scenePath(root, scene);
                 cfg.goal.scorer = scorer;
                 cfg.goal.grasp.frictionSafetyFactor = muSafety.value_or(cfg.goal.grasp.frictionSafetyFactor);
                 cfg.goal.obstacleStopDistance = obstacleStop.value_or(cfg.goal.obstacleStopDistance);
@@ -275,12 +299,22 @@ int run(int argc, char **argv)
                     continue;
                 }
                 ++cell.planned;
+                const double p0 = threadCpuSeconds();
+                const ompl_grasp::PostGraspMotion post = problem.postGraspMotion(g);
+                cell.postCpuSum += threadCpuSeconds() - p0;
+                ompl_grasp::PhysicsMotion motion;
+                if (post.ok && !verticalLift)
+                    motion.postGrasp = {{"lift", post.lift}, {"retreat", post.retreat}, {"raise", post.raise}};
+                if (post.retreatDistance > 0.0)
+                    ++cell.retreats;
                 const double c0 = threadCpuSeconds();
                 const ompl_grasp::PhysicsResult r =
                     ompl_grasp::validateGraspPhysics(*problem.robotModel(), problem.scene().objects,
                                                      problem.config().target, g.preGraspState, g.graspState,
-                                                     g.preshape, g.handJoints, options);
+                                                     g.preshape, g.handJoints, motion, options);
                 const double cpu = threadCpuSeconds() - c0;
+                if (!r.shakeNote.empty())
+                    ++cell.shakeAdjusted;
                 cell.cpuSum += cpu;
                 cell.simSum += r.simulatedTime;
                 cell.driftSum += r.drift;
@@ -307,7 +341,10 @@ int run(int argc, char **argv)
                     ++rule.second;
                 }
                 else
+                {
                     ++cell.reasons[reasonClass(r.reason)];
+                    ++cell.outcomes[ompl_grasp::toString(r.outcome)];
+                }
                 if (verbose)
                 {
                     std::cout << scene << " " << scorer << " run " << run << ": " << (r.pass ? "PASS" : "FAIL")
@@ -343,6 +380,11 @@ int run(int argc, char **argv)
                         }
                         std::cout << "]";
                     }
+                    std::cout << ", post-grasp lift " << post.liftHeight << " m, retreat " << post.retreatDistance
+                              << " m, raise " << post.raiseHeight << " m"
+                              << (post.ok ? "" : " (not ok: " + post.reason + ")");
+                    if (!r.shakeNote.empty())
+                        std::cout << ", shake: " << r.shakeNote;
                     if (!r.pass)
                         std::cout << " -- " << r.reason;
                     // full-precision replay line: scene, pre-grasp, grasp, preshape, closed hand
@@ -404,6 +446,36 @@ int run(int argc, char **argv)
                       << std::setprecision(2) << c.simSum / n << " |\n";
             std::cout.unsetf(std::ios::floatfield);
         }
+    // per scene over all scorers: planned, held, failures by outcome, retreats and adjusted shakes
+    std::cout << "\n| scene | planned | held | rate | failures | retreats | shake adjusted | post-grasp ms |\n"
+              << "|---|---|---|---|---|---|---|---|\n";
+    for (const auto &scene : scenes)
+    {
+        Cell sum;
+        for (const auto &scorer : scorers)
+        {
+            const Cell &c = cells[{scene, scorer}];
+            sum.planned += c.planned;
+            sum.notPlanned += c.notPlanned;
+            sum.pass += c.pass;
+            sum.retreats += c.retreats;
+            sum.shakeAdjusted += c.shakeAdjusted;
+            sum.postCpuSum += c.postCpuSum;
+            for (const auto &kv : c.outcomes)
+                sum.outcomes[kv.first] += kv.second;
+        }
+        std::string failures;
+        for (const auto &kv : sum.outcomes)
+            failures += (failures.empty() ? "" : ", ") + std::to_string(kv.second) + " " + kv.first;
+        std::cout << "| " << scene << " | " << sum.planned;
+        if (sum.notPlanned)
+            std::cout << " (+" << sum.notPlanned << " unsolved)";
+        std::cout << " | " << sum.pass << " | " << std::fixed << std::setprecision(1)
+                  << (sum.planned ? 100.0 * sum.pass / sum.planned : 0.0) << " % | "
+                  << (failures.empty() ? "-" : failures) << " | " << sum.retreats << " | " << sum.shakeAdjusted
+                  << " | " << std::setprecision(2) << 1e3 * sum.postCpuSum / std::max(1, sum.planned) << " |\n";
+        std::cout.unsetf(std::ios::floatfield);
+    }
     std::cout << "\nper scorer:";
     for (const auto &kv : perScorer)
         std::cout << " " << kv.first << " " << kv.second.second << "/" << kv.second.first << " ("

@@ -35,14 +35,24 @@ namespace ompl_grasp
                            grasp.reason.empty() ? "" : " (" + grasp.reason + ")");
             PhysicsCheck out;
 #ifdef OMPL_GRASP_HAVE_PHYSICS
+            const PostGraspMotion post = problem.postGraspMotion(grasp);
+            PhysicsMotion motion;
+            if (post.ok)
+                motion.postGrasp = {{"lift", post.lift}, {"retreat", post.retreat}, {"raise", post.raise}};
             const PhysicsResult r =
                 validateGraspPhysics(*problem.robotModel(), problem.scene().objects, problem.config().target,
-                                     grasp.preGraspState, grasp.graspState, grasp.preshape, grasp.handJoints);
+                                     grasp.preGraspState, grasp.graspState, grasp.preshape, grasp.handJoints, motion);
             out.pass = r.pass;
             out.lifted = r.lifted;
             out.drift = r.drift;
             out.reason = r.reason;
+            out.outcome = toString(r.outcome);
             out.simulatedTime = r.simulatedTime;
+            out.replayedPostGrasp = post.ok && r.postGraspRuns > 0;
+            out.shakeAxis = r.shakeAxis;
+            out.shakeAmplitude = r.shakeAmplitude;
+            out.shakeFrequency = r.shakeFrequency;
+            out.shakeNote = r.shakeNote;
 #else
             (void)problem;
 #endif

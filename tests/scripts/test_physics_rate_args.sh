@@ -27,4 +27,8 @@ expect_refusal "fallbackPinches must be >= 0, got -1" "${one[@]}" --fallback-pin
 expect_refusal "ApproachOptions.circlePreshapeWeight" "${one[@]}" --circle-weight -1
 expect_refusal "nosuch.yaml: cannot open scene file" --runs 1 --scenes nosuch --scorers epsilon
 expect_refusal "unknown grasp scorer 'bogus'" --runs 1 --scenes shape_box --scorers bogus
+# scene names are looked up under scenes/ and then scenes/motion_bench_maker/ (the scorer is refused after the load)
+expect_refusal "unknown grasp scorer 'bogus'" --runs 1 --scenes box --scorers bogus
+expect_refusal "unknown grasp scorer 'bogus'" --runs 1 --scenes confined_cupboard --scorers bogus
+expect_refusal "unknown grasp scorer 'bogus'" --runs 1 --scenes box --scorers bogus --vertical-lift --fixed-shake
 echo "physics_rate argument checks: ok"

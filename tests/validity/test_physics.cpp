@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -40,7 +41,7 @@ namespace
             out.problem = std::make_unique<GraspProblem>(cfg);
             auto planner = std::make_shared<BiGraspRRT>(out.problem->spaceInformation());
             out.problem->simpleSetup().setPlanner(planner);
-            out.problem->simpleSetup().solve(10.0);
+            out.problem->simpleSetup().solve(ompl_grasp_test::iterationBudget(5000));  // needs ~10, on any machine
             out.grasp = out.problem->graspResult();
             return out;
         }();
@@ -52,6 +53,64 @@ namespace
     {
         return validateGraspPhysics(*p.problem->robotModel(), p.problem->scene().objects, p.problem->config().target,
                                     pre, grasp, p.grasp.preshape, p.grasp.handJoints, options);
+    }
+
+    /** Waypoints (1 cm apart, IK seeded by the previous one) moving the grasp frame from its pose at \a q0 by
+        \a move (world, m) at a fixed orientation; the first is \a q0. Fails the test when IK does. */
+    std::vector<ArmVector> straightMove(const RobotModel &model, const ArmVector &q0, const Eigen::Vector3d &move)
+    {
+        RobotData data(model);
+        armForwardKinematics(model, data, q0);
+        const Eigen::Isometry3d X0 = framePose(data, model.graspFrame());
+        std::vector<ArmVector> out{q0};
+        const int n = std::max(1, static_cast<int>(std::ceil(move.norm() / 0.01)));
+        ompl::RNG rng(3);
+        for (int k = 1; k <= n; ++k)
+        {
+            IkRequest req;
+            req.X_WF = X0;
+            req.X_WF.translation() += move * (static_cast<double>(k) / n);
+            req.seed = &out.back();
+            req.maxAttempts = 1;
+            req.positionTolerance = 1e-5;
+            req.orientationTolerance = 1e-4;
+            req.maxIterations = 300;
+            IkResult res;
+            EXPECT_TRUE(solveIk(model, data, req, rng, res)) << "IK step " << k << " of " << move.transpose();
+            out.push_back(res.q);
+        }
+        return out;
+    }
+
+    Eigen::Vector3d graspFrameAt(const RobotModel &model, const ArmVector &q)
+    {
+        RobotData data(model);
+        armForwardKinematics(model, data, q);
+        return framePose(data, model.graspFrame()).translation();
+    }
+
+    /** A box scene object. */
+    SceneObject boxObject(const std::string &id, const Eigen::Vector3d &size, const Eigen::Vector3d &centre)
+    {
+        SceneObject o;
+        o.id = id;
+        ScenePrimitive p;
+        p.shape.type = ShapeType::Box;
+        p.shape.dimensions = {size.x(), size.y(), size.z()};
+        p.X_WS.translation() = centre;
+        o.primitives.push_back(p);
+        return o;
+    }
+
+    /** The planned grasp validated with \a motion in the scene's objects plus \a extra. */
+    PhysicsResult validateWith(const PlannedGrasp &p, const PhysicsMotion &motion, const PhysicsOptions &options = {},
+                               const std::vector<SceneObject> &extra = {})
+    {
+        std::vector<SceneObject> objects = p.problem->scene().objects;
+        objects.insert(objects.end(), extra.begin(), extra.end());
+        return validateGraspPhysics(*p.problem->robotModel(), objects, p.problem->config().target,
+                                    p.grasp.preGraspState, p.grasp.graspState, p.grasp.preshape, p.grasp.handJoints,
+                                    motion, options);
     }
 
     /** Inputs for the bad-input tests (no planning: errors come before any simulation). */
@@ -296,6 +355,9 @@ TEST(PhysicsValidation, BadOptionsThrow)
         {"settleTime", [](PhysicsOptions &o) { o.settleTime = -0.1; }},
         {"holdTime", [nan](PhysicsOptions &o) { o.holdTime = nan; }},
         {"liftDuration", [](PhysicsOptions &o) { o.liftDuration = 0.0; }},
+        {"postGraspSpeed", [](PhysicsOptions &o) { o.postGraspSpeed = 0.0; }},
+        {"postGraspAcceleration", [nan](PhysicsOptions &o) { o.postGraspAcceleration = nan; }},
+        {"shakeClearance", [](PhysicsOptions &o) { o.shakeClearance = -0.01; }},
         {"impratio", [](PhysicsOptions &o) { o.impratio = 0.5; }},
         {"contactTimeConstant", [](PhysicsOptions &o) { o.contactTimeConstant = 0.001; }},
     };
@@ -307,4 +369,218 @@ TEST(PhysicsValidation, BadOptionsThrow)
         EXPECT_ERROR_MATCHES(physicsModelXml(*in.model, in.scene.objects, "Target", o),
                              std::string("options\\.") + c.first + " must be");
     }
+}
+
+TEST(PhysicsValidation, ReplayFollowsThePostGraspWaypoints)
+{
+    // a made-up post-grasp motion: up 6 cm, sideways 8 cm, up 4 cm; each segment replayed rest-to-rest
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    const RobotModel &model = *p.problem->robotModel();
+    PhysicsMotion motion;
+    motion.postGrasp.push_back({"lift", straightMove(model, p.grasp.graspState, {0, 0, 0.06})});
+    motion.postGrasp.push_back({"carry", straightMove(model, motion.postGrasp[0].waypoints.back(), {0, -0.08, 0})});
+    motion.postGrasp.push_back({"raise", straightMove(model, motion.postGrasp[1].waypoints.back(), {0, 0, 0.04})});
+    const PhysicsResult r = validateWith(p, motion);
+    EXPECT_TRUE(r.pass) << r.reason;
+    EXPECT_EQ(r.outcome, PhysicsOutcome::Held);
+    EXPECT_EQ(r.postGraspRuns, 3);
+    // durations from postGraspSpeed 0.1 m/s and postGraspAcceleration 1 m/s^2: 0.6 + 0.8 + sqrt(5.77 0.04) s
+    EXPECT_NEAR(r.postGraspDuration, 0.6 + 0.8 + std::sqrt(5.7735 * 0.04), 2e-3);
+    // the full shake ends where it started: at the last waypoint, the object carried along (within its drift)
+    const Eigen::Vector3d end = graspFrameAt(model, motion.postGrasp[2].waypoints.back());
+    EXPECT_LT((r.X_WG.translation() - end).norm(), 1e-3);
+    const Eigen::Vector3d moved = r.X_WO.translation() - p.problem->scene().objects[0].primitives[0].X_WS.translation();
+    EXPECT_LT((moved - Eigen::Vector3d(0, -0.08, 0.1)).norm(), r.drift + 0.005) << moved.transpose();
+    EXPECT_EQ(r.shakeAxis, Eigen::Vector3d::UnitZ());
+    EXPECT_EQ(r.shakeAmplitude, 0.05);
+    EXPECT_TRUE(r.shakeNote.empty()) << r.shakeNote;
+}
+
+TEST(PhysicsValidation, PlannedPostGraspMotionReplayed)
+{
+    // GraspProblem::postGraspMotion on the table: a full 0.1 m lift, replayed as one run like the default lift
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    const PostGraspMotion post = p.problem->postGraspMotion(p.grasp);
+    ASSERT_TRUE(post.ok) << post.reason;
+    PhysicsMotion motion;
+    motion.postGrasp = {{"lift", post.lift}, {"retreat", post.retreat}, {"raise", post.raise}};
+    const PhysicsResult r = validateWith(p, motion);
+    EXPECT_TRUE(r.pass) << r.reason;
+    EXPECT_EQ(r.postGraspRuns, 1);
+    EXPECT_NEAR(r.postGraspDuration, 1.0, 1e-3);
+    EXPECT_LT((r.X_WG.translation() - graspFrameAt(*p.problem->robotModel(), post.lift.back())).norm(), 1e-3);
+}
+
+TEST(PhysicsValidation, ShakeThatWouldHitTheTableIsMovedUp)
+{
+    // lifted only 5 cm, a +-5 cm shake along z would drive the can into the table: it is shaken about a centre
+    // higher up, which keeps the 1 cm clearance of the grown can (reported)
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    PhysicsOptions o;
+    o.liftHeight = 0.05;
+    const PhysicsResult r = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
+    EXPECT_TRUE(r.pass) << r.reason;
+    EXPECT_EQ(r.shakeAxis, Eigen::Vector3d::UnitZ());
+    EXPECT_EQ(r.shakeAmplitude, 0.05);
+    EXPECT_EQ(r.shakeFrequency, 1.0);
+    EXPECT_NE(r.shakeNote.find("world z free from -0.0"), std::string::npos) << r.shakeNote;
+    EXPECT_NE(r.shakeNote.find("table_top"), std::string::npos) << r.shakeNote;
+    EXPECT_NE(r.shakeNote.find("about a centre moved by 0.0"), std::string::npos) << r.shakeNote;
+    // unchecked, the same shake runs the can into the table, which is not a slip
+    o.adaptShake = false;
+    const PhysicsResult fixed = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
+    EXPECT_FALSE(fixed.pass);
+    EXPECT_EQ(fixed.outcome, PhysicsOutcome::HitObstacle) << fixed.reason;
+    EXPECT_EQ(fixed.obstacle, "table_top");
+    EXPECT_NE(fixed.reason.find("brought it back down onto its support"), std::string::npos) << fixed.reason;
+    EXPECT_EQ(fixed.phase, "shake");
+}
+
+TEST(PhysicsValidation, ShakeUnderABoardMovesToAnotherAxis)
+{
+    // a small board 4 cm above the lifted can (2 cm above the palm) and the table 5 cm below it leave no room
+    // for +-5 cm along z with the 1 cm clearance: the shake goes along world x instead
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    const SceneObject &can = p.problem->scene().objects[0];
+    const Eigen::Vector3d c = can.primitives[0].X_WS.translation();  // can h 0.12
+    PhysicsOptions o;
+    o.liftHeight = 0.05;
+    const SceneObject board = boxObject("Board", {0.08, 0.08, 0.01}, c + Eigen::Vector3d(0, 0, 0.06 + 0.05 + 0.045));
+    const PhysicsResult r = validateWith(p, PhysicsMotion(), o, {board});
+    EXPECT_TRUE(r.pass) << r.reason;
+    EXPECT_EQ(r.shakeAxis, Eigen::Vector3d::UnitX()) << r.shakeNote;
+    EXPECT_EQ(r.shakeAmplitude, 0.05);
+    EXPECT_NE(r.shakeNote.find("Board"), std::string::npos) << r.shakeNote;
+    EXPECT_NE(r.shakeNote.find("shaken along world x"), std::string::npos) << r.shakeNote;
+}
+
+TEST(PhysicsValidation, MotionIntoABlockIsAnObstacleHitNotASlip)
+{
+    // the planned motion lowers the can onto a block beside it: "hit an obstacle while held", the grasp held
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    const RobotModel &model = *p.problem->robotModel();
+    const Eigen::Vector3d c = p.problem->scene().objects[0].primitives[0].X_WS.translation();
+    const SceneObject block = boxObject("Block", {0.1, 0.1, 0.03}, {c.x(), c.y() - 0.14, c.z() - 0.06 + 0.015});
+    PhysicsMotion motion;
+    motion.postGrasp.push_back({"lift", straightMove(model, p.grasp.graspState, {0, 0, 0.06})});
+    motion.postGrasp.push_back({"carry", straightMove(model, motion.postGrasp[0].waypoints.back(), {0, -0.14, 0})});
+    motion.postGrasp.push_back({"lower", straightMove(model, motion.postGrasp[1].waypoints.back(), {0, 0, -0.05})});
+    const PhysicsResult r = validateWith(p, motion, {}, {block});
+    EXPECT_FALSE(r.pass);
+    EXPECT_EQ(r.outcome, PhysicsOutcome::HitObstacle) << r.reason;
+    EXPECT_EQ(r.obstacle, "Block");
+    EXPECT_EQ(r.phase, "lower");
+    EXPECT_EQ(r.reason.rfind("object hit an obstacle while held (Block)", 0), 0u) << r.reason;
+    EXPECT_LE(r.drift, PhysicsOptions().maxDrift);
+}
+
+TEST(PhysicsValidation, RobotIntoABoardIsReported)
+{
+    // a board over the palm (not over the can) in the way of the vertical lift: the robot hits it
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    const RobotModel &model = *p.problem->robotModel();
+    RobotData data(model);
+    forwardKinematics(model, data, p.grasp.graspState, p.grasp.handJoints);
+    const Eigen::Isometry3d X_WP = data.X_WL[model.requireLink("bh_palm")];
+    const Eigen::Vector3d palm = X_WP * Eigen::Vector3d(0, 0, 0.04);  // the palm cylinder's centre
+    const SceneObject board = boxObject("Board", {0.06, 0.06, 0.01}, palm + Eigen::Vector3d(0, 0, 0.045 + 0.04));
+    const PhysicsResult r = validateWith(p, PhysicsMotion(), {}, {board});
+    EXPECT_FALSE(r.pass);
+    EXPECT_EQ(r.outcome, PhysicsOutcome::RobotHitObstacle) << r.reason;
+    EXPECT_EQ(r.obstacle, "Board");
+    EXPECT_EQ(r.reason.rfind("robot hit an obstacle while holding the object", 0), 0u) << r.reason;
+    EXPECT_EQ(r.phase, "lift");
+}
+
+TEST(PhysicsValidation, WeakGraspSlips)
+{
+    // low friction: the hand lifts the can off the table, then it slides in the hand
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    PhysicsOptions o;
+    o.friction = 0.2;
+    o.objectMass = 1.0;
+    const PhysicsResult r = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
+    EXPECT_FALSE(r.pass);
+    EXPECT_EQ(r.outcome, PhysicsOutcome::Slipped) << r.reason;
+    EXPECT_EQ(r.reason.rfind("object slipped", 0), 0u) << r.reason;
+    EXPECT_NE(r.reason.find("drift"), std::string::npos) << r.reason;
+}
+
+TEST(PhysicsValidation, FloatingTargetStandsOnAPad)
+{
+    // a target 2 cm above the table gets a pad (part of the table); 6 cm above, or resting, none
+    Inputs in;
+    std::vector<SceneObject> objects = in.scene.objects;
+    objects[0].primitives[0].X_WS.translation().z() += 0.02;
+    EXPECT_NE(physicsModelXml(*in.model, objects, "Target").find("name=\"pad:2:table_top\""), std::string::npos);
+    objects[0].primitives[0].X_WS.translation().z() += 0.04;
+    EXPECT_EQ(physicsModelXml(*in.model, objects, "Target").find("pad:"), std::string::npos);
+    EXPECT_EQ(physicsModelXml(*in.model, in.scene.objects, "Target").find("pad:"), std::string::npos);
+}
+
+TEST(PhysicsValidation, BadMotionThrows)
+{
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    const RobotModel &model = *p.problem->robotModel();
+    const std::vector<ArmVector> lift = straightMove(model, p.grasp.graspState, {0, 0, 0.03});
+    PhysicsMotion m;
+    m.postGrasp = {{"lift", lift}, {"retreat", {lift.front(), lift.back()}}};  // does not start at the lift's end
+    EXPECT_ERROR_MATCHES(validateWith(p, m), "motion.postGrasp\\[1\\] \\(retreat\\) starts 0.0[0-9]* rad from where "
+                                             "the previous segment ended");
+    m.postGrasp = {{"lift", {lift.back(), lift.front()}}};
+    EXPECT_ERROR_MATCHES(validateWith(p, m), "motion.postGrasp\\[0\\] \\(lift\\) starts .* rad from where the grasp "
+                                             "state is");
+    m.postGrasp = {{"lift", lift}};
+    m.postGrasp[0].waypoints[2][4] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_ERROR_MATCHES(validateWith(p, m), "motion.postGrasp\\[0\\] \\(lift\\) waypoint 2: values must be finite");
+    m.postGrasp = {{"lift", lift}};
+    m.postGrasp[0].waypoints[1][1] = 2.5;
+    EXPECT_ERROR_MATCHES(validateWith(p, m),
+                         "motion.postGrasp\\[0\\] \\(lift\\) waypoint 1\\[1\\] \\(wam_j2\\) = 2.5 not in \\[-2, 2\\]");
+    // empty segments are skipped; all empty: the default lift
+    m.postGrasp = {{"lift", {}}, {"retreat", {}}};
+    EXPECT_NO_THROW(validateWith(p, m, [] {
+        PhysicsOptions o;
+        o.shakeDuration = 0.0;
+        return o;
+    }()));
+}
+
+TEST(PhysicsValidation, NarrowShelfGraspReplayedOutOfTheShelf)
+{
+    // scenes/confined_narrow_shelf.yaml: the planned motion lifts what the top board allows, retreats out of the
+    // compartment and raises; the replay carries the can out and the shake is fitted outside
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(1);
+    GraspProblem::Config cfg;
+    cfg.robot = ompl_grasp_test::robotUrdf();
+    cfg.scene = ompl_grasp_test::sourcePath("scenes/confined_narrow_shelf.yaml");
+    GraspProblem problem(cfg);
+    problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+    problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(5000));
+    const GraspResult g = problem.graspResult();
+    ASSERT_TRUE(g.valid) << g.reason;
+    const PostGraspMotion post = problem.postGraspMotion(g);
+    ASSERT_TRUE(post.ok) << post.reason;
+    EXPECT_LT(post.liftHeight, 0.07);
+    EXPECT_GT(post.retreatDistance, 0.1);
+    PhysicsMotion motion;
+    motion.postGrasp = {{"lift", post.lift}, {"retreat", post.retreat}, {"raise", post.raise}};
+    const PhysicsResult r =
+        validateGraspPhysics(*problem.robotModel(), problem.scene().objects, problem.config().target, g.preGraspState,
+                             g.graspState, g.preshape, g.handJoints, motion);
+    EXPECT_TRUE(r.pass) << r.reason;
+    EXPECT_EQ(r.postGraspRuns, 3);
+    EXPECT_GT(r.shakeAmplitude, 0.0) << r.shakeNote;
+    // the can ends in front of the shelf (front edge x = 0.4), held above its board (top z = 1.02)
+    EXPECT_LT(r.X_WO.translation().x() + 0.03, 0.4) << r.shakeNote;
+    EXPECT_GT(r.X_WO.translation().z() - 0.07, 1.02) << r.shakeNote;
 }

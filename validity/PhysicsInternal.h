@@ -1,0 +1,174 @@
+/* ompl_grasp (private to ompl_grasp_physics): the pieces validateGraspPhysics() is made of. PhysicsModel.cpp writes
+   and compiles the MuJoCo model, PhysicsMotion.cpp plans the kinematic script (the approach, the replay of the
+   post-grasp motion and a shake that fits the scene), PhysicsValidation.cpp simulates it and gives the verdict. */
+#ifndef OMPL_GRASP_VALIDITY_PHYSICS_INTERNAL_H
+#define OMPL_GRASP_VALIDITY_PHYSICS_INTERNAL_H
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/validity/AttachedObject.h"
+#include "ompl_grasp/validity/PhysicsValidation.h"
+
+namespace ompl_grasp
+{
+    namespace physics_detail
+    {
+        // ---- model (PhysicsModel.cpp) ----
+
+        // Hand servos: force = clamp(kp (q_ref - q) + kv (v_ref - v), +-limit). Stiff, so that the fingers close at
+        // the commanded speed until they meet resistance (the BH's worm drives are not backdrivable), then push
+        // with the stall torque. zeta = kv / (2 sqrt(kp I)) ~ 0.5 with the finger armature I = 0.01 kg m^2.
+        constexpr double kHandKp = 100.0;  // N m / rad
+        constexpr double kHandKv = 1.0;    // N m s / rad
+
+        /** Roles of the hand-vector entries in the simulated close. */
+        enum class HandRole
+        {
+            Held,      // spread and other joints held at the preshape
+            Proximal,  // driven toward closed, torque limited
+            Distal     // follows its proximal's mimic coupling until breakaway
+        };
+
+        struct HandLayout
+        {
+            std::vector<HandRole> role;   // per hand-vector index
+            std::vector<int> proximalOf;  // for distal entries: the proximal's hand index, else -1
+            std::vector<int> distalOf;    // for proximal entries: the distal's hand index, else -1
+        };
+
+        /** A mimic joint whose leader is the joint right before it in the chain is a coupled distal. */
+        HandLayout handLayout(const RobotModel &model);
+
+        /** MJCF names of the robot's joints and links ("joint:<name>", "link:<name>"). */
+        std::string jointName(const RobotJoint &j);
+        std::string linkName(const RobotLink &l);
+        /** MJCF name of static geom \a p of scene object \a i ("static:<i>:<id>:<p>"). */
+        std::string staticGeomName(std::size_t i, const SceneObject &object, std::size_t p);
+
+        /** A static box under a target that floats above its support (scenes are not always exact), so that the
+            simulated object stays where the grasp was planned instead of dropping. */
+        struct SupportPad
+        {
+            bool present = false;
+            std::size_t object = 0;  // the static object below (the pad counts as part of it)
+            Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+            Eigen::Vector3d halfSize = Eigen::Vector3d::Zero();
+            std::string geomName;  // "pad:<object index>:<id>"
+        };
+
+        /** The pad under objects[targetIndex]: present when the target's lowest point (world bounding box) is
+            1 mm to 5 cm above the highest top of the static objects whose bounding boxes lie under its footprint;
+            it fills that gap over the footprint. */
+        SupportPad supportPad(const std::vector<SceneObject> &objects, std::size_t targetIndex);
+
+        /** Throws Error naming the field (validateGraspPhysics: options.<field> must be ...). */
+        void validateOptions(const PhysicsOptions &options);
+
+        /** The target among \a objects (its index in \a index); throws Error listing the known ids if unknown or
+            when it has no primitives. */
+        const SceneObject &findTarget(const std::vector<SceneObject> &objects, const std::string &target,
+                                      std::size_t &index);
+
+        /** The MJCF text of the model (validates options, target and shapes first). */
+        std::string buildXml(const RobotModel &model, const std::vector<SceneObject> &objects,
+                             const std::string &target, const PhysicsOptions &options);
+
+        struct ModelDeleter
+        {
+            void operator()(mjModel *m) const
+            {
+                mj_deleteModel(m);
+            }
+        };
+        struct DataDeleter
+        {
+            void operator()(mjData *d) const
+            {
+                mj_deleteData(d);
+            }
+        };
+        using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+        using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+        /** Compile MJCF text (serialised: MuJoCo 2.x's parser has global state). Throws Error with MuJoCo's
+            message when it rejects the model. */
+        ModelPtr compileXml(const std::string &xml);
+
+        // ---- kinematic script (PhysicsMotion.cpp) ----
+
+        /** Quintic smoothstep on [0, 1] (zero velocity and acceleration at both ends). */
+        double smooth(double s);
+
+        /** A joint-space polyline parameterised by a scalar u (m of grasp-frame travel; ascending): at()
+            interpolates linearly between waypoints and clamps to the ends. */
+        struct LinePath
+        {
+            std::vector<double> u;
+            std::vector<ArmVector> q;
+            ArmVector at(double v) const;
+        };
+
+        /** IK waypoints (about 2 mm apart) of X_WG0 translated by origin + u dir for u in [uMin, uMax]
+            (uMin <= 0 <= uMax), each seeded by its neighbour, outward from u = 0 where the arm is at q0. False
+            (with \a reason "<what> out of reach: ...") when IK fails or jumps to another branch. */
+        bool buildLine(const RobotModel &model, RobotData &data, ompl::RNG &rng, const ArmVector &q0,
+                       const Eigen::Isometry3d &X_WG0, const Eigen::Vector3d &origin, const Eigen::Vector3d &dir,
+                       double uMin, double uMax, const char *what, LinePath &path, std::string &reason);
+
+        /** One rest-to-rest piece of the arm script after the close: path.at(length * smooth(tau / duration)). */
+        struct ScriptRun
+        {
+            std::string name;  // phase name for the reasons ("lift", "retreat", "raise")
+            LinePath path;     // u from 0 to length
+            double length = 0.0;
+            double duration = 0.0;  // s
+        };
+
+        /** The replayed post-grasp motion: \a segments split at corners (grasp-frame direction turning by more
+            than 30 deg), each run timed by PhysicsOptions::postGraspSpeed / postGraspAcceleration. Validates
+            the segments (finite, within limits, contiguous from \a grasp; Error naming motion.postGrasp[k]). */
+        std::vector<ScriptRun> replayRuns(const RobotModel &model, RobotData &data, const ArmVector &grasp,
+                                          const std::vector<PhysicsSegment> &segments, const PhysicsOptions &options);
+
+        /** The shake chosen by chooseShake(). */
+        struct ShakePlan
+        {
+            Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // world, unit; zero when there is no shake
+            double amplitude = 0.0;                           // m
+            double frequency = 0.0;                           // Hz
+            double centre = 0.0;         // m along the axis: the shake is about path.at(centre)
+            double shiftDuration = 0.0;  // s of the rest-to-rest move to the centre before the shake (0: none)
+            LinePath path;               // u in [centre - amplitude, centre + amplitude] (at least)
+            std::string note;                                 // "" for the configured shake, else what changed
+            std::string failure;                              // only with adaptShake = false: IK failed
+        };
+
+        /** The scenes the shake is checked against, with the target attached to the grasp frame: as it is
+            (\a tight: the line must not pass through a collision) and with the other objects grown by
+            PhysicsOptions::shakeClearance (\a padded: the shake must keep that margin). */
+        struct ShakeScenes
+        {
+            CollisionScenePtr tight, padded;
+            AttachedObject tightHeld, paddedHeld;
+        };
+
+        /** The shake about arm configuration \a qTop (the end of the post-grasp motion). With
+            options.adaptShake and \a scenes: the configured axis, then world z, x, y, each walked by IK to
+            amplitude + shakeClearance on both sides (up to twice that when it does not fit), stopping at IK
+            failures and real collisions; the first axis where the full amplitude fits in the waypoints free in
+            the grown scene (about qTop, else as near it as the longest free run allows), else the one with the
+            largest free amplitude (the frequency raised by sqrt(amplitude / reduced), at most 2x, to keep the
+            peak acceleration), else none (amplitude 0). Without them: the configured shake, unchecked (failure
+            set when IK fails). */
+        ShakePlan chooseShake(const RobotModel &model, RobotData &data, ompl::RNG &rng, const ArmVector &qTop,
+                              const ShakeScenes *scenes, const Eigen::VectorXd &closedHand,
+                              const PhysicsOptions &options);
+    }  // namespace physics_detail
+}  // namespace ompl_grasp
+
+#endif
