@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "ompl_grasp/Error.h"
@@ -58,6 +59,23 @@ namespace ompl_grasp
             return semiAxes[k] < semiAxes[j] ? k : j;
         }
 
+        /* The share (m) of one of \a jitters kinds of jitter that move the open spread-0 fingers across an object of
+           \a width (offset across, tilt, roll) in the gap each finger has beyond ApproachOptions::fingerClearance on
+           both sides of it. Negative when the object is too wide for the fingers to pass it with that clearance:
+           then the first finger that touches it ends the slide, and the jitter is not limited. */
+        double jitterBudget(double width, int jitters, const ApproachOptions &o)
+        {
+            return (0.5 * (o.hand->aperture - width) - o.fingerClearance) / jitters;
+        }
+
+        /* Largest offset across the closing direction (G x) of a target point on an object of \a width, one of
+           \a jitters kinds. */
+        double acrossOffsetLimit(double width, int jitters, const ApproachOptions &o)
+        {
+            const double b = jitterBudget(width, jitters, o);
+            return b >= 0.0 ? std::min(o.maxSurfaceOffset, b) : o.maxSurfaceOffset;
+        }
+
         void checkFinite(const char *field, double value, double lower, bool lowerInclusive)
         {
             if (!std::isfinite(value) || value < lower || (!lowerInclusive && value == lower))
@@ -68,11 +86,23 @@ namespace ompl_grasp
 
     namespace detail
     {
-        /** \brief Target point p_OT on the surface and orientation R_OG of the grasp frame before jitter. */
+        /** \brief Target point p_OT on the surface and orientation R_OG of the grasp frame before jitter, and what the
+            open spread-0 fingers straddle there (for the jitter limits, see ApproachRules::sample()). */
         struct NominalFrame
         {
             Eigen::Vector3d p_OT;
             Eigen::Matrix3d R_OG;
+            /** Width (m) of the object across G x between the fingers; <= 0: nothing straddled (circle preshape). */
+            double width{0.0};
+            /** Depth (m) along G z from the target point to where the object is widest: a tilt by a shifts the fingers
+                by about lever sin(a) against it. */
+            double lever{0.0};
+            /** Extent (m) of the object along G y at the target (infinity: longer than the fingers' band), which a roll
+                about G z turns into the closing direction; 0: a roll does not change the width (a ball, a cap). */
+            double rollSpan{0.0};
+            /** Kinds of jitter (1-3) that share the gap: the tilt, the roll unless rollSpan is 0, the offset across
+                where the rule has one. */
+            int jitters{1};
         };
 
         /** \brief One approach rule: a deterministic base set and a sampler of its continuous parameters. */
@@ -173,7 +203,15 @@ namespace ompl_grasp
                     R.col(0) = -R.col(0);
                     R.col(1) = -R.col(1);
                 }
-                return {c + radius_ * d, R};
+                NominalFrame frame{c + radius_ * d, R};
+                if (!anyRoll())
+                {
+                    // every section of a ball is a disc: the roll does not change the width
+                    frame.width = 2.0 * radius_;
+                    frame.lever = radius_;
+                    frame.jitters = 1;  // the tilt (the direction passes through the centre, the roll is free)
+                }
+                return frame;
             }
 
             double radius_, separation_;
@@ -185,8 +223,9 @@ namespace ompl_grasp
         class RevolvedSideRule final : public ApproachRule
         {
         public:
+            /* \a band: half of the fingers' extent along the generatrix (HandGeometry::pairHalfWidth). */
             RevolvedSideRule(std::string name, double weight, double zb, double zt, double rb, double rt, double tLo,
-                             double tHi, int azimuths, int levels)
+                             double tHi, int azimuths, int levels, double band)
               : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false)
               , zb_(zb)
               , zt_(zt)
@@ -194,6 +233,7 @@ namespace ompl_grasp
               , rt_(rt)
               , tLo_(tLo)
               , tHi_(tHi)
+              , band_(band)
             {
                 const double length = std::hypot(zt - zb, rt - rb);
                 normal_ = Eigen::Vector2d(zt - zb, rb - rt) / length;
@@ -231,10 +271,18 @@ namespace ompl_grasp
                 frame.R_OG.col(0) = y.cross(z);
                 frame.R_OG.col(1) = y;
                 frame.R_OG.col(2) = z;
+                // the widest radius in the fingers' band along the generatrix; the approach is tilted by the
+                // half-angle from the horizontal, toward where the side widens: the fingers reach the axis where the
+                // side's radius is that / cos^2 of it (exact for a cylinder)
+                const double rho = rb_ + (rt_ - rb_) * t + band_ * std::abs(generatrix_.x()), c = normal_.x();
+                frame.width = 2.0 * rho / (c * c);
+                frame.lever = rho / c;
+                frame.rollSpan = std::numeric_limits<double>::infinity();
+                frame.jitters = 2;  // the tilt and the roll (the target is on the normal through the axis)
                 return frame;
             }
 
-            double zb_, zt_, rb_, rt_, tLo_, tHi_;
+            double zb_, zt_, rb_, rt_, tLo_, tHi_, band_;
             Eigen::Vector2d normal_, generatrix_;
         };
 
@@ -243,8 +291,10 @@ namespace ompl_grasp
         class CapRule final : public ApproachRule
         {
         public:
+            /* \a width, \a lever: what the spread-0 fingers straddle (the cap's diameter, over the side's depth);
+               0 for the circle preshape. */
             CapRule(std::string name, double weight, double zc, double sigma, double offsetRadius, bool fits,
-                    double spreadAngle = spread::circle)
+                    double spreadAngle = spread::circle, double width = 0.0, double lever = 0.0)
               : ApproachRule(std::move(name), weight, spreadAngle, true)
               , zc_(zc)
               , sigma_(sigma)
@@ -257,7 +307,8 @@ namespace ompl_grasp
                     const double roll = 0.5 * kPi * k;
                     base_.push_back({Eigen::Vector3d(0.0, 0.0, zc_),
                                      frameFromZX(Eigen::Vector3d(0.0, 0.0, -sigma_),
-                                                 Eigen::Vector3d(std::cos(roll), std::sin(roll), 0.0))});
+                                                 Eigen::Vector3d(std::cos(roll), std::sin(roll), 0.0)),
+                                     width, lever, 0.0, 2});  // the offset and the tilt (a round cap: any roll)
                 }
             }
 
@@ -265,8 +316,8 @@ namespace ompl_grasp
             {
                 const double rho = offsetRadius_ * std::sqrt(rng.uniform01());
                 const double angle = rng.uniformReal(0.0, kTwoPi);
+                frame = base_.front();
                 frame.p_OT = Eigen::Vector3d(rho * std::cos(angle), rho * std::sin(angle), zc_);
-                frame.R_OG = base_.front().R_OG;
             }
 
         private:
@@ -278,7 +329,7 @@ namespace ompl_grasp
         {
         public:
             BoxFaceRule(std::string name, double weight, const Eigen::Vector3d &halfExtents, bool alongLongSide,
-                        const ApproachOptions &options)
+                        const ApproachOptions &options, double aperture)
               : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false), halfExtents_(halfExtents)
             {
                 for (int axis = 0; axis < 3; ++axis)
@@ -291,11 +342,15 @@ namespace ompl_grasp
                         f.sign = sign;
                         f.xAxis = (jShorter != alongLongSide) ? j : k;
                         f.yAxis = f.xAxis == j ? k : j;
-                        if (2.0 * halfExtents[f.xAxis] > options.maxAperture)
+                        if (2.0 * halfExtents[f.xAxis] > aperture)
                             continue;
-                        f.xOffset = std::min(options.maxSurfaceOffset,
+                        f.xOffset = std::min(acrossOffsetLimit(2.0 * halfExtents[f.xAxis], 3, options),
                                              std::max(0.0, halfExtents[f.xAxis] - options.edgeMargin));
                         f.yOffset = std::max(0.0, halfExtents[f.yAxis] - options.edgeMargin);
+                        // the fingers overlap the box over its depth or their length; a roll turns the face's
+                        // other side into the closing direction
+                        f.lever = std::min(2.0 * halfExtents[axis], options.hand->fingerLength);
+                        f.rollSpan = 2.0 * halfExtents[f.yAxis];
                         faces_.push_back(f);
                         for (bool flipped : {false, true})
                             base_.push_back(frameFor(f, flipped));
@@ -314,7 +369,7 @@ namespace ompl_grasp
             struct Face
             {
                 int axis, xAxis, yAxis;
-                double sign, xOffset, yOffset;
+                double sign, xOffset, yOffset, lever, rollSpan;
             };
 
             NominalFrame frameFor(const Face &f, bool flipped) const
@@ -322,7 +377,8 @@ namespace ompl_grasp
                 Eigen::Vector3d p = Eigen::Vector3d::Zero();
                 p[f.axis] = f.sign * halfExtents_[f.axis];
                 const Eigen::Vector3d x = (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(f.xAxis);
-                return {p, frameFromZX(-f.sign * Eigen::Vector3d::Unit(f.axis), x)};
+                return {p, frameFromZX(-f.sign * Eigen::Vector3d::Unit(f.axis), x), 2.0 * halfExtents_[f.xAxis],
+                        f.lever, f.rollSpan, 3};
             }
 
             Eigen::Vector3d halfExtents_;
@@ -334,7 +390,7 @@ namespace ompl_grasp
         {
         public:
             EllipsoidAxesRule(std::string name, double weight, std::shared_ptr<const EllipsoidPrimitive> ellipsoid,
-                              const ApproachOptions &options)
+                              const ApproachOptions &options, double aperture)
               : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false)
               , ellipsoid_(std::move(ellipsoid))
               , maxOffset_(options.maxSurfaceOffset)
@@ -343,26 +399,32 @@ namespace ompl_grasp
                 for (int axis = 0; axis < 3; ++axis)
                     for (double sign : {1.0, -1.0})
                     {
-                        const int xAxis = shorterOtherAxis(e, axis);
-                        if (2.0 * e[xAxis] > options.maxAperture)
+                        const int xAxis = shorterOtherAxis(e, axis), yAxis = 3 - axis - xAxis;
+                        if (2.0 * e[xAxis] > aperture)
                             continue;
                         for (bool flipped : {false, true})
                         {
                             Eigen::Vector3d p = Eigen::Vector3d::Zero();
                             p[axis] = sign * e[axis];
-                            base_.push_back({p, frameFromZX(-sign * Eigen::Vector3d::Unit(axis),
-                                                            (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(xAxis))});
+                            // the section is inside the 2 e[x] by 2 e[y] rectangle: rolled like a box face
+                            base_.push_back({p,
+                                             frameFromZX(-sign * Eigen::Vector3d::Unit(axis),
+                                                         (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(xAxis)),
+                                             2.0 * e[xAxis], e[axis], 2.0 * e[yAxis], 3});
+                            acrossOffsets_.push_back(acrossOffsetLimit(2.0 * e[xAxis], 3, options));
                         }
                     }
             }
 
             void sample(ompl::RNG &rng, NominalFrame &frame) const override
             {
-                const NominalFrame &nominal = base_[rng.uniformInt(0, static_cast<int>(base_.size()) - 1)];
-                const double dx = rng.uniformReal(-maxOffset_, maxOffset_);
+                const int i = rng.uniformInt(0, static_cast<int>(base_.size()) - 1);
+                const NominalFrame &nominal = base_[i];
+                const double dx = rng.uniformReal(-acrossOffsets_[i], acrossOffsets_[i]);
                 const double dy = rng.uniformReal(-maxOffset_, maxOffset_);
                 // slide in the tangent plane, then project back onto the surface (the tangent plane lies outside)
                 Eigen::Vector3d n;
+                frame = nominal;
                 frame.p_OT = ellipsoid_->closestSurfacePoint(
                     nominal.p_OT + dx * nominal.R_OG.col(0) + dy * nominal.R_OG.col(1), &n);
                 frame.R_OG = frameFromZX(-n, nominal.R_OG.col(0));
@@ -371,6 +433,7 @@ namespace ompl_grasp
         private:
             std::shared_ptr<const EllipsoidPrimitive> ellipsoid_;
             double maxOffset_;
+            std::vector<double> acrossOffsets_;  ///< per base frame
         };
 
         /** \brief Against the outward normal at ellipsoid surface points. */
@@ -378,10 +441,10 @@ namespace ompl_grasp
         {
         public:
             EllipsoidNormalsRule(std::string name, double weight, std::shared_ptr<const EllipsoidPrimitive> ellipsoid,
-                                 const ApproachOptions &options, const std::vector<Eigen::Vector3d> &dirs)
+                                 const std::vector<Eigen::Vector3d> &dirs, double aperture)
               : ApproachRule(std::move(name), weight, spread::twoOpposingOne, false)
               , ellipsoid_(std::move(ellipsoid))
-              , maxAperture_(options.maxAperture)
+              , maxAperture_(aperture)
             {
                 const Eigen::Vector3d e2 = ellipsoid_->semiAxes().cwiseProduct(ellipsoid_->semiAxes());
                 for (const auto &d : dirs)
@@ -420,11 +483,21 @@ namespace ompl_grasp
                 for (int i = 1; i < 3; ++i)
                     if (std::abs(n[i]) > std::abs(n[axis]))
                         axis = i;
-                const int xAxis = shorterOtherAxis(ellipsoid_->semiAxes(), axis);
-                if (2.0 * ellipsoid_->semiAxes()[xAxis] > maxAperture_)
+                const Eigen::Vector3d &e = ellipsoid_->semiAxes();
+                const int xAxis = shorterOtherAxis(e, axis);
+                const Eigen::Matrix3d R = frameFromZX(-n, (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(xAxis));
+                // the ellipsoid's extent across G x about the approach line (which misses the centre off the
+                // axes): its support function along +-x, seen from p
+                const Eigen::Vector3d x = R.col(0), y = R.col(1);
+                const double width = 2.0 * (e.cwiseProduct(x).norm() + std::abs(p.dot(x)));
+                if (width > maxAperture_)
                     return false;
                 frame.p_OT = p;
-                frame.R_OG = frameFromZX(-n, (flipped ? -1.0 : 1.0) * Eigen::Vector3d::Unit(xAxis));
+                frame.R_OG = R;
+                frame.width = width;
+                frame.lever = std::max(p.dot(n), 1e-3);
+                frame.rollSpan = 2.0 * e.cwiseProduct(y).norm();
+                frame.jitters = 2;  // the tilt and the roll (the width counts the target's offset from the centre)
                 return true;
             }
 
@@ -435,8 +508,22 @@ namespace ompl_grasp
 
     void ApproachOptions::validate() const
     {
-        checkFinite("standoff", standoff, 0.0, true);
-        checkFinite("maxAperture", maxAperture, 0.0, false);
+        if (!std::isfinite(standoff))
+            throwError("ApproachOptions.standoff must be finite (< 0: from the hand), got ", standoff);
+        checkFinite("standoffClearance", standoffClearance, 0.0, true);
+        checkFinite("maxAperture", maxAperture, 0.0, true);
+        checkFinite("fingerClearance", fingerClearance, 0.0, true);
+        if (hand)
+        {
+            try
+            {
+                hand->validate();
+            }
+            catch (const Error &e)
+            {
+                throwError("ApproachOptions.hand: ", e.what());
+            }
+        }
         if (directionCount != 6 && directionCount != 14 && directionCount != 26)
             throwError("ApproachOptions.directionCount must be 6, 14 or 26, got ", directionCount);
         if (sideAzimuths < 1 || sideAzimuths > 1000)
@@ -459,14 +546,26 @@ namespace ompl_grasp
                 throwError("ApproachOptions.ruleWeights[", i, "] must be finite and >= 0, got ", ruleWeights[i]);
     }
 
+    ApproachOptions ApproachOptions::resolved() const
+    {
+        validate();
+        ApproachOptions o = *this;
+        if (!o.hand)
+            o.hand = HandGeometry();
+        if (o.standoff < 0.0)
+            o.standoff = o.hand->fingertipReach + o.standoffClearance;
+        return o;
+    }
+
     ApproachRules::ApproachRules(PrimitivePtr primitive, ApproachOptions options)
-      : primitive_(std::move(primitive)), options_(std::move(options))
+      : primitive_(std::move(primitive)), options_(options.resolved())
     {
         if (!primitive_)
             throwError("ApproachRules: primitive is null");
-        options_.validate();
         const ApproachOptions &o = options_;
-        const double aperture = o.maxAperture;
+        // widest object the open two-opposing-one fingers pass on both sides, and the circle preshape surrounds
+        const double aperture = o.maxAperture > 0.0 ? o.maxAperture : o.hand->aperture;
+        const double circleAperture = o.maxAperture > 0.0 ? o.maxAperture : o.hand->circleAperture;
         const std::vector<double> &d = primitive_->spec().dimensions;
         const std::vector<Eigen::Vector3d> dirs = directionSet(o.directionCount);
         using namespace detail;
@@ -475,7 +574,7 @@ namespace ompl_grasp
         {
             case ShapeType::Sphere:
                 rules_.push_back(std::make_shared<SphereDirectionsRule>("sphere_directions", 1.0, d[0], 0.0,
-                                                                        2.0 * d[0] <= aperture, dirs));
+                                                                        2.0 * d[0] <= circleAperture, dirs));
                 rules_.push_back(std::make_shared<SphereDirectionsRule>("sphere_two_opposing_one", 1.0, d[0], 0.0,
                                                                         2.0 * d[0] <= aperture, dirs,
                                                                         spread::twoOpposingOne));
@@ -485,25 +584,27 @@ namespace ompl_grasp
                 auto ellipsoid = std::dynamic_pointer_cast<const EllipsoidPrimitive>(primitive_);
                 if (!ellipsoid)
                     throwError("ApproachRules: ellipsoid primitive is not an EllipsoidPrimitive");
-                rules_.push_back(std::make_shared<EllipsoidAxesRule>("ellipsoid_principal_axes", 1.0, ellipsoid, o));
-                rules_.push_back(
-                    std::make_shared<EllipsoidNormalsRule>("ellipsoid_surface_normals", 1.0, ellipsoid, o, dirs));
+                rules_.push_back(std::make_shared<EllipsoidAxesRule>("ellipsoid_principal_axes", 1.0, ellipsoid, o,
+                                                                     aperture));
+                rules_.push_back(std::make_shared<EllipsoidNormalsRule>("ellipsoid_surface_normals", 1.0, ellipsoid, dirs,
+                                                                        aperture));
                 break;
             }
             case ShapeType::Box:
             {
                 const Eigen::Vector3d h(0.5 * d[0], 0.5 * d[1], 0.5 * d[2]);
-                rules_.push_back(std::make_shared<BoxFaceRule>("box_face_short_side", 1.0, h, false, o));
-                rules_.push_back(std::make_shared<BoxFaceRule>("box_face_long_side", 0.25, h, true, o));
+                rules_.push_back(std::make_shared<BoxFaceRule>("box_face_short_side", 1.0, h, false, o, aperture));
+                rules_.push_back(std::make_shared<BoxFaceRule>("box_face_long_side", 0.25, h, true, o, aperture));
                 break;
             }
             case ShapeType::Capsule:
             {
                 const double l = d[0], r = d[1];
-                const bool fits = 2.0 * r <= aperture;
                 rules_.push_back(std::make_shared<RevolvedSideRule>("capsule_side", 2.0, -0.5 * l, 0.5 * l, r, r, 0.0,
-                                                                    fits ? 1.0 : -1.0, o.sideAzimuths, o.sideLevels));
-                rules_.push_back(std::make_shared<SphereDirectionsRule>("capsule_ends", 1.0, r, 0.5 * l, fits, dirs));
+                                                                    2.0 * r <= aperture ? 1.0 : -1.0, o.sideAzimuths,
+                                                                    o.sideLevels, o.hand->pairHalfWidth));
+                rules_.push_back(std::make_shared<SphereDirectionsRule>("capsule_ends", 1.0, r, 0.5 * l,
+                                                                        2.0 * r <= circleAperture, dirs));
                 break;
             }
             case ShapeType::Cylinder:
@@ -514,11 +615,14 @@ namespace ompl_grasp
                 const double h = d[0], rb = d[1];
                 const double rt = type == ShapeType::Cylinder ? d[1] : (type == ShapeType::Cone ? 0.0 : d[2]);
                 const std::string prefix = shapeTypeName(type);
-                // admissible fraction of the generatrix: edge margins and the local width
+                // admissible fraction of the generatrix: edge margins and the local width (the fingers on the
+                // approach tilted by the half-angle straddle radius / cos^2 of it, see RevolvedSideRule)
                 const double slant = std::hypot(h, rb - rt);
                 const double margin = std::min(0.5, o.edgeMargin / slant);
                 double tLo = margin, tHi = 1.0 - margin;
-                const double half = 0.5 * aperture;
+                // (the radius at the lower edge of the fingers' band)
+                const double half =
+                    0.5 * aperture * (h / slant) * (h / slant) - o.hand->pairHalfWidth * std::abs(rb - rt) / slant;
                 if (rt == rb)
                 {
                     if (rb > half)
@@ -529,14 +633,16 @@ namespace ompl_grasp
                 else
                     tHi = std::min(tHi, (half - rb) / (rt - rb));
                 rules_.push_back(std::make_shared<RevolvedSideRule>(prefix + "_side", 2.0, -0.5 * h, 0.5 * h, rb, rt,
-                                                                    tLo, tHi, o.sideAzimuths, o.sideLevels));
+                                                                    tLo, tHi, o.sideAzimuths, o.sideLevels,
+                                                                    o.hand->pairHalfWidth));
                 auto capOffset = [&](double radius)
                 { return std::min(o.maxSurfaceOffset, std::max(0.0, radius - o.edgeMargin)); };
                 rules_.push_back(std::make_shared<CapRule>(prefix + (type == ShapeType::Cone ? "_base" : "_bottom_cap"),
-                                                           0.5, -0.5 * h, -1.0, capOffset(rb), 2.0 * rb <= aperture));
+                                                           0.5, -0.5 * h, -1.0, capOffset(rb),
+                                                           2.0 * rb <= circleAperture));
                 if (rt > 0.0)
                     rules_.push_back(std::make_shared<CapRule>(prefix + "_top_cap", 0.5, 0.5 * h, 1.0, capOffset(rt),
-                                                               2.0 * rt <= aperture));
+                                                               2.0 * rt <= circleAperture));
                 else
                     rules_.push_back(std::make_shared<CapRule>(prefix + "_apex", 0.5, 0.5 * h, 1.0, 0.0, true));
                 if (type == ShapeType::Cylinder)
@@ -544,12 +650,16 @@ namespace ompl_grasp
                     // the caps with the two-opposing-one preshape as well: the fingers close on the vertical
                     // side next to the cap, F1/F2 opposite F3 (centred, so no finger arrives first), the palm
                     // on the cap; for a standing can the top grasp that needs no circle preshape
-                    rules_.push_back(std::make_shared<CapRule>(prefix + "_bottom_cap_pinch", o.capPinchWeight, -0.5 * h, -1.0,
-                                                               capOffset(rb), 2.0 * rb <= aperture,
-                                                               spread::twoOpposingOne));
-                    rules_.push_back(std::make_shared<CapRule>(prefix + "_top_cap_pinch", o.capPinchWeight, 0.5 * h, 1.0,
-                                                               capOffset(rt), 2.0 * rt <= aperture,
-                                                               spread::twoOpposingOne));
+                    // (the fingers straddle the cap's diameter; they close on the side within about a radius of
+                    // the cap, and below that a finger meeting the side only ends the slide a little earlier)
+                    const double w = 2.0 * rb, lever = std::min(rb, o.hand->fingerLength);
+                    const double pinchOffset = std::min(capOffset(rb), acrossOffsetLimit(w, 2, o));
+                    rules_.push_back(std::make_shared<CapRule>(prefix + "_bottom_cap_pinch", o.capPinchWeight,
+                                                               -0.5 * h, -1.0, pinchOffset, w <= aperture,
+                                                               spread::twoOpposingOne, w, lever));
+                    rules_.push_back(std::make_shared<CapRule>(prefix + "_top_cap_pinch", o.capPinchWeight, 0.5 * h,
+                                                               1.0, pinchOffset, w <= aperture, spread::twoOpposingOne,
+                                                               w, lever));
                 }
                 break;
             }
@@ -561,6 +671,12 @@ namespace ompl_grasp
             throwError("ApproachOptions.ruleWeights: ", shapeTypeName(primitive_->type()), " has ", rules_.size(),
                        " rules, got ", o.ruleWeights.size(), " weights");
 
+        // the rule onto the narrow end of a tapered solid (apex, or the truncated cone's narrower cap), if any
+        int narrowEnd = -1;
+        if (primitive_->type() == ShapeType::Cone)
+            narrowEnd = 2;
+        else if (primitive_->type() == ShapeType::TruncatedCone && d[2] != d[1])
+            narrowEnd = d[2] < d[1] ? 2 : 1;
         bool anyFeasible = false, twoOpposingOneFeasible = false;
         for (const auto &rule : rules_)
             twoOpposingOneFeasible = twoOpposingOneFeasible || (rule->feasible() && rule->spread() == spread::twoOpposingOne);
@@ -572,8 +688,7 @@ namespace ompl_grasp
             info.weight = o.ruleWeights.empty() ? rule.defaultWeight() : o.ruleWeights[i];
             if (o.ruleWeights.empty() && twoOpposingOneFeasible && rule.spread() == spread::circle)
                 info.weight *= o.circlePreshapeWeight;
-            const bool apex = info.name.size() >= 5 && info.name.compare(info.name.size() - 5, 5, "_apex") == 0;
-            if (o.ruleWeights.empty() && twoOpposingOneFeasible && apex)
+            if (o.ruleWeights.empty() && twoOpposingOneFeasible && static_cast<int>(i) == narrowEnd)
                 info.weight *= o.apexWeight;
             info.spread = rule.spread();
             info.anyRoll = rule.anyRoll();
@@ -591,6 +706,7 @@ namespace ompl_grasp
                 c.spread = rule.spread();
                 c.standoff = o.standoff;
                 c.rule = static_cast<int>(i);
+                c.width = f.width;
                 candidates_.push_back(c);
             }
             infos_.push_back(std::move(info));
@@ -618,8 +734,29 @@ namespace ompl_grasp
         detail::NominalFrame frame;
         rule.sample(rng, frame);
 
+        // where the open spread-0 fingers straddle the object, the tilt and the roll keep their share of the
+        // clearance (the rule's offset across, if it has one, keeps its own)
+        double maxTilt = options_.maxTilt, maxRoll = options_.maxRoll;
+        const double b = frame.width > 0.0 ? jitterBudget(frame.width, frame.jitters, options_) : -1.0;
+        if (b >= 0.0)
+        {
+            maxTilt = std::min(maxTilt, std::atan2(b, std::max(frame.lever, 1e-6)));
+            if (frame.rollSpan > 0.0)
+            {
+                // the rolled fingers see the object's section over their band |y| <= B: its extent across them is at
+                // most w / cos(roll) + 2 B tan(roll), and at most w cos(roll) + l sin(roll) (the whole w x l section);
+                // either must stay within w + 2 b: (w + 2 B sin) <= W cos, and hypot(w, l) cos(roll - atan2(l, w)) <= W
+                const double w = frame.width, l = frame.rollSpan, K = 2.0 * options_.hand->pairHalfWidth;
+                const double W = w + 2.0 * b;
+                double limit = std::atan2(W, K) - std::asin(std::min(1.0, w / std::hypot(K, W)));
+                if (std::isfinite(l))
+                    limit = std::max(limit, std::atan2(l, w) - std::acos(std::min(1.0, W / std::hypot(w, l))));
+                maxRoll = std::min(maxRoll, std::max(0.0, limit));
+            }
+        }
+
         // tilt: uniform over the spherical cap of half-angle maxTilt around the nominal approach axis
-        const double cosTilt = 1.0 - rng.uniform01() * (1.0 - std::cos(options_.maxTilt));
+        const double cosTilt = 1.0 - rng.uniform01() * (1.0 - std::cos(maxTilt));
         const double tilt = std::acos(std::min(1.0, std::max(-1.0, cosTilt)));
         const double tiltAxisAngle = rng.uniformReal(0.0, kTwoPi);
         const Eigen::Vector3d tiltAxis =
@@ -627,13 +764,14 @@ namespace ompl_grasp
         Eigen::Matrix3d R = Eigen::AngleAxisd(tilt, tiltAxis).toRotationMatrix() * frame.R_OG;
 
         const double roll =
-            rule.anyRoll() ? rng.uniformReal(-kPi, kPi) : rng.uniformReal(-options_.maxRoll, options_.maxRoll);
+            rule.anyRoll() ? rng.uniformReal(-kPi, kPi) : rng.uniformReal(-maxRoll, maxRoll);
         R = R * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 
         c.X_OG.linear() = R;
         c.X_OG.translation() = frame.p_OT - options_.standoff * R.col(2);
         c.spread = rule.spread();
         c.rule = static_cast<int>(index);
+        c.width = frame.width;
         return c;
     }
 }  // namespace ompl_grasp

@@ -41,6 +41,15 @@ namespace ompl_grasp
             return o;
         }
 
+        /* \a o with the approach rules' hand measured from the robot (when not given) and the stand-off resolved. */
+        GraspGoalOptions withHandGeometry(GraspGoalOptions o, const CollisionScenePtr &scene, int target)
+        {
+            if (!o.approach.hand)
+                o.approach.hand = BarrettHand(scene, target).openGeometry();
+            o.approach = o.approach.resolved();
+            return o;
+        }
+
         /* Centre (z = 0) of the circle through the x-y projections of three points; zero when they are collinear. */
         Eigen::Vector3d circumcentreXY(const std::array<Eigen::Vector3d, 3> &p)
         {
@@ -83,7 +92,7 @@ namespace ompl_grasp
       , targetIndex_(scene_ ? scene_->objectIndex(target) : -1)
       , primitive_(Primitive::create(requireTarget(scene_, target).primitives[0].shape))
       , X_WO_(scene_->objects()[targetIndex_].primitives[0].X_WS)
-      , options_(std::move(options))
+      , options_(withHandGeometry(std::move(options), scene_, targetIndex_))
       , rules_(primitive_, options_.approach)
       , fallbackRules_(primitive_,
                        [this] {
@@ -363,9 +372,14 @@ namespace ompl_grasp
                                                                : handBlocked(td, at(s), touching);
             if (blocked)
             {
-                // an obstacle before the target: the end of the slide only if the open fingers reach around it
+                // an obstacle before the target: the end of the slide only if the open fingers reach around it, the
+                // grasp frame near its surface or the fingertips past its centre (they close under the widest
+                // section of an object lower than the fingers)
+                const Eigen::Vector3d p = at(free).translation();
+                const Eigen::Vector3d tips = p + options_.approach.hand->fingertipReach * z;
                 if (!(options_.obstacleStopDistance >= 0.0) ||
-                    primitive_->signedDistance(X_OW * at(free).translation()) > options_.obstacleStopDistance)
+                    (primitive_->signedDistance(X_OW * p) > options_.obstacleStopDistance &&
+                     (tips - X_WO_ * primitive_->centerOfMass()).dot(z) < 0.0))
                     return false;
                 hit = s;
                 break;
@@ -680,6 +694,7 @@ namespace ompl_grasp
         {
             liftFailed = true;
             local.lastRejection = td.postGrasp.reason;  // e.g. "no clearance to lift: ..."
+            local.lastLiftRejection = td.postGrasp.reason;
             return false;
         }
         preGrasp = pre.q;
@@ -830,6 +845,8 @@ namespace ompl_grasp
             stats_.closestIkError = local.closestIkError;
         if (!local.lastRejection.empty())
             stats_.lastRejection = local.lastRejection;
+        if (!local.lastLiftRejection.empty())
+            stats_.lastLiftRejection = local.lastLiftRejection;
         if (ok)
         {
             grasps_.push_back(grasp);
@@ -1026,6 +1043,8 @@ namespace ompl_grasp
                 os << "; closest IK error " << s.closestIkError << " m";
             if (!s.lastRejection.empty())
                 os << "; last rejection: " << s.lastRejection;
+            if (!s.lastLiftRejection.empty() && s.lastLiftRejection != s.lastRejection)
+                os << "; last lift rejection: " << s.lastLiftRejection;
         }
         return os.str();
     }

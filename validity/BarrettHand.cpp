@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
@@ -118,6 +120,98 @@ namespace ompl_grasp
         std::array<Eigen::Vector3d, 3> out;
         for (int k = 0; k < 3; ++k)
             out[k] = X_GW * rd.X_WL[fingers_[k].proximalLink].translation();
+        return out;
+    }
+
+    void HandGeometry::validate() const
+    {
+        const std::pair<const char *, double> fields[] = {{"aperture", aperture},
+                                                          {"fingertipReach", fingertipReach},
+                                                          {"fingerLength", fingerLength},
+                                                          {"pairHalfWidth", pairHalfWidth}};
+        for (const auto &f : fields)
+            if (!std::isfinite(f.second) || !(f.second > 0.0))
+                throwError("HandGeometry.", f.first, " must be finite and > 0 (m), got ", f.second);
+        if (!std::isfinite(circleAperture) || circleAperture < 0.0)
+            throwError("HandGeometry.circleAperture must be finite and >= 0 (m), got ", circleAperture);
+        if (fingerLength < fingertipReach)
+            throwError("HandGeometry.fingerLength must be >= fingertipReach (the palm is not past G), got ",
+                       fingerLength, " < ", fingertipReach);
+    }
+
+    HandGeometry BarrettHand::openGeometry(double circleSpread) const
+    {
+        const RobotModel &model = *scene_->robot();
+        const auto &rg = scene_->robotGeometries();
+        RobotData rd(model);
+        // corners (in G) of the bounding boxes of \a geoms with the hand at \a q
+        auto corners = [&](const Eigen::VectorXd &q, const std::vector<int> &geoms) {
+            forwardKinematics(model, rd, ArmVector::Zero(), q);
+            const Eigen::Isometry3d X_GW = rd.X_WL[model.graspFrame()].inverse();
+            std::vector<Eigen::Vector3d> out;
+            for (int g : geoms)
+            {
+                const Eigen::Isometry3d X_GS = X_GW * rd.X_WL[rg[g].link] * rg[g].X_LS;
+                const Eigen::Vector3d &h = rg[g].halfExtents;
+                for (int c = 0; c < 8; ++c)
+                    out.push_back(X_GS * Eigen::Vector3d((c & 1) ? h.x() : -h.x(), (c & 2) ? h.y() : -h.y(),
+                                                         (c & 4) ? h.z() : -h.z()));
+            }
+            return out;
+        };
+        auto fingerGeoms = [&](int k) {
+            std::vector<int> g = fingers_[k].proximalGeoms;
+            g.insert(g.end(), fingers_[k].distalGeoms.begin(), fingers_[k].distalGeoms.end());
+            return g;
+        };
+        HandGeometry out;
+        const Eigen::VectorXd open = preshape(0.0);
+        // spread 0: F3 (the fixed finger) on one side of the palm axis along G x, F1/F2 on the other
+        const std::array<Eigen::Vector3d, 3> knuckles = knuckles_G(0.0);
+        const double side = knuckles[2].x() >= 0.0 ? 1.0 : -1.0;
+        double inner3 = std::numeric_limits<double>::infinity(), inner12 = std::numeric_limits<double>::infinity();
+        double tip = -std::numeric_limits<double>::infinity(), pairY = 0.0;
+        for (int k = 0; k < 3; ++k)
+            for (const Eigen::Vector3d &c : corners(open, fingerGeoms(k)))
+            {
+                tip = std::max(tip, c.z());
+                if (k == 2)
+                    inner3 = std::min(inner3, side * c.x());
+                else
+                {
+                    inner12 = std::min(inner12, -side * c.x());
+                    pairY = std::max(pairY, std::abs(c.y()));
+                }
+            }
+        if (!(inner3 > 0.0) || !(inner12 > 0.0))
+            throwError(model.source(), ": BarrettHand::openGeometry: the open fingers do not straddle the palm axis "
+                                       "at spread 0 (inner extents ",
+                       inner3, ", ", inner12, " m)");
+        double palm = -std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector3d &c : corners(open, palmGeoms_))
+            palm = std::max(palm, c.z());
+        out.aperture = inner3 + inner12;
+        out.fingertipReach = tip;
+        out.fingerLength = tip - palm;
+        out.pairHalfWidth = pairY;
+        // circle preshape: the fingers' inner extent toward the centre of the knuckle circle
+        const std::array<Eigen::Vector3d, 3> kc = knuckles_G(circleSpread);
+        const Eigen::Vector2d a = kc[0].head<2>(), b = kc[1].head<2>(), c = kc[2].head<2>();
+        const Eigen::Vector2d ab = b - a, ac = c - a;
+        const double d = 2.0 * (ab.x() * ac.y() - ab.y() * ac.x());
+        Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+        if (std::abs(d) > 1e-12)
+            centre = a + Eigen::Vector2d((ac.y() * ab.squaredNorm() - ab.y() * ac.squaredNorm()) / d,
+                                         (ab.x() * ac.squaredNorm() - ac.x() * ab.squaredNorm()) / d);
+        double rho = std::numeric_limits<double>::infinity();
+        const Eigen::VectorXd circle = preshape(circleSpread);
+        for (int k = 0; k < 3; ++k)
+        {
+            const Eigen::Vector2d u = (kc[k].head<2>() - centre).normalized();
+            for (const Eigen::Vector3d &p : corners(circle, fingerGeoms(k)))
+                rho = std::min(rho, (p.head<2>() - centre).dot(u));
+        }
+        out.circleAperture = 2.0 * std::max(rho, 0.0);
         return out;
     }
 

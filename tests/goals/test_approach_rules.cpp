@@ -10,6 +10,7 @@
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/goals/ApproachRules.h"
 #include "ompl_grasp/goals/Primitive.h"
+#include "ompl_grasp/validity/BarrettHand.h"
 #include "../test_common.h"
 
 using namespace ompl_grasp;
@@ -306,7 +307,9 @@ namespace
     TEST(ApproachRulesShapes, BoxFingersCloseAcrossTheShorterSide)
     {
         const Eigen::Vector3d size(0.07, 0.05, 0.12);
-        const ApproachRules rules(std::make_shared<BoxPrimitive>(size.x(), size.y(), size.z()));
+        ApproachOptions wide;
+        wide.maxAperture = 0.18;  // every face fits both rules (the hand's 0.081 m would drop the long sides)
+        const ApproachRules rules(std::make_shared<BoxPrimitive>(size.x(), size.y(), size.z()), wide);
         EXPECT_EQ(rules.rules()[0].name, "box_face_short_side");
         EXPECT_EQ(rules.rules()[1].name, "box_face_long_side");
         EXPECT_LT(rules.rules()[1].weight, rules.rules()[0].weight);
@@ -346,7 +349,9 @@ namespace
 
     TEST(ApproachRulesShapes, WideBoxFacesAreSkipped)
     {
-        const ApproachRules rules(std::make_shared<BoxPrimitive>(0.25, 0.1, 0.3));
+        ApproachOptions wide;
+        wide.maxAperture = 0.18;  // an explicit aperture for every rule
+        const ApproachRules rules(std::make_shared<BoxPrimitive>(0.25, 0.1, 0.3), wide);
         EXPECT_TRUE(rules.rules()[0].feasible);
         EXPECT_FALSE(rules.rules()[1].feasible);   // longer sides 0.3 and 0.25 exceed 0.18
         EXPECT_EQ(rules.candidates().size(), 8u);  // faces +-x and +-z, two rolls each
@@ -355,6 +360,12 @@ namespace
         ompl::RNG rng(1);
         for (int i = 0; i < 200; ++i)
             EXPECT_EQ(rules.sample(rng).rule, 0);
+        // with the hand's own aperture (0.081 m) only the 0.1 m side is too wide as well: no face fits
+        EXPECT_TRUE(ApproachRules(std::make_shared<BoxPrimitive>(0.25, 0.1, 0.3)).empty());
+        const ApproachRules handSized(std::make_shared<BoxPrimitive>(0.25, 0.08, 0.3));
+        EXPECT_TRUE(handSized.rules()[0].feasible);
+        EXPECT_FALSE(handSized.rules()[1].feasible);
+        EXPECT_EQ(handSized.candidates().size(), 8u);  // faces +-x and +-z across the 0.08 m side
     }
 
     TEST(ApproachRulesShapes, TooWideObjectsHaveNoCandidates)
@@ -375,23 +386,31 @@ namespace
             EXPECT_EQ(c.rule, -1);
             EXPECT_TRUE(c.X_OG.isApprox(Eigen::Isometry3d::Identity()));
         }
-        // a wide cone keeps the narrow part of its side and the apex, but not the base
-        const double h = 0.2, R = 0.15;
+        // a wide cone keeps the narrow part of its side and the apex, but not the base; the side's fingers on the
+        // approach tilted by the half-angle straddle the local diameter / cos^2 of it, within the hand's aperture
+        const double h = 0.3, R = 0.12;
         const ApproachRules cone(std::make_shared<ConePrimitive>(h, R));
         EXPECT_TRUE(cone.rules()[0].feasible);
         EXPECT_FALSE(cone.rules()[1].feasible);
         EXPECT_TRUE(cone.rules()[2].feasible);
+        const double cos2 = h * h / (h * h + R * R), aperture = HandGeometry().aperture;
         for (const auto &c : cone.candidates())
         {
             const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * c.X_OG.linear().col(2);
-            EXPECT_LE(2.0 * std::hypot(target.x(), target.y()), 0.18 + 1e-12);
+            if (c.rule == 0)
+            {
+                EXPECT_LE(2.0 * std::hypot(target.x(), target.y()) / cos2, aperture + 1e-12);
+            }
         }
         ompl::RNG rng(2);
         for (int i = 0; i < 500; ++i)
         {
             const ApproachCandidate c = cone.sample(rng);
             const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * c.X_OG.linear().col(2);
-            EXPECT_LE(2.0 * std::hypot(target.x(), target.y()), 0.18 + 1e-12);
+            if (c.rule == 0)
+            {
+                EXPECT_LE(2.0 * std::hypot(target.x(), target.y()) / cos2, aperture + 1e-12);
+            }
         }
     }
 
@@ -472,7 +491,9 @@ namespace
     TEST(ApproachRulesShapes, EllipsoidPrincipalAxesCloseAcrossTheShorterAxis)
     {
         const Eigen::Vector3d e(0.3, 0.2, 0.05);
-        const ApproachRules rules(std::make_shared<EllipsoidPrimitive>(e.x(), e.y(), e.z()));
+        ApproachOptions wide;
+        wide.maxAperture = 0.18;
+        const ApproachRules rules(std::make_shared<EllipsoidPrimitive>(e.x(), e.y(), e.z()), wide);
         EXPECT_EQ(rules.rules()[0].name, "ellipsoid_principal_axes");
         EXPECT_EQ(rules.rules()[1].name, "ellipsoid_surface_normals");
         EXPECT_EQ(rules.rules()[0].candidateCount, 8u);  // +-x, +-y (across z); +-z would need 0.4 m
@@ -522,10 +543,20 @@ namespace
             EXPECT_ERROR_MATCHES(ApproachRules(p, o), pattern);
             EXPECT_ERROR_MATCHES(o.validate(), pattern);
         };
-        expectBad([](ApproachOptions &o) { o.standoff = -0.01; }, "ApproachOptions.standoff must be finite and >= 0");
+        expectBad([](ApproachOptions &o) { o.standoff = std::numeric_limits<double>::infinity(); },
+                  "ApproachOptions.standoff must be finite");
         expectBad([&](ApproachOptions &o) { o.standoff = nan; }, "ApproachOptions.standoff");
-        expectBad([](ApproachOptions &o) { o.maxAperture = 0.0; },
-                  "ApproachOptions.maxAperture must be finite and > 0");
+        expectBad([](ApproachOptions &o) { o.standoffClearance = -0.01; },
+                  "ApproachOptions.standoffClearance must be finite and >= 0");
+        expectBad([](ApproachOptions &o) { o.maxAperture = -0.01; },
+                  "ApproachOptions.maxAperture must be finite and >= 0");
+        expectBad([&](ApproachOptions &o) { o.fingerClearance = nan; }, "ApproachOptions.fingerClearance");
+        expectBad([](ApproachOptions &o) { o.hand = HandGeometry(); o.hand->aperture = 0.0; },
+                  "ApproachOptions.hand: HandGeometry.aperture must be finite and > 0");
+        expectBad([](ApproachOptions &o) { o.hand = HandGeometry(); o.hand->circleAperture = -1.0; },
+                  "ApproachOptions.hand: HandGeometry.circleAperture must be finite and >= 0");
+        expectBad([](ApproachOptions &o) { o.hand = HandGeometry(); o.hand->fingerLength = 0.05; },
+                  "ApproachOptions.hand: HandGeometry.fingerLength must be >= fingertipReach");
         expectBad([](ApproachOptions &o) { o.directionCount = 8; },
                   "ApproachOptions.directionCount must be 6, 14 or 26, got 8");
         expectBad([](ApproachOptions &o) { o.sideAzimuths = 0; }, "ApproachOptions.sideAzimuths");
@@ -614,7 +645,253 @@ TEST(ApproachRulesShapes, ApexWeightKeepsConeTipsOutOfTheFallback)
     EXPECT_EQ(ApproachRules(frustumApex, miller).rules()[2].weight, 0.5);
     miller.apexWeight = 0.0;
     EXPECT_EQ(ApproachRules(frustumApex, miller).rules()[2].weight, 0.0);
+    // a truncated cone's cap on its narrower end counts as its tip, the wider cap does not
+    const auto frustum = Primitive::create({ShapeType::TruncatedCone, {0.1, 0.04, 0.02}});
+    const ApproachRules narrowTop(frustum, miller);
+    EXPECT_EQ(narrowTop.rules()[1].weight, 0.5);  // bottom cap (r 0.04)
+    EXPECT_EQ(narrowTop.rules()[2].weight, 0.0);  // top cap (r 0.02)
+    const ApproachRules narrowBottom(Primitive::create({ShapeType::TruncatedCone, {0.1, 0.02, 0.04}}), miller);
+    EXPECT_EQ(narrowBottom.rules()[1].weight, 0.0);
+    EXPECT_EQ(narrowBottom.rules()[2].weight, 0.5);
+    miller.apexWeight = 1.0;
+    EXPECT_EQ(ApproachRules(frustum, miller).rules()[2].weight, 0.5);
     ApproachOptions bad;
     bad.apexWeight = -1.0;
     EXPECT_ERROR_MATCHES(ApproachRules(cone, bad), "ApproachOptions.apexWeight");
+}
+
+// ---------------------------------------------------------------------------------------- object sizes
+
+namespace
+{
+    /** The objects of the size sweep (bench/size_sweep.cpp) at width \a s (m): sphere r s/2; ellipsoid (0.7 s, s/2,
+        s/2); box s x 1.5 s x 0.12; cylinder r s/2 h 0.12; capsule r s/2, cylindrical part 0.06; cone r s/2 h 0.12;
+        truncated cone r s/2 and 0.55 s/2, h 0.12. */
+    PrimitivePtr sweepObject(const std::string &category, double s)
+    {
+        const double r = 0.5 * s;
+        if (category == "sphere")
+            return makePrimitive(ShapeType::Sphere, {r});
+        if (category == "ellipsoid")
+            return makePrimitive(ShapeType::Ellipsoid, {1.4 * r, r, r});
+        if (category == "box")
+            return makePrimitive(ShapeType::Box, {s, 1.5 * s, 0.12});
+        if (category == "cylinder")
+            return makePrimitive(ShapeType::Cylinder, {0.12, r});
+        if (category == "capsule")
+            return makePrimitive(ShapeType::Capsule, {0.06, r});
+        if (category == "cone")
+            return makePrimitive(ShapeType::Cone, {0.12, r});
+        return makePrimitive(ShapeType::TruncatedCone, {0.12, r, 0.55 * r});
+    }
+
+    /** The documented size ranges (object width, m; docs/ROBOT.md, "Object sizes"). */
+    struct SizeRange
+    {
+        const char *category;
+        double min, max;
+    };
+    const SizeRange kDocumentedSizes[] = {{"sphere", 0.055, 0.075},  {"ellipsoid", 0.055, 0.075},
+                                          {"box", 0.02, 0.075},      {"cylinder", 0.045, 0.075},
+                                          {"capsule", 0.02, 0.075},  {"cone", 0.04, 0.075},
+                                          {"truncated_cone", 0.045, 0.085}};
+
+    constexpr double kPalmRadius = 0.0445;  // the bundled palm cylinder
+
+    /* Smallest gap (m) between the object and the open spread-0 fingers (inner faces at x = +-aperture/2 of G, over
+       the F1/F2 pair's band |y| <= pairHalfWidth) when the hand slides from candidate \a c along G z until its palm
+       touches the object (points: the object's surface, in O), over \a depth (m) past the palm. */
+    double fingerGap(const ApproachCandidate &c, const HandGeometry &hand, const std::vector<Eigen::Vector3d> &points,
+                     double depth)
+    {
+        const Eigen::Isometry3d X_GO = c.X_OG.inverse();
+        double palmContact = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector3d &q : points)
+        {
+            const Eigen::Vector3d g = X_GO * q;
+            if (std::hypot(g.x(), g.y()) <= kPalmRadius)
+                palmContact = std::min(palmContact, g.z());
+        }
+        const double reach = palmContact + depth;
+        double gap = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector3d &q : points)
+        {
+            const Eigen::Vector3d g = X_GO * q;
+            if (g.z() <= reach && std::abs(g.y()) <= hand.pairHalfWidth)
+                gap = std::min(gap, 0.5 * hand.aperture - std::abs(g.x()));
+        }
+        return gap;
+    }
+}  // namespace
+
+TEST(ApproachRulesSizes, HandGeometryDefaultsAreTheBundledHand)
+{
+    // the defaults are what BarrettHand measures on the bundled model: pads 9.5 mm inside knuckles 0.05 m either side
+    // of the palm axis, 0.12 m straight fingers from 5 mm behind the palm surface, G 0.04 m past the palm
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    SceneObject far;
+    far.id = "far";
+    ScenePrimitive p;
+    p.shape = {ShapeType::Sphere, {0.03}};
+    p.X_WS.translation() = Eigen::Vector3d(3.0, 0.0, 0.0);
+    far.primitives.push_back(p);
+    auto scene = std::make_shared<CollisionScene>(model, std::vector<SceneObject>{far});
+    const HandGeometry measured = BarrettHand(scene, 0).openGeometry(), d;
+    EXPECT_NEAR(measured.aperture, 2.0 * (0.05 - 0.0095), 1e-9);
+    EXPECT_NEAR(measured.fingertipReach, 0.075, 1e-9);
+    EXPECT_NEAR(measured.fingerLength, 0.115, 1e-9);
+    EXPECT_NEAR(measured.pairHalfWidth, 0.025 + 0.0105, 1e-9);
+    EXPECT_NEAR(measured.aperture, d.aperture, 1e-9);
+    EXPECT_NEAR(measured.fingertipReach, d.fingertipReach, 1e-9);
+    EXPECT_NEAR(measured.fingerLength, d.fingerLength, 1e-9);
+    EXPECT_NEAR(measured.pairHalfWidth, d.pairHalfWidth, 1e-9);
+    EXPECT_NEAR(measured.circleAperture, d.circleAperture, 1e-4);
+    // the circle preshape surrounds more than the spread-0 fingers straddle, less than its knuckle circle
+    EXPECT_GT(measured.circleAperture, measured.aperture);
+    EXPECT_LT(measured.circleAperture, 2.0 * 0.0686);
+    EXPECT_NO_THROW(measured.validate());
+}
+
+TEST(ApproachRulesSizes, StandoffAndApertureFollowTheHand)
+{
+    const HandGeometry bh;
+    // the stand-off puts the open fingertips standoffClearance before the surface
+    const ApproachRules can(makePrimitive(ShapeType::Cylinder, {0.12, 0.03}));
+    EXPECT_NEAR(can.options().standoff, bh.fingertipReach + can.options().standoffClearance, 1e-12);
+    ASSERT_TRUE(can.options().hand.has_value());
+    for (const ApproachCandidate &c : can.candidates())
+        EXPECT_NEAR(can.primitive()->signedDistance(c.X_OG.translation()), can.options().standoff, 1e-9);
+    // side and cap pinch up to the fingers' aperture, circle-preshape caps up to the circle's
+    const double rMax = 0.5 * bh.aperture;
+    const ApproachRules widest(makePrimitive(ShapeType::Cylinder, {0.12, rMax - 1e-6}));
+    EXPECT_TRUE(widest.rules()[0].feasible);
+    EXPECT_TRUE(widest.rules()[4].feasible);
+    const ApproachRules tooWide(makePrimitive(ShapeType::Cylinder, {0.12, rMax + 1e-4}));
+    EXPECT_FALSE(tooWide.rules()[0].feasible);
+    EXPECT_FALSE(tooWide.rules()[4].feasible);
+    EXPECT_TRUE(tooWide.rules()[2].feasible);  // top cap, circle preshape
+    EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Cylinder, {0.12, 0.5 * bh.circleAperture + 1e-4})).rules()[2].feasible);
+    EXPECT_TRUE(ApproachRules(makePrimitive(ShapeType::Sphere, {rMax - 1e-6})).rules()[1].feasible);
+    EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Sphere, {rMax + 1e-4})).rules()[1].feasible);
+    EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Box, {bh.aperture + 1e-4, 0.2, 0.2})).rules()[0].feasible);
+
+    // a hand that opens wider and has longer fingers: both scale
+    ApproachOptions big;
+    big.hand = bh;
+    big.hand->aperture = 0.16;
+    big.hand->circleAperture = 0.2;
+    big.hand->fingertipReach = 0.1;
+    big.hand->fingerLength = 0.14;
+    const ApproachRules jar(makePrimitive(ShapeType::Cylinder, {0.14, 0.07}), big);
+    EXPECT_TRUE(jar.rules()[0].feasible);
+    EXPECT_NEAR(jar.options().standoff, 0.105, 1e-12);
+    for (const ApproachCandidate &c : jar.candidates())
+        EXPECT_NEAR(jar.primitive()->signedDistance(c.X_OG.translation()), 0.105, 1e-9);
+    EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Cylinder, {0.14, 0.07})).rules()[0].feasible);
+    // explicit values win
+    big.standoff = 0.08;
+    big.maxAperture = 0.1;
+    const ApproachRules fixed(makePrimitive(ShapeType::Cylinder, {0.14, 0.07}), big);
+    EXPECT_EQ(fixed.options().standoff, 0.08);
+    EXPECT_FALSE(fixed.rules()[0].feasible);
+    EXPECT_TRUE(ApproachRules(makePrimitive(ShapeType::Cylinder, {0.14, 0.05}), big).rules()[0].feasible);
+}
+
+TEST(ApproachRulesSizes, EveryDocumentedSizeHasRulesWhoseFingersPassTheObject)
+{
+    const HandGeometry hand;
+    const double fc = ApproachOptions().fingerClearance;
+    for (const SizeRange &range : kDocumentedSizes)
+        for (int k = 0; k <= 6; ++k)
+        {
+            const double s = range.min + (range.max - range.min) * k / 6.0;
+            const PrimitivePtr p = sweepObject(range.category, s);
+            const ApproachRules rules(p);
+            ASSERT_FALSE(rules.empty()) << p->describe();
+            bool spreadZero = false;
+            for (const ApproachRuleInfo &info : rules.rules())
+                spreadZero = spreadZero || (info.feasible && info.weight > 0.0 && info.spread == spread::twoOpposingOne);
+            EXPECT_TRUE(spreadZero) << p->describe() << ": no feasible two-opposing-one rule";
+            // every sampled spread-0 approach lets the open fingers pass the object with the finger clearance when
+            // the object is narrow enough for that
+            ompl::RNG rng(11 + k), surface(3);
+            std::vector<Eigen::Vector3d> points;
+            for (int i = 0; i < 4000; ++i)
+                points.push_back(p->sampleSurface(surface));
+            int checked = 0;
+            for (int i = 0; i < 150; ++i)
+            {
+                const ApproachCandidate c = rules.sample(rng);
+                if (c.spread != spread::twoOpposingOne)
+                    continue;
+                EXPECT_GT(c.width, 0.0);
+                EXPECT_LE(c.width, hand.aperture + 1e-12);
+                if (c.width > hand.aperture - 2.0 * fc)
+                    continue;  // too wide to pass with the clearance: the first finger to touch ends the slide
+                ++checked;
+                // the whole fingers; a cap pinch closes within about a radius of the cap (a finger meeting the side
+                // lower down ends the slide a little earlier)
+                const bool pinch = rules.rules()[c.rule].name.find("cap_pinch") != std::string::npos;
+                EXPECT_GE(fingerGap(c, hand, points, pinch ? 0.5 * c.width : hand.fingerLength), fc - 5e-4)
+                    << p->describe() << " rule " << rules.rules()[c.rule].name << " width " << c.width;
+            }
+            if (s <= hand.aperture - 2.0 * fc)
+            {
+                EXPECT_GT(checked, 20) << p->describe();
+            }
+        }
+}
+
+TEST(ApproachRulesSizes, JitterShrinksWithTheClearance)
+{
+    const HandGeometry hand;
+    const double fc = ApproachOptions().fingerClearance;
+    // a thin can keeps the full jitter, one as wide as the aperture less the clearance is approached exactly
+    auto sideSamples = [](double r, double &maxTilt, double &maxRoll) {
+        const auto can = std::make_shared<CylinderPrimitive>(0.12, r);
+        const ApproachRules rules(can);
+        ompl::RNG rng(5);
+        maxTilt = maxRoll = 0.0;
+        int side = 0;
+        for (int i = 0; i < 3000; ++i)
+        {
+            const ApproachCandidate c = rules.sample(rng);
+            if (c.rule != 0)
+                continue;
+            ++side;
+            const Eigen::Vector3d z = c.X_OG.linear().col(2);
+            const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * z;
+            maxTilt = std::max(maxTilt, angleBetween(z, -can->outwardNormal(target)));
+            maxRoll = std::max(maxRoll, std::acos(std::min(1.0, std::abs(c.X_OG.linear().col(1).z()))));
+        }
+        return side;
+    };
+    const ApproachOptions o;
+    double tilt = 0.0, roll = 0.0;
+    EXPECT_GT(sideSamples(0.02, tilt, roll), 1000);
+    EXPECT_GT(tilt, 0.9 * o.maxTilt);
+    EXPECT_GT(roll, 0.8 * o.maxRoll);
+    EXPECT_GT(sideSamples(0.5 * hand.aperture - fc, tilt, roll), 1000);
+    EXPECT_LT(tilt, 1e-9);
+    EXPECT_LT(roll, 1e-6);
+    // in between: some tilt, bounded by half of the clearance (the side shares it with the roll) over the radius
+    const double r = 0.03, b = (0.5 * hand.aperture - r - fc) / 2.0;
+    sideSamples(r, tilt, roll);
+    EXPECT_GT(tilt, 0.0);
+    EXPECT_LE(tilt, std::atan2(b, r) + 1e-9);
+    // a box face as wide as the aperture less the clearance: the target stays on the face's centre line
+    const double w = hand.aperture - 2.0 * fc;
+    const ApproachRules box(makePrimitive(ShapeType::Box, {w, 0.1, 0.12}));
+    ompl::RNG rng(7);
+    for (int i = 0; i < 300; ++i)
+    {
+        const ApproachCandidate c = box.sample(rng);
+        if (c.rule != 0)
+            continue;
+        const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * c.X_OG.linear().col(2);
+        EXPECT_NEAR(target.x(), 0.0, 1e-9) << "no offset across the 'w' side";
+    }
+    // wider than that (up to the aperture) the fingers cannot pass with the clearance: the full jitter again
+    EXPECT_GT(sideSamples(0.5 * hand.aperture - 1e-4, tilt, roll), 1000);
+    EXPECT_GT(tilt, 0.9 * o.maxTilt);
 }

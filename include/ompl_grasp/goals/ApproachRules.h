@@ -3,6 +3,7 @@
 #define OMPL_GRASP_GOALS_APPROACH_RULES_H
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "ompl_grasp/goals/Primitive.h"
+#include "ompl_grasp/validity/HandGeometry.h"
 
 namespace ompl_grasp
 {
@@ -26,7 +28,8 @@ namespace ompl_grasp
     }  // namespace spread
 
     /** \brief Settings of ApproachRules (the request). Defaults follow Miller et al. 2003 where the paper gives
-        a value (80 mm stand-off) and are otherwise chosen for the BH8-280 and table-top objects.
+        a value (a stand-off of about 80 mm) and are otherwise chosen for the BH8-280 and table-top objects; the
+        stand-off and the apertures follow the hand's geometry (\a hand).
 
         Sampling jitter, applied by ApproachRules::sample() in this order to the nominal frame of a rule:
         1. surface offset: the target point slides over the rule's patch. Along G y (the direction in which
@@ -41,16 +44,42 @@ namespace ompl_grasp
         3. roll about the tilted G z: uniform in [-pi, pi) for circle-preshape rules (sphere, caps, apex,
            capsule ends), otherwise uniform in [-maxRoll, maxRoll] (two-opposing-one rules also pick the
            180 deg flipped hand, which swaps the sides of F3 and F1/F2, with probability 1/2).
+        For the two-opposing-one (spread 0) rules the open fingers straddle the object: the jitters that move them
+        across it share the gap that each finger has beyond \a fingerClearance ((hand.aperture - width) / 2 -
+        fingerClearance, the width being the object's extent across G x at the target) in equal parts: the offset
+        across, the tilt and the roll on box faces and the ellipsoid's axes; the tilt and the roll on the sides of
+        solids of revolution and the ellipsoid's normals; the offset and the tilt on a cap pinch (any roll); the
+        tilt alone for the ball. So the open fingers pass the object on both sides however close its width is to
+        hand.aperture - 2 fingerClearance. A wider object (up to hand.aperture) keeps the full jitter: the first
+        finger that touches it ends the slide, the fingertips near its widest section.
         The origin of G is then placed \a standoff metres before the target point along the tilted G z. */
     struct ApproachOptions
     {
-        /** \brief Distance (m, >= 0) from the grasp centre point to the surface along the approach axis at
-            the candidate pose (Miller: approach starts ~80 mm outside the surface). */
-        double standoff = 0.08;
+        /** \brief The open hand. Unset: HandGeometry's defaults (the bundled BH8-280 model); GraspGoalRegion
+            measures the robot's hand (BarrettHand::openGeometry()) when it is unset. */
+        std::optional<HandGeometry> hand;
 
-        /** \brief Largest object width (m, > 0) the open hand can close around. A rule whose grasp width
-            (the object's extent across the closing direction) exceeds it produces no candidates. */
-        double maxAperture = 0.18;
+        /** \brief Distance (m) from the grasp centre point to the surface along the approach axis at the candidate
+            pose (Miller: approach starts ~80 mm outside the surface). < 0 (default): from the hand, the open
+            fingertips \a standoffClearance before the surface (hand.fingertipReach + standoffClearance: 0.08 m for
+            the BH8-280); >= 0: that distance. */
+        double standoff = -1.0;
+
+        /** \brief Gap (m, >= 0) between the open fingertips and the surface at the derived stand-off. */
+        double standoffClearance = 0.005;
+
+        /** \brief Largest object width (m) the open hand can close around: a rule whose grasp width (the object's
+            extent across the closing direction) exceeds it produces no candidates. 0 (default): from the hand,
+            hand.aperture for the two-opposing-one rules (the open fingers must pass the object on both sides) and
+            hand.circleAperture for the circle-preshape rules; > 0: that width for every rule. */
+        double maxAperture = 0.0;
+
+        /** \brief Gap (m, >= 0) between the object and each open spread-0 finger that the sampling jitter never
+            uses (see the class comment): the surface offset across, the tilt and the roll of a candidate shrink as
+            the object's width approaches hand.aperture - 2 fingerClearance. Default 3 mm: the grasp pose is reached
+            within the IK tolerance (1 mm) and the straight approach is interpolated in joint space, both of which
+            move the fingers off the sampled line. */
+        double fingerClearance = 0.003;
 
         /** \brief Size of the deterministic direction set used by the sphere, the capsule ends and the
             ellipsoid surface-normal rule: 6 (faces of a cube), 14 (faces and corners) or 26 (faces, edges and
@@ -104,16 +133,23 @@ namespace ompl_grasp
             2 for the side) so that side grasps stay the usual choice where they are free. 0 disables them. */
         double capPinchWeight = 0.2;
 
-        /** \brief Factor (>= 0, finite) on the weight of the apex rules (cone_apex, truncated_cone_apex), on top
+        /** \brief Factor (>= 0, finite) on the weight of the rules onto the narrow end of a tapered solid (the
+            apex rules cone_apex and truncated_cone_apex, and a truncated cone's cap on its narrower end), on top
             of circlePreshapeWeight, while a two-opposing-one rule of the same primitive is feasible; so it also
-            holds in GraspGoalRegion's circle fallback (circlePreshapeWeight 1). Default 0: the circle preshape
-            closing on the tip never lifted the cone in MuJoCo (bench/physics_rate: 0 of 13 apex grasps held).
-            Where the apex is the only feasible rule it keeps its weight; ruleWeights, when given, is used as
-            is. */
+            holds in GraspGoalRegion's circle fallback (circlePreshapeWeight 1). Default 0: the fingers of the
+            circle preshape close on the side widening away from the palm and push the object out of the hand;
+            in MuJoCo the tip grasps never lifted the cone (bench/physics_rate: 0 of 13) and the narrow-cap
+            grasps of truncated cones held 0 of 26 (bench/size_sweep). Where such a rule is the only feasible
+            one it keeps its weight; ruleWeights, when given, is used as is. */
         double apexWeight = 0.0;
 
-        /** \brief Throws ompl_grasp::Error naming the field if a value is out of range. */
+        /** \brief Throws ompl_grasp::Error naming the field if a value is out of range (hand: HandGeometry::validate(),
+            prefixed "ApproachOptions.hand: "). */
         void validate() const;
+
+        /** \brief A copy with \a hand set (HandGeometry's defaults when unset) and \a standoff resolved (>= 0, see
+            standoff); validates first. */
+        ApproachOptions resolved() const;
     };
 
     /** \brief One approach: where the hand's grasp frame G starts, and with which preshape. */
@@ -129,6 +165,9 @@ namespace ompl_grasp
         double standoff{0.0};
         /** \brief Index of the producing rule in ApproachRules::rules(), -1 if none. */
         int rule{-1};
+        /** \brief Extent (m) of the object across G x that the open spread-0 fingers straddle at the nominal pose of
+            the rule (before the jitter); 0 for the circle-preshape rules. */
+        double width{0.0};
     };
 
     /** \brief Description of one rule of a primitive (for statistics and configuration). */
@@ -159,8 +198,9 @@ namespace ompl_grasp
 
         All frames are in the primitive's frame O (see ApproachCandidate for G). The fingers close in the G x-z
         plane, so a two-opposing-one grasp (spread 0) squeezes the object along G x; "width" below is the
-        object's extent that the hand must close around, and rules whose width exceeds
-        ApproachOptions::maxAperture are not feasible. Default weights are given in brackets (circle-preshape
+        object's extent that the hand must close around, and rules whose width exceeds the aperture
+        (ApproachOptions::maxAperture; by default the hand's HandGeometry::aperture for spread-0 rules and
+        HandGeometry::circleAperture for circle-preshape rules) are not feasible. Default weights are given in brackets (circle-preshape
         rules: times ApproachOptions::circlePreshapeWeight, 0 by default, while a spread-0 rule is feasible).
 
         Rule tables (the index is the rule index of ApproachCandidate::rule):
@@ -188,8 +228,10 @@ namespace ompl_grasp
           3 "cylinder_bottom_cap_pinch", 4 "cylinder_top_cap_pinch" [ApproachOptions::capPinchWeight, 0.2]: the
           same approaches with the two-opposing-one preshape (spread 0), any roll.
         - cone: 0 "cone_side" [2]: against the normal of the slanted surface (tilted toward the base), toward
-          the axis, G y along the generatrix toward the apex (both signs), spread 0; width = local diameter
-          (levels restricted to where it fits). 1 "cone_base" [0.5]: along +z onto the base centre, circle
+          the axis, G y along the generatrix toward the apex (both signs), spread 0; width = the widest diameter
+          within the fingers' band along the generatrix (HandGeometry::pairHalfWidth either side of the target) /
+          cos^2 of the half-angle, where the tilted fingers cross the axis (levels restricted to where it fits).
+          1 "cone_base" [0.5]: along +z onto the base centre, circle
           preshape; width = base diameter. 2 "cone_apex" [0.5]: along -z onto the apex, circle preshape, any
           roll; always feasible (the fingers close around the narrow tip).
         - truncated cone: 0 "truncated_cone_side" [2] as the cone side; 1 "truncated_cone_bottom_cap",
@@ -210,7 +252,7 @@ namespace ompl_grasp
     public:
         /** \brief Build the rules and base candidates for \a primitive. Throws ompl_grasp::Error if
             \a primitive is null, or an option is invalid (ApproachOptions::validate, or ruleWeights of the
-            wrong size). */
+            wrong size). options() are \a options resolved (ApproachOptions::resolved()). */
         explicit ApproachRules(PrimitivePtr primitive, ApproachOptions options = {});
 
         /** \brief The primitive the rules are for. */
@@ -219,7 +261,7 @@ namespace ompl_grasp
             return primitive_;
         }
 
-        /** \brief The options in effect. */
+        /** \brief The options in effect (resolved: the hand set, the stand-off >= 0). */
         const ApproachOptions &options() const
         {
             return options_;

@@ -98,9 +98,10 @@ namespace ompl_grasp
         bool centreCirclePreshape = true;
         /** \brief Where the open-hand slide may end at an obstacle (m; < 0 disables): when the sliding hand meets
             an obstacle (typically the table under a small object) before it touches the target, the slide still
-            yields a grasp pose (contactGap before the obstacle) if the grasp frame origin is then at most this far
-            outside the target's surface (signed distance; inside counts as 0), i.e. the open fingers already reach
-            around the object. Default 0.02 m: with the BH8-280's fingertips 0.075 m past G this lets the hand
+            yields a grasp pose (contactGap before the obstacle) if the open fingers already reach around the
+            object: the grasp frame origin is then at most this far outside the target's surface (signed distance;
+            inside counts as 0), or the open fingertips (ApproachOptions::hand) are past the target's centre along
+            the approach. Default 0.02 m: with the BH8-280's fingertips 0.075 m past G this lets the hand
             envelop objects lower than the fingers (a 0.04 m sphere on a table) instead of only pinching their
             top with the fingertips. Closing still rejects fingers that stop at the obstacle
             (GraspValidityOptions::rejectObstacleContact). */
@@ -164,6 +165,7 @@ namespace ompl_grasp
         long found = 0;
         double closestIkError = -1.0;  ///< m, best position error among failed IK calls (-1: none)
         std::string lastRejection;     ///< last GraspValidityChecker or post-grasp (lift, retreat) reason
+        std::string lastLiftRejection; ///< last post-grasp (lift, retreat, raise) reason, kept apart so it is not hidden
         double timeIk = 0.0;           ///< s
         double timeScoring = 0.0;      ///< s (hand closing + force closure + scorer)
         double timeTotal = 0.0;        ///< s inside sampleGoal

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ompl_grasp/validity/CollisionScene.h"
+#include "ompl_grasp/validity/HandGeometry.h"
 #include "ompl_grasp/validity/grasp_quality.h"
 
 namespace ompl_grasp
@@ -103,6 +104,13 @@ namespace ompl_grasp
             grasp frame G (m) with the open hand at \a spread (rad, clamped like preshape()). Pure kinematics of the
             robot model (allocates; not for hot paths). */
         std::array<Eigen::Vector3d, 3> knuckles_G(double spread) const;
+
+        /** \brief The open hand's dimensions (HandGeometry) measured from the robot model: the corners of the finger
+            and palm links' bounding boxes (RobotGeometry::halfExtents) in the grasp frame G, with the fingers open
+            (preshape()) at spread 0, and at \a circleSpread (rad) for HandGeometry::circleAperture. The inner extents
+            come from box corners, so the apertures are never larger than the true ones. Pure kinematics (allocates;
+            not for hot paths). Throws Error when the fingers do not straddle the palm axis at spread 0. */
+        HandGeometry openGeometry(double circleSpread = 1.0471975511965976) const;
 
         /** \brief Finger (0, 1, 2 for F1, F2, F3) that link index \a link belongs to; -1 for the palm and for links
             that are not part of the hand. */
