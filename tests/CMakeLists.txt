@@ -85,3 +85,6 @@ if(OMPL_GRASP_WITH_MUJOCO)
   ompl_grasp_add_test(test_physics validity/test_physics.cpp)
   target_link_libraries(test_physics PRIVATE ompl_grasp::ompl_grasp_physics)
 endif()
+
+# ctest label sanitize_subset (the sanitized subset CI runs): read after the discovered test lists above
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/sanitize_subset.cmake)

@@ -2,12 +2,16 @@
 #ifndef OMPL_GRASP_TESTS_TEST_COMMON_H
 #define OMPL_GRASP_TESTS_TEST_COMMON_H
 
+#include <atomic>
+#include <chrono>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <ompl/base/PlannerTerminationCondition.h>
 
 namespace ompl_grasp_test
 {
@@ -25,6 +29,20 @@ namespace ompl_grasp_test
         std::stringstream ss;
         ss << in.rdbuf();
         return ss.str();
+    }
+
+    /** A termination condition that turns true after \a evaluations evaluations. The planners evaluate it once
+        per iteration (and the goal search once per grasp attempt), all in the planning thread, so whether a seeded
+        run succeeds depends on the seed and this budget, not on the machine's speed (sanitizers, load). The wall-clock
+        \a capSeconds only ends a hung run; it is far above what the budget takes even in the sanitized build. */
+    inline ompl::base::PlannerTerminationCondition iterationBudget(long evaluations, double capSeconds = 300.0)
+    {
+        auto count = std::make_shared<std::atomic<long>>(0);
+        const auto cap = std::chrono::steady_clock::now() +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(capSeconds));
+        return ompl::base::PlannerTerminationCondition(
+            [count, evaluations, cap] { return ++*count > evaluations || std::chrono::steady_clock::now() > cap; });
     }
 }  // namespace ompl_grasp_test
 

@@ -42,7 +42,7 @@ namespace
     {
         auto &ss = problem.simpleSetup();
         ss.setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
-        EXPECT_TRUE(ss.solve(10.0));
+        EXPECT_TRUE(ss.solve(ompl_grasp_test::iterationBudget(5000)));  // needs < 100: no wall-clock dependence
         return problem.graspResult();
     }
 
@@ -474,7 +474,7 @@ TEST_F(PlanRunnerTest, OracleSolvesToTheKnownGrasp)
     EXPECT_EQ(oracle->getName(), "Oracle");
     setPlannerParams(*oracle, {{"range", "1.5"}});
     ss.setPlanner(oracle);
-    ASSERT_EQ(ss.solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    ASSERT_EQ(ss.solve(ompl_grasp_test::iterationBudget(5000)), ompl::base::PlannerStatus::EXACT_SOLUTION);
     const auto &path = ss.getSolutionPath();
     EXPECT_LT((ArmStateSpace::toArm(path.getState(path.getStateCount() - 1)) - grasp.q).norm(), 1e-12);
     EXPECT_LT((ArmStateSpace::toArm(path.getState(path.getStateCount() - 2)) - grasp.preGrasp).norm(), 1e-12);
@@ -485,7 +485,7 @@ TEST_F(PlanRunnerTest, OracleSolvesToTheKnownGrasp)
     // clear() and again
     problem.goalRegion()->clear();
     ss.clear();
-    EXPECT_EQ(ss.solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    EXPECT_EQ(ss.solve(ompl_grasp_test::iterationBudget(5000)), ompl::base::PlannerStatus::EXACT_SOLUTION);
 }
 
 TEST_F(PlanRunnerTest, JsonCarriesTheDocumentedFields)
@@ -677,7 +677,7 @@ TEST_F(Execution_, GraspsOfTheRegionCanBeLifted)
         GraspProblem problem(tableConfig());
         auto &ss = problem.simpleSetup();
         ss.setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
-        ASSERT_TRUE(ss.solve(10.0));
+        ASSERT_TRUE(ss.solve(ompl_grasp_test::iterationBudget(5000)));
         const GraspResult grasp = problem.graspResult();
         ASSERT_TRUE(grasp.valid) << grasp.reason;
         const Execution ex = computeExecution(problem, grasp);

@@ -16,6 +16,14 @@ class StockPlannerOnScene : public ::testing::TestWithParam<const char *>
 {
 };
 
+namespace
+{
+    /* RRTConnect's budget in termination-condition evaluations (ompl_grasp_test::iterationBudget), not seconds: a
+       seeded run ends the same way on any machine and in the sanitized build. The seeds below need at most 34.4k
+       (bookshelf_small, seed 4; the other scenes at most 4.8k). */
+    constexpr long kRRTConnectBudget = 50000;
+}  // namespace
+
 TEST_P(StockPlannerOnScene, RRTConnectReachesVerifiedGrasp)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
@@ -26,7 +34,7 @@ TEST_P(StockPlannerOnScene, RRTConnectReachesVerifiedGrasp)
         GraspProblem problem(ompl_grasp_test::sceneConfig(GetParam()));
         auto &ss = problem.simpleSetup();
         ss.setPlanner(std::make_shared<ompl::geometric::RRTConnect>(ss.getSpaceInformation()));
-        if (ss.solve(5.0) != ompl::base::PlannerStatus::EXACT_SOLUTION)
+        if (ss.solve(ompl_grasp_test::iterationBudget(kRRTConnectBudget)) != ompl::base::PlannerStatus::EXACT_SOLUTION)
             continue;
         ++solved;
         const GraspResult r = problem.graspResult();
@@ -132,7 +140,8 @@ ompl_grasp:
     GraspProblem problem(cfg);
     auto &ss = problem.simpleSetup();
     ss.setPlanner(std::make_shared<ompl::geometric::RRTConnect>(ss.getSpaceInformation()));
-    const auto status = ss.solve(5.0);
+    // the goal region gives up after its 300 attempts, whatever the machine's speed; the budget only ends a hang
+    const auto status = ss.solve(ompl_grasp_test::iterationBudget(kRRTConnectBudget));
     EXPECT_NE(status, ompl::base::PlannerStatus::EXACT_SOLUTION);
     EXPECT_FALSE(problem.goalRegion()->couldSample());
     const std::string why = problem.goalRegion()->failureReason();

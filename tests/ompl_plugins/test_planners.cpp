@@ -15,9 +15,16 @@
 #include "../bundled_scenes.h"
 
 using namespace ompl_grasp;
+using ompl_grasp_test::iterationBudget;
 
 namespace
 {
+    /* Planning budgets in termination-condition evaluations (ompl_grasp_test::iterationBudget), not seconds, so each
+       seeded run ends the same way on any machine and in the sanitized build. BiGraspRRT's runs below need at most
+       ~300, GraspRRT's up to 32.6k (the cone, seed 1; the boxes' first seeds fail, their second need 4.7k / 13.5k). */
+    constexpr long kBiGraspRRTBudget = 5000;
+    constexpr long kGraspRRTBudget = 60000;
+
     template <typename P>
     std::shared_ptr<P> makePlanner(GraspProblem &problem)
     {
@@ -64,20 +71,22 @@ TEST_P(PlannersOnScene, BiGraspRRTFindsValidGrasps)
         ompl::RNG::setSeed(seed);
         GraspProblem problem(ompl_grasp_test::sceneConfig(GetParam()));
         makePlanner<BiGraspRRT>(problem);
-        ASSERT_EQ(problem.simpleSetup().solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION) << "seed " << seed;
+        ASSERT_EQ(problem.simpleSetup().solve(iterationBudget(kBiGraspRRTBudget)), ompl::base::PlannerStatus::EXACT_SOLUTION)
+            << "seed " << seed;
         expectValidGraspPath(problem);
     }
 }
 
 TEST_P(PlannersOnScene, GraspRRTFindsValidGrasps)
 {
+    // GraspRRT is slow to find a grasp on some scenes: one of two seeds must succeed (the second runs only if needed)
     int solved = 0;
-    for (int seed = 1; seed <= 2; ++seed)
+    for (int seed = 1; seed <= 2 && solved == 0; ++seed)
     {
         ompl::RNG::setSeed(seed);
         GraspProblem problem(ompl_grasp_test::sceneConfig(GetParam()));
         makePlanner<GraspRRT>(problem);
-        if (problem.simpleSetup().solve(10.0) != ompl::base::PlannerStatus::EXACT_SOLUTION)
+        if (problem.simpleSetup().solve(iterationBudget(kGraspRRTBudget)) != ompl::base::PlannerStatus::EXACT_SOLUTION)
             continue;
         ++solved;
         expectValidGraspPath(problem);
@@ -95,12 +104,12 @@ INSTANTIATE_TEST_SUITE_P(BundledScenes, PlannersOnScene, ::testing::ValuesIn(omp
                          });
 
 template <typename P>
-std::vector<ArmVector> solvePath(int seed)
+std::vector<ArmVector> solvePath(int seed, long budget)
 {
     ompl::RNG::setSeed(seed);
     GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/table"));
     makePlanner<P>(problem);
-    EXPECT_EQ(problem.simpleSetup().solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    EXPECT_EQ(problem.simpleSetup().solve(iterationBudget(budget)), ompl::base::PlannerStatus::EXACT_SOLUTION);
     std::vector<ArmVector> out;
     if (problem.simpleSetup().haveExactSolutionPath())
         for (auto *s : problem.simpleSetup().getSolutionPath().getStates())
@@ -111,11 +120,11 @@ std::vector<ArmVector> solvePath(int seed)
 TEST(Planners, SameSeedSamePath)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    const auto a = solvePath<BiGraspRRT>(5), b = solvePath<BiGraspRRT>(5);
+    const auto a = solvePath<BiGraspRRT>(5, kBiGraspRRTBudget), b = solvePath<BiGraspRRT>(5, kBiGraspRRTBudget);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i)
         EXPECT_EQ(a[i], b[i]);
-    const auto c = solvePath<GraspRRT>(6), d = solvePath<GraspRRT>(6);
+    const auto c = solvePath<GraspRRT>(6, kGraspRRTBudget), d = solvePath<GraspRRT>(6, kGraspRRTBudget);
     ASSERT_EQ(c.size(), d.size());
     for (std::size_t i = 0; i < c.size(); ++i)
         EXPECT_EQ(c[i], d[i]);
@@ -128,7 +137,7 @@ TEST(Planners, ClearThenSolveAgain)
     GraspProblem problem(ompl_grasp_test::sceneConfig("shape_cylinder"));
     auto planner = makePlanner<BiGraspRRT>(problem);
     auto &ss = problem.simpleSetup();
-    ASSERT_TRUE(ss.solve(5.0));
+    ASSERT_TRUE(ss.solve(iterationBudget(kBiGraspRRTBudget)));
     ompl::base::PlannerData pd(ss.getSpaceInformation());
     planner->getPlannerData(pd);
     EXPECT_GT(pd.numVertices(), 1u);
@@ -139,16 +148,16 @@ TEST(Planners, ClearThenSolveAgain)
     problem.clear();
     EXPECT_EQ(problem.goalRegion()->graspCount(), 0u);
     EXPECT_EQ(planner->timing().goalRoots, 0);
-    ASSERT_TRUE(ss.solve(5.0));
+    ASSERT_TRUE(ss.solve(iterationBudget(kBiGraspRRTBudget)));
     expectValidGraspPath(problem);
     // GraspRRT too
     auto g = makePlanner<GraspRRT>(problem);
     problem.clear();
-    ASSERT_TRUE(ss.solve(10.0));
+    ASSERT_TRUE(ss.solve(iterationBudget(kGraspRRTBudget)));
     expectValidGraspPath(problem);
     g->clear();
     problem.clear();
-    ASSERT_TRUE(ss.solve(10.0));
+    ASSERT_TRUE(ss.solve(iterationBudget(kGraspRRTBudget)));
     expectValidGraspPath(problem);
 }
 
@@ -162,7 +171,7 @@ TEST(Planners, ParallelPlanWithTwoInstances)
     ompl::tools::ParallelPlan pp(ss.getProblemDefinition());
     pp.addPlanner(std::make_shared<BiGraspRRT>(ss.getSpaceInformation()));
     pp.addPlanner(std::make_shared<BiGraspRRT>(ss.getSpaceInformation()));
-    const auto status = pp.solve(10.0, 1, 2, false);
+    const auto status = pp.solve(iterationBudget(2 * kBiGraspRRTBudget), 1, 2, false);  // both threads count
     ASSERT_EQ(status, ompl::base::PlannerStatus::EXACT_SOLUTION);
     expectValidGraspPath(problem);
 }
@@ -184,7 +193,7 @@ TEST(Planners, ParametersBySetParam)
     EXPECT_FALSE(p->params().setParam("scorer", "best"));  // invalid value is refused
     EXPECT_EQ(p->getScorer(), "harada");
     ompl::RNG::setSeed(2);
-    ASSERT_TRUE(problem.simpleSetup().solve(5.0));
+    ASSERT_TRUE(problem.simpleSetup().solve(iterationBudget(kBiGraspRRTBudget)));
     expectValidGraspPath(problem);
     EXPECT_EQ(problem.goalRegion()->options().scorer, "harada");
 }
@@ -202,7 +211,7 @@ TEST(Planners, ConfigScorerKeptWhenParamNotSet)
         GraspProblem problem(cfg);
         auto p = makePlanner<BiGraspRRT>(problem);
         ompl::RNG::setSeed(3);
-        EXPECT_TRUE(problem.simpleSetup().solve(5.0));
+        EXPECT_TRUE(problem.simpleSetup().solve(iterationBudget(kBiGraspRRTBudget)));
         EXPECT_EQ(problem.goalRegion()->options().scorer, scorer);
         EXPECT_EQ(p->getScorer(), scorer);
         EXPECT_EQ(p->getMinContacts(), 4);
@@ -226,7 +235,7 @@ TEST(Planners, UnsupportedGoal)
     ss.setPlanner(std::make_shared<GraspRRT>(si));
     EXPECT_ERROR_MATCHES(ss.setup(), "GraspRRT: the goal must be an ompl_grasp::GraspGoalRegion");
     ss.setPlanner(std::make_shared<BiGraspRRT>(si));
-    ASSERT_EQ(ss.solve(5.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    ASSERT_EQ(ss.solve(iterationBudget(kBiGraspRRTBudget)), ompl::base::PlannerStatus::EXACT_SOLUTION);
     auto &path = ss.getSolutionPath();
     EXPECT_LT(si->distance(path.getStates().back(), goalState.get()), 1e-9);
     EXPECT_TRUE(path.check());
@@ -257,11 +266,9 @@ ompl_grasp:
             makePlanner<BiGraspRRT>(problem);
         else
             makePlanner<GraspRRT>(problem);
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto status = ss.solve(1.0);
-        const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // BiGraspRRT ends by itself (the goal region gives up after ~4100 evaluations), GraspRRT at the budget
+        const auto status = ss.solve(iterationBudget(kBiGraspRRTBudget));
         EXPECT_NE(status, ompl::base::PlannerStatus::EXACT_SOLUTION);
-        EXPECT_LT(took, 30.0);  // ends (the budget is 1 s; generous bound against a hang, not a timing test)
         EXPECT_FALSE(problem.graspResult().valid);
         EXPECT_FALSE(problem.graspResult().reason.empty());
     }
