@@ -18,6 +18,7 @@ namespace ompl_grasp
         check(minLiftHeight, false, "minLiftHeight");
         check(liftClearance, false, "liftClearance");
         check(retreatStep, true, "retreatStep");
+        check(raiseClearance, false, "raiseClearance");
         check(maxRetreat, false, "maxRetreat");
         check(cartesianStep, true, "cartesianStep");
         check(jointResolution, true, "jointResolution");
@@ -279,6 +280,34 @@ namespace ompl_grasp
             const double up2 = w.walk(X_r, up, raiseLength, lift, 1.0, rise, rh);  // rh: distances, >= lift anyway
             if (up2 >= raiseLength - 1e-9)
             {
+                // the first free raise grazes what blocked the one before: retreat raiseClearance further when that
+                // and the raise from there are free too (the simulated object sits a few mm off the planned pose)
+                const double extra = std::min(options.raiseClearance, options.maxRetreat - s);
+                if (extra > 1e-9)
+                {
+                    std::vector<ArmVector> part{back.back()};
+                    std::vector<double> local{0.0};
+                    Eigen::Isometry3d X_e = X_r;
+                    X_e.translation() += d * extra;
+                    std::vector<ArmVector> rise2;
+                    std::vector<double> rh2{lift};
+                    const double raise2 = X_WG0.translation().z() + options.liftHeight - X_e.translation().z();
+                    if (w.walk(X_r, d, extra, lift, 0.0, part, local) >= extra - 1e-9 && raise2 > 1e-9)
+                    {
+                        rise2.push_back(part.back());
+                        if (w.walk(X_e, up, raise2, lift, 1.0, rise2, rh2) >= raise2 - 1e-9)
+                        {
+                            for (std::size_t k = 1; k < part.size(); ++k)
+                                back.push_back(part[k]);
+                            out.retreatDistance = s + extra;
+                            out.retreat = w.thin(back, std::vector<double>(back.size(), lift));
+                            out.raiseHeight = raise2;
+                            out.raise = w.thin(rise2, rh2);
+                            out.ok = true;
+                            return true;
+                        }
+                    }
+                }
                 out.retreatDistance = s;
                 out.retreat = w.thin(back, std::vector<double>(back.size(), lift));
                 out.raiseHeight = raiseLength;  // the lift, the retreat's climb and this make liftHeight

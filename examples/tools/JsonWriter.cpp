@@ -63,6 +63,7 @@ namespace ompl_grasp
                                   {"approach", r.timeApproach},
                                   {"scoring", r.timeScoring},
                                   {"ik", r.timeIk},
+                                  {"certify", r.certifyTime},
                                   {"grasp_attempts", r.graspAttempts},
                                   {"goal_roots", r.goalRoots}};
             j["arm_joint_names"] = r.armJointNames;

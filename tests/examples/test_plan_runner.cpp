@@ -511,7 +511,7 @@ TEST_F(PlanRunnerTest, JsonCarriesTheDocumentedFields)
     EXPECT_EQ(j["contacts"][0]["position"].size(), 3u);
     EXPECT_EQ(j["contacts"][0]["normal"].size(), 3u);
     EXPECT_TRUE(j["contacts"][0]["link"].is_string());
-    for (const char *key : {"rrt", "approach", "scoring", "ik"})
+    for (const char *key : {"rrt", "approach", "scoring", "ik", "certify"})
         EXPECT_TRUE(j["breakdown"][key].is_number()) << key;
     EXPECT_DOUBLE_EQ(j["execution_duration"].get<double>(), r.executionDuration);
     EXPECT_DOUBLE_EQ(j["plan_time"].get<double>(), r.planTime);

@@ -29,6 +29,9 @@ namespace ompl_grasp
         double liftClearance = 0.01;
         /** \brief Length (m, > 0) of one retreat step; after each the raise is tried. */
         double retreatStep = 0.02;
+        /** \brief Extra retreat (m, >= 0) past the first point from which the raise is free, when that is free too:
+            the raise then keeps this distance from what blocked the earlier ones. */
+        double raiseClearance = 0.02;
         /** \brief Longest retreat (m, >= 0; 0: no retreat, a lift limited by an obstacle is final). */
         double maxRetreat = 0.4;
         /** \brief Cartesian distance (m, > 0) between IK waypoints of lift, retreat and raise. */
