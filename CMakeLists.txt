@@ -57,6 +57,8 @@ set(OMPL_GRASP_SOURCES
   goals/ApproachRules.cpp
   goals/GraspGoalRegion.cpp
   goals/PostGraspMotion.cpp
+  goals/ObjectAbstraction.cpp
+  goals/PrimitiveFit.cpp
   ompl_plugins/GraspProblem.cpp
   ompl_plugins/GraspApproach.cpp
   ompl_plugins/BiGraspRRT.cpp

@@ -9,6 +9,7 @@ ompl_grasp_add_bench(bench_kinematics bench_kinematics.cpp)
 ompl_grasp_add_bench(bench_primitives bench_primitives.cpp)
 ompl_grasp_add_bench(bench_grasp_quality bench_grasp_quality.cpp)
 ompl_grasp_add_bench(bench_grasp bench_grasp.cpp)
+ompl_grasp_add_bench(bench_abstraction bench_abstraction.cpp)
 ompl_grasp_add_bench(bench_certify bench_certify.cpp)  # a program: certified vs discrete path checks
 # Physics pass rate of planned grasps (a program, not a Google Benchmark): needs MuJoCo.
 if(OMPL_GRASP_WITH_MUJOCO)

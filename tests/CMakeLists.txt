@@ -29,7 +29,8 @@ ompl_grasp_add_test(test_goals
   goals/test_primitives.cpp
   goals/test_approach_rules.cpp
   goals/test_goal_region.cpp
-  goals/test_post_grasp.cpp)
+  goals/test_post_grasp.cpp
+  goals/test_object_abstraction.cpp)
 ompl_grasp_add_test(test_ompl_plugins
   ompl_plugins/test_time_parameterization.cpp
   ompl_plugins/test_path_shortcut.cpp

@@ -1,0 +1,137 @@
+/* Object abstraction: time for a 100k-triangle mesh and a 20k-point cloud, and the category recognition rate on
+   generated noisy primitives (printed before the timings). Goals (issue 14): <= 100 ms, <= 50 ms, >= 95 %. */
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include <benchmark/benchmark.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "ompl_grasp/goals/ObjectAbstraction.h"
+#include "../tests/goals/abstraction_cases.h"
+
+using namespace ompl_grasp;
+
+namespace
+{
+    const ShapeType kTypes[] = {ShapeType::Sphere,   ShapeType::Ellipsoid, ShapeType::Box,
+                                ShapeType::Cylinder, ShapeType::Capsule,   ShapeType::Cone,
+                                ShapeType::TruncatedCone};
+
+    void BM_AbstractMesh100k(benchmark::State &state)
+    {
+        // 100 200 triangles: 501 rings x 100 segments
+        const TriangleMesh mesh = ompl_grasp_test::cylinderMesh(0.12, 0.035, 100, 500);
+        const ObjectAbstractor abstractor;
+        std::size_t parts = 0;
+        for (auto _ : state)
+        {
+            const Abstraction a = abstractor.abstract(mesh);
+            parts = a.parts.size();
+            benchmark::DoNotOptimize(a.parts.data());
+        }
+        state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+        state.counters["parts"] = static_cast<double>(parts);
+    }
+    BENCHMARK(BM_AbstractMesh100k)->Unit(benchmark::kMillisecond);
+
+    void BM_AbstractCloud20k(benchmark::State &state)
+    {
+        ompl::RNG rng(7);
+        const ompl_grasp_test::AbstractionCase c =
+            ompl_grasp_test::noisyPrimitive(ShapeType::Cylinder, false, rng, 20000);
+        const ObjectAbstractor abstractor;
+        for (auto _ : state)
+        {
+            const Abstraction a = abstractor.abstract(c.cloud);
+            benchmark::DoNotOptimize(a.parts.data());
+        }
+        state.counters["points"] = static_cast<double>(c.cloud.points.size());
+    }
+    BENCHMARK(BM_AbstractCloud20k)->Unit(benchmark::kMillisecond);
+
+    void BM_AbstractMug(benchmark::State &state)
+    {
+        ompl::RNG rng(3);
+        const PointCloud cloud = ompl_grasp_test::mugCloud(rng, 3000);
+        const ObjectAbstractor abstractor;
+        std::size_t parts = 0;
+        for (auto _ : state)
+        {
+            const Abstraction a = abstractor.abstract(cloud);
+            parts = a.parts.size();
+            benchmark::DoNotOptimize(a.parts.data());
+        }
+        state.counters["parts"] = static_cast<double>(parts);
+    }
+    BENCHMARK(BM_AbstractMug)->Unit(benchmark::kMillisecond);
+
+    /** Right category (and, on complete objects, all dimensions within 5 %) over \a runs objects per category. */
+    void recognitionRate(int runs, bool verbose)
+    {
+        const ObjectAbstractor abstractor;
+        int totalRight[2] = {0, 0}, totalRuns[2] = {0, 0}, dimsOk = 0;
+        std::printf("recognition on generated primitives (1 %% noise, random pose, %d per category and view)\n", runs);
+        std::printf("%-16s %10s %10s %12s\n", "category", "complete", "partial", "dims<=5%");
+        for (ShapeType type : kTypes)
+        {
+            ompl::RNG rng(1000 + static_cast<int>(type));
+            int right[2] = {0, 0}, dims = 0;
+            for (int partial = 0; partial < 2; ++partial)
+                for (int i = 0; i < runs; ++i)
+                {
+                    const ompl_grasp_test::AbstractionCase c = ompl_grasp_test::noisyPrimitive(type, partial, rng);
+                    const Abstraction a = abstractor.abstract(c.cloud);
+                    const bool ok = a.parts.size() == 1 && !a.parts[0].convexPolyhedron &&
+                                    a.parts[0].shape.type == type;
+                    right[partial] += ok;
+                    if (ok && !partial && ompl_grasp_test::dimensionError(c.truth, a.parts[0].shape) <= 0.05)
+                        ++dims;
+                    if (verbose && !ok)
+                    {
+                        std::printf("  miss %s%s: got %zu parts, %s;", shapeTypeName(type), partial ? " partial" : "",
+                                    a.parts.size(),
+                                    a.parts[0].convexPolyhedron ? "polyhedron" : shapeTypeName(a.parts[0].shape.type));
+                        for (const auto &cand : a.candidates)
+                            std::printf(" %s %.4f/%.4f", shapeTypeName(cand.shape.type), cand.fitRms / a.size,
+                                        cand.score);
+                        std::printf("\n");
+                    }
+                }
+            std::printf("%-16s %9.1f%% %9.1f%% %11.1f%%\n", shapeTypeName(type), 100.0 * right[0] / runs,
+                        100.0 * right[1] / runs, 100.0 * dims / runs);
+            totalRight[0] += right[0];
+            totalRight[1] += right[1];
+            totalRuns[0] += runs;
+            totalRuns[1] += runs;
+            dimsOk += dims;
+        }
+        std::printf("%-16s %9.1f%% %9.1f%% %11.1f%%\n\n", "all", 100.0 * totalRight[0] / totalRuns[0],
+                    100.0 * totalRight[1] / totalRuns[1], 100.0 * dimsOk / totalRuns[0]);
+        std::fflush(stdout);
+    }
+}  // namespace
+
+int main(int argc, char **argv)
+{
+    int runs = 100;
+    bool verbose = false;
+    // own options before Google Benchmark's: --recognition-runs N (0 skips), --verbose
+    int out = 1;
+    for (int i = 1; i < argc; ++i)
+    {
+        if (std::strcmp(argv[i], "--recognition-runs") == 0 && i + 1 < argc)
+            runs = std::atoi(argv[++i]);
+        else if (std::strcmp(argv[i], "--verbose") == 0)
+            verbose = true;
+        else
+            argv[out++] = argv[i];
+    }
+    argc = out;
+    if (runs > 0)
+        recognitionRate(runs, verbose);
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
