@@ -67,9 +67,9 @@ namespace
     BENCHMARK(BM_AbstractMug)->Unit(benchmark::kMillisecond);
 
     /** Right category (and, on complete objects, all dimensions within 5 %) over \a runs objects per category. */
-    void recognitionRate(int runs, bool verbose)
+    void recognitionRate(int runs, bool verbose, const AbstractionOptions &options)
     {
-        const ObjectAbstractor abstractor;
+        const ObjectAbstractor abstractor(options);
         int totalRight[2] = {0, 0}, totalRuns[2] = {0, 0}, dimsOk = 0;
         std::printf("recognition on generated primitives (1 %% noise, random pose, %d per category and view)\n", runs);
         std::printf("%-16s %10s %10s %12s\n", "category", "complete", "partial", "dims<=5%");
@@ -116,12 +116,18 @@ int main(int argc, char **argv)
 {
     int runs = 100;
     bool verbose = false;
-    // own options before Google Benchmark's: --recognition-runs N (0 skips), --verbose
+    AbstractionOptions options;
+    // own options before Google Benchmark's: --recognition-runs N (0 skips), --verbose (print the misses),
+    // --complexity-weight W and --volume-weight W (AbstractionOptions, recognition run only)
     int out = 1;
     for (int i = 1; i < argc; ++i)
     {
         if (std::strcmp(argv[i], "--recognition-runs") == 0 && i + 1 < argc)
             runs = std::atoi(argv[++i]);
+        else if (std::strcmp(argv[i], "--complexity-weight") == 0 && i + 1 < argc)
+            options.complexityWeight = std::atof(argv[++i]);
+        else if (std::strcmp(argv[i], "--volume-weight") == 0 && i + 1 < argc)
+            options.volumeWeight = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--verbose") == 0)
             verbose = true;
         else
@@ -129,7 +135,7 @@ int main(int argc, char **argv)
     }
     argc = out;
     if (runs > 0)
-        recognitionRate(runs, verbose);
+        recognitionRate(runs, verbose, options);
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

@@ -70,7 +70,9 @@ namespace ompl_grasp
         {
             node.frame = detail::principalFrame(node.points, context);
             const std::vector<Eigen::Vector3d> refinePoints = strided(node.points, options.refinePoints);
-            node.fits = detail::fitAllCategories(node.points, refinePoints, node.frame, options);
+            const detail::Hull hull = detail::convexHull(refinePoints, false, false);
+            node.fits = detail::fitAllCategories(node.points, refinePoints, node.frame, hull.ok ? hull.volume : 0.0,
+                                                 options);
             node.best = 0;
             for (int i = 1; i < static_cast<int>(node.fits.size()); ++i)
                 if (node.fits[i].score < node.fits[node.best].score)
@@ -218,6 +220,7 @@ namespace ompl_grasp
         checkRange("maxRms", maxRms, 0.0, false, kInf, false);
         checkRange("maxP95", maxP95, 0.0, false, kInf, false);
         checkRange("complexityWeight", complexityWeight, 0.0, true, kInf, false);
+        checkRange("volumeWeight", volumeWeight, 0.0, true, kInf, false);
         if (maxParts < 1 || maxParts > 64)
             throwError("AbstractionOptions.maxParts must be in [1, 64], got ", maxParts);
         checkRange("minPartSize", minPartSize, 0.0, true, kInf, false);

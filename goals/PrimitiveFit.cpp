@@ -21,6 +21,7 @@ namespace ompl_grasp
         namespace
         {
             constexpr int kMaxParams = 9;
+            constexpr double kPi = 3.14159265358979323846;
             using Mat = Eigen::Matrix<double, kMaxParams, kMaxParams>;
             using Vec = Eigen::Matrix<double, kMaxParams, 1>;
 
@@ -275,8 +276,9 @@ namespace ompl_grasp
                 c = frame.mean + F * Eigen::Vector3d(centre2.x(), centre2.y(), 0.5 * (zlo + zhi));
             }
 
-            void measure(const Model &m, const std::vector<Eigen::Vector3d> &points, std::vector<double> &scratch,
-                         PrimitiveFitResult &out)
+            /** rms and p95 of the exact signed distances of \a points; returns the primitive's volume. */
+            double measure(const Model &m, const std::vector<Eigen::Vector3d> &points, std::vector<double> &scratch,
+                           PrimitiveFitResult &out)
             {
                 const PrimitivePtr prim = Primitive::create(specOf(m));
                 scratch.resize(points.size());
@@ -295,6 +297,7 @@ namespace ompl_grasp
                 out.shape = specOf(m);
                 out.X_OP.linear() = m.R;
                 out.X_OP.translation() = m.t;
+                return prim->volume();
             }
         }  // namespace
 
@@ -359,7 +362,7 @@ namespace ompl_grasp
 
         std::vector<PrimitiveFitResult> fitAllCategories(const std::vector<Eigen::Vector3d> &points,
                                                          const std::vector<Eigen::Vector3d> &refinePoints,
-                                                         const PrincipalFrame &frame,
+                                                         const PrincipalFrame &frame, double hullVolume,
                                                          const AbstractionOptions &options)
         {
             const double size = frame.size;
@@ -372,13 +375,15 @@ namespace ompl_grasp
             {
                 refine(m, refinePoints, size, options.maxIterations);
                 PrimitiveFitResult r;
-                measure(m, points, scratch, r);
-                r.score = (r.fitRms + 0.5 * r.fitP95) / size *
-                          (1.0 + options.complexityWeight * categoryDof(m.type));
+                const double volume = measure(m, points, scratch, r);
+                const double excess = hullVolume > 0.0 ? std::max(0.0, volume / hullVolume - 1.0) : 0.0;
+                r.score = (r.fitRms + 0.5 * r.fitP95) / size * (1.0 + options.complexityWeight * categoryDof(m.type)) +
+                          options.volumeWeight * std::min(excess, 10.0);
                 r.withinTolerance = r.fitRms <= options.maxRms * size && r.fitP95 <= options.maxP95 * size;
                 PrimitiveFitResult &slot = best[static_cast<int>(m.type)];
                 if (r.score < slot.score)
                     slot = r;
+                return m;
             };
             const Eigen::Vector3d half = (0.5 * (frame.hi - frame.lo)).cwiseMax(minDim);
 
@@ -418,10 +423,28 @@ namespace ompl_grasp
                 for (int i = 0; i < 3; ++i)
                     m.dims[i] = half[i];
                 consider(m);
+                // box: the principal frame, and turned by 45 deg about each principal axis (a box's principal axes
+                // are ill-defined when two sides are nearly equal or part of it is missing)
                 m.type = ShapeType::Box;
-                for (int i = 0; i < 3; ++i)
-                    m.dims[i] = 2.0 * half[i];
-                consider(m);
+                for (int turn = -1; turn < 3; ++turn)
+                {
+                    Model b = m;
+                    if (turn >= 0)
+                        b.R = frame.R * Eigen::AngleAxisd(0.25 * kPi, Eigen::Vector3d::Unit(turn)).toRotationMatrix();
+                    const Eigen::Matrix3d Rb = b.R;
+                    Eigen::Vector3d blo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+                    Eigen::Vector3d bhi = -blo;
+                    for (const auto &x : refinePoints)
+                    {
+                        const Eigen::Vector3d l = Rb.transpose() * (x - frame.mean);
+                        blo = blo.cwiseMin(l);
+                        bhi = bhi.cwiseMax(l);
+                    }
+                    b.t = frame.mean + Rb * (0.5 * (blo + bhi));
+                    for (int i = 0; i < 3; ++i)
+                        b.dims[i] = std::max(bhi[i] - blo[i], 2.0 * minDim);
+                    consider(b);
+                }
             }
             for (int k = 0; k < 3; ++k)  // solids of revolution about each principal axis
             {
@@ -437,12 +460,26 @@ namespace ompl_grasp
                 m.type = ShapeType::Cylinder;
                 m.dims[0] = h;
                 m.dims[1] = r;
-                consider(m);
+                const Model cylinder = consider(m);
                 m.type = ShapeType::Capsule;
                 m.dims[0] = std::max(h - 2.0 * r, 0.1 * r);
                 m.dims[1] = r;
                 consider(m);
-                // cone: the base at the wider end (flip the frame about its x axis when the top is wider)
+                // truncated cone from the profile, and from the fitted cylinder
+                Model frustum = m;
+                frustum.type = ShapeType::TruncatedCone;
+                frustum.dimCount = 3;
+                frustum.dims[0] = h;
+                frustum.dims[1] = std::max(rb, minDim);
+                frustum.dims[2] = std::max(rt, minDim);
+                const Model fitted = consider(frustum);
+                frustum = cylinder;
+                frustum.type = ShapeType::TruncatedCone;
+                frustum.dimCount = 3;
+                frustum.dims[2] = frustum.dims[1];
+                consider(frustum);
+                // cone: the base at the wider end (the frame flipped about its x axis when the top is wider), from
+                // the profile and from the fitted truncated cone extended to its apex
                 Model cone = m;
                 cone.type = ShapeType::Cone;
                 cone.dims[0] = h;
@@ -453,13 +490,26 @@ namespace ompl_grasp
                     cone.R.col(2) = -F.col(2);
                 }
                 consider(cone);
-                Model frustum = m;
-                frustum.type = ShapeType::TruncatedCone;
-                frustum.dimCount = 3;
-                frustum.dims[0] = h;
-                frustum.dims[1] = std::max(rb, minDim);
-                frustum.dims[2] = std::max(rt, minDim);
-                consider(frustum);
+                const double fh = fitted.dims[0], frb = fitted.dims[1], frt = fitted.dims[2];
+                if (std::abs(frb - frt) > 0.05 * std::max(frb, frt))
+                {
+                    cone = fitted;
+                    cone.type = ShapeType::Cone;
+                    cone.dimCount = 2;
+                    const double big = std::max(frb, frt), small = std::min(frb, frt);
+                    const double coneHeight = fh * big / (big - small);
+                    if (frt > frb)
+                    {
+                        cone.R.col(1) = -fitted.R.col(1);
+                        cone.R.col(2) = -fitted.R.col(2);
+                    }
+                    // the base stays where the wider end of the frustum is
+                    const Eigen::Vector3d base = fitted.t - 0.5 * fh * cone.R.col(2);
+                    cone.t = base + 0.5 * coneHeight * cone.R.col(2);
+                    cone.dims[0] = std::min(coneHeight, 4.0 * size);
+                    cone.dims[1] = big;
+                    consider(cone);
+                }
             }
             return best;
         }

@@ -32,10 +32,11 @@ namespace ompl_grasp
         PrincipalFrame principalFrame(const std::vector<Eigen::Vector3d> &points, const std::string &context);
 
         /** \brief Fit all seven categories to \a points (LM iterating on \a refinePoints, a subset), errors
-            measured on all \a points; one result per category in ShapeType order. */
+            measured on all \a points; one result per category in ShapeType order. \a hullVolume (m^3, 0 if
+            unknown) is the volume of the points' convex hull, for the volume term of the score. */
         std::vector<PrimitiveFitResult> fitAllCategories(const std::vector<Eigen::Vector3d> &points,
                                                          const std::vector<Eigen::Vector3d> &refinePoints,
-                                                         const PrincipalFrame &frame,
+                                                         const PrincipalFrame &frame, double hullVolume,
                                                          const AbstractionOptions &options);
 
         /** \brief Degrees of freedom of a category (pose and dimensions) used in the selection score. */

@@ -42,11 +42,17 @@ namespace ompl_grasp
         /** \brief See maxRms. */
         double maxP95 = 0.06;
 
-        /** \brief Complexity factor (>= 0, finite) of the selection score: score = (rms + p95 / 2) / size *
-            (1 + complexityWeight * dof), dof = the category's degrees of freedom (sphere 4, cylinder, capsule and
-            cone 7, truncated cone 8, box and ellipsoid 9). It makes the simpler of two equally good fits win (a
-            sphere over an ellipsoid with equal axes, a cylinder over a truncated cone with equal radii). */
-        double complexityWeight = 0.01;
+        /** \brief Complexity factor (>= 0, finite) of the selection score
+            score = (rms + p95 / 2) / size * (1 + complexityWeight * dof) + volumeWeight * min(excess, 10),
+            dof = the category's degrees of freedom (sphere 4, cylinder, capsule and cone 7, truncated cone 8, box
+            and ellipsoid 9) and excess = max(0, primitive volume / volume of the points' hull - 1). The first
+            term makes the simpler of two equally good fits win (a sphere over an ellipsoid with equal axes, a
+            cylinder over a truncated cone with equal radii); the second prefers, among fits that match the
+            points equally (a partial view), the one that adds the least unseen volume (a truncated cone whose
+            small cap is missing from the data over the cone that extends it to an apex). */
+        double complexityWeight = 0.02;
+        /** \brief See complexityWeight (>= 0, finite). */
+        double volumeWeight = 0.007;
 
         /** \brief Largest number of parts (>= 1, <= 64) of a non-convex object's decomposition; 1 disables it. */
         int maxParts = 3;
