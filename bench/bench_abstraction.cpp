@@ -67,15 +67,16 @@ namespace
     BENCHMARK(BM_AbstractMug)->Unit(benchmark::kMillisecond);
 
     /** Right category (and, on complete objects, all dimensions within 5 %) over \a runs objects per category. */
-    void recognitionRate(int runs, bool verbose, const AbstractionOptions &options)
+    void recognitionRate(int runs, bool verbose, const AbstractionOptions &options, int seedBase)
     {
         const ObjectAbstractor abstractor(options);
         int totalRight[2] = {0, 0}, totalRuns[2] = {0, 0}, dimsOk = 0;
-        std::printf("recognition on generated primitives (1 %% noise, random pose, %d per category and view)\n", runs);
+        std::printf("recognition on generated primitives (1 %% noise, random pose, %d per category and view, seeds %d+)\n",
+                    runs, seedBase);
         std::printf("%-16s %10s %10s %12s\n", "category", "complete", "partial", "dims<=5%");
         for (ShapeType type : kTypes)
         {
-            ompl::RNG rng(1000 + static_cast<int>(type));
+            ompl::RNG rng(static_cast<std::uint_fast32_t>(seedBase + static_cast<int>(type)));
             int right[2] = {0, 0}, dims = 0;
             for (int partial = 0; partial < 2; ++partial)
                 for (int i = 0; i < runs; ++i)
@@ -117,8 +118,10 @@ int main(int argc, char **argv)
     int runs = 100;
     bool verbose = false;
     AbstractionOptions options;
+    int seedBase = 1000;
     // own options before Google Benchmark's: --recognition-runs N (0 skips), --verbose (print the misses),
-    // --complexity-weight W and --volume-weight W (AbstractionOptions, recognition run only)
+    // --complexity-weight W and --volume-weight W (AbstractionOptions, recognition run only), --seed-base S (the
+    // generator's seeds are S + category index; 1000 is the set the weights were tuned on)
     int out = 1;
     for (int i = 1; i < argc; ++i)
     {
@@ -128,6 +131,8 @@ int main(int argc, char **argv)
             options.complexityWeight = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--volume-weight") == 0 && i + 1 < argc)
             options.volumeWeight = std::atof(argv[++i]);
+        else if (std::strcmp(argv[i], "--seed-base") == 0 && i + 1 < argc)
+            seedBase = std::atoi(argv[++i]);
         else if (std::strcmp(argv[i], "--verbose") == 0)
             verbose = true;
         else
@@ -135,7 +140,7 @@ int main(int argc, char **argv)
     }
     argc = out;
     if (runs > 0)
-        recognitionRate(runs, verbose, options);
+        recognitionRate(runs, verbose, options, seedBase);
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

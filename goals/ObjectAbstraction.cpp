@@ -243,6 +243,9 @@ namespace ompl_grasp
             throwError("ObjectAbstractor: mesh has no vertices");
         if (mesh.triangles.empty())
             throwError("ObjectAbstractor: mesh has no triangles");
+        if (mesh.triangles.size() > kMaxMeshTriangles)
+            throwError("ObjectAbstractor: mesh has ", mesh.triangles.size(), " triangles, more than the limit of ",
+                       kMaxMeshTriangles);
         allFinite(mesh.vertices, "mesh", "vertices");
         const auto n = static_cast<long long>(mesh.vertices.size());
         std::vector<char> used(mesh.vertices.size(), 0);

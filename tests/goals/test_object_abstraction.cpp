@@ -136,6 +136,25 @@ TEST(ObjectAbstraction, ListsOneCandidatePerCategory)
     EXPECT_GT(a.size, 0.0);
 }
 
+// A thin but not flat object (a 2 mm sheet) is accepted: a thin box.
+TEST(ObjectAbstraction, ThinSheetIsAThinBox)
+{
+    ShapeSpec sheet;
+    sheet.type = ShapeType::Box;
+    sheet.dimensions = {0.1, 0.08, 0.002};
+    const PrimitivePtr prim = Primitive::create(sheet);
+    ompl::RNG rng(9);
+    PointCloud cloud;
+    for (int i = 0; i < 2000; ++i)
+        cloud.points.push_back(prim->sampleSurface(rng));
+    const Abstraction a = ObjectAbstractor().abstract(cloud);
+    SCOPED_TRACE(describe(a));
+    ASSERT_EQ(a.parts.size(), 1u);
+    ASSERT_FALSE(a.parts[0].convexPolyhedron);
+    ASSERT_EQ(a.parts[0].shape.type, ShapeType::Box);
+    EXPECT_LE(ompl_grasp_test::dimensionError(sheet, a.parts[0].shape), 0.05);
+}
+
 // A mesh: area-uniform samples of its surface are fitted, its vertices give the hull.
 TEST(ObjectAbstraction, MeshCylinderInAPose)
 {
@@ -288,6 +307,11 @@ TEST(ObjectAbstraction, RejectsBadMeshes)
             m.vertices.emplace_back(0.01 * i, 0.0, 0.0);
         m.triangles = {{0, 1, 2}, {1, 2, 3}};
         expectError([&] { abstractor.abstract(m); }, "zero surface area");
+    }
+    {
+        TriangleMesh m = good;
+        m.triangles.resize(kMaxMeshTriangles + 1, m.triangles[0]);
+        expectError([&] { abstractor.abstract(m); }, "more than the limit");
     }
     {
         // coplanar: a flat square of two triangles

@@ -162,13 +162,16 @@ namespace ompl_grasp
             return options_;
         }
 
-        /** \brief Abstract a mesh (frame O, m). Throws ompl_grasp::Error for no vertices or triangles, NaN/inf
-            vertices, triangle indices out of range or repeated in a triangle, zero surface area, or degenerate
-            (collinear or coplanar) geometry. */
+        /** \brief Abstract a mesh (frame O, m). Throws ompl_grasp::Error for no vertices or triangles, more than
+            kMaxMeshTriangles triangles, NaN/inf vertices, triangle indices out of range or repeated in a triangle,
+            zero surface area, or degenerate geometry: all sampled points coincide, are collinear or coplanar (the
+            spread across, a principal standard deviation, below 1e-6 of the largest one or below 1e-9 m; a thin
+            but not flat object, e.g. a sheet 1 mm thick, is accepted and comes out as a thin box). */
         Abstraction abstract(const TriangleMesh &mesh) const;
 
         /** \brief Abstract a point cloud (frame O, m; normals are not used). Throws ompl_grasp::Error for fewer
-            than kMinAbstractionPoints points, NaN/inf points, or collinear or coplanar points. */
+            than kMinAbstractionPoints points, NaN/inf points, or coincident, collinear or coplanar points (as for
+            a mesh). */
         Abstraction abstract(const PointCloud &cloud) const;
 
     private:
