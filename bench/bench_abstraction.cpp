@@ -35,6 +35,23 @@ namespace
     }
     BENCHMARK(BM_AbstractMesh100k)->Unit(benchmark::kMillisecond);
 
+    void BM_AbstractMugMesh100k(benchmark::State &state)
+    {
+        // body 2 x 80 x 501 = 80 160 triangles, handle 2 x 200 x 50 = 20 000: 100 160 triangles, non-convex
+        const TriangleMesh mesh = ompl_grasp_test::mugMesh(80, 500, 200, 50);
+        const ObjectAbstractor abstractor;
+        std::size_t parts = 0;
+        for (auto _ : state)
+        {
+            const Abstraction a = abstractor.abstract(mesh);
+            parts = a.parts.size();
+            benchmark::DoNotOptimize(a.parts.data());
+        }
+        state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+        state.counters["parts"] = static_cast<double>(parts);
+    }
+    BENCHMARK(BM_AbstractMugMesh100k)->Unit(benchmark::kMillisecond);
+
     void BM_AbstractCloud20k(benchmark::State &state)
     {
         ompl::RNG rng(7);
@@ -50,7 +67,7 @@ namespace
     }
     BENCHMARK(BM_AbstractCloud20k)->Unit(benchmark::kMillisecond);
 
-    void BM_AbstractMug(benchmark::State &state)
+    void BM_AbstractMugCloud(benchmark::State &state)
     {
         ompl::RNG rng(3);
         const PointCloud cloud = ompl_grasp_test::mugCloud(rng, 3000);
@@ -64,7 +81,7 @@ namespace
         }
         state.counters["parts"] = static_cast<double>(parts);
     }
-    BENCHMARK(BM_AbstractMug)->Unit(benchmark::kMillisecond);
+    BENCHMARK(BM_AbstractMugCloud)->Unit(benchmark::kMillisecond);
 
     /** Right category (and, on complete objects, all dimensions within 5 %) over \a runs objects per category. */
     void recognitionRate(int runs, bool verbose, const AbstractionOptions &options, int seedBase)

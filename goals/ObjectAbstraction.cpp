@@ -85,8 +85,8 @@ namespace ompl_grasp
             }
         }
 
-        /** The hull of a node and the distances of its points to the hull's surface. */
-        void hullRepresentation(Node &node)
+        /** The hull of a node's hull points (of its samples if that fails). */
+        void computeHull(Node &node)
         {
             if (node.hullDone)
                 return;
@@ -94,8 +94,21 @@ namespace ompl_grasp
             node.hull = detail::convexHull(node.hullPoints, true, true);
             if (!node.hull.ok)
                 node.hull = detail::convexHull(node.points, true, true);
-            if (!node.hull.ok)
+        }
+
+        /** The error of a node's representation: its best primitive when that is within tolerance, else its hull
+            (the distances of its points to the hull's surface, measured once, lazily). */
+        void represent(Node &node)
+        {
+            if (node.ok || node.rms < kInf)
                 return;
+            computeHull(node);
+            if (!node.hull.ok)
+            {
+                node.rms = node.fits[node.best].fitRms;
+                node.p95 = node.fits[node.best].fitP95;
+                return;
+            }
             // the distance to a hull with F facets costs F per point: measure on a subset if F is large
             const std::size_t budget = 20000000;
             const std::size_t count =
@@ -131,48 +144,83 @@ namespace ompl_grasp
         }
 
         /** The cutting plane (normal n, n . p < offset on the first side) normal to a principal axis that
-            minimises the summed hull volumes of the two sides; false if no cut leaves enough points on both. */
+            minimises the summed hull volumes of the two sides; false if no cut leaves enough points on both.
+            Every axis and cut position is ranked by the summed volumes of the two sides' boxes in the principal
+            frame (prefix extents: linear after one sort per axis); the best three are decided by the summed
+            volumes of the two sides' convex hulls (qhull on a subset). */
         bool bestCut(const Node &node, const AbstractionOptions &options, Eigen::Vector3d &normal, double &offset)
         {
-            const std::vector<Eigen::Vector3d> sample = strided(node.points, options.refinePoints);
-            double bestVolume = kInf;
-            std::vector<Eigen::Vector3d> a, b;
+            struct Cut
+            {
+                double boxVolume;
+                int axis;
+                double position;  // along the axis, relative to the mean
+            };
+            std::vector<Cut> cuts;
+            const std::size_t n = node.points.size();
+            const std::size_t minSide = std::max<std::size_t>(kMinAbstractionPoints, n / 50);
+            std::vector<Eigen::Vector3d> local(n);
+            for (std::size_t i = 0; i < n; ++i)
+                local[i] = node.frame.R.transpose() * (node.points[i] - node.frame.mean);
+            std::vector<Eigen::Vector3d> sorted(n), prefixLo(n), prefixHi(n), suffixLo(n), suffixHi(n);
             for (int k = 0; k < 3; ++k)
             {
-                const Eigen::Vector3d n = node.frame.R.col(k);
+                sorted = local;
+                std::sort(sorted.begin(), sorted.end(),
+                          [k](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return a[k] < b[k]; });
+                for (std::size_t i = 0; i < n; ++i)
+                {
+                    prefixLo[i] = i == 0 ? sorted[i] : prefixLo[i - 1].cwiseMin(sorted[i]);
+                    prefixHi[i] = i == 0 ? sorted[i] : prefixHi[i - 1].cwiseMax(sorted[i]);
+                    const std::size_t j = n - 1 - i;
+                    suffixLo[j] = i == 0 ? sorted[j] : suffixLo[j + 1].cwiseMin(sorted[j]);
+                    suffixHi[j] = i == 0 ? sorted[j] : suffixHi[j + 1].cwiseMax(sorted[j]);
+                }
                 const double lo = node.frame.lo[k], hi = node.frame.hi[k];
                 for (int j = 0; j < options.cutPositions; ++j)
                 {
                     const double f =
                         options.cutPositions == 1 ? 0.5 : 0.1 + 0.8 * j / static_cast<double>(options.cutPositions - 1);
                     const double s = lo + f * (hi - lo);
-                    a.clear();
-                    b.clear();
-                    for (const auto &p : sample)
-                        ((p - node.frame.mean).dot(n) < s ? a : b).push_back(p);
-                    const std::size_t minSide = std::max<std::size_t>(kMinAbstractionPoints, sample.size() / 50);
-                    if (a.size() < minSide || b.size() < minSide)
+                    // first index on the far side
+                    const auto split = static_cast<std::size_t>(
+                        std::lower_bound(sorted.begin(), sorted.end(), s,
+                                         [k](const Eigen::Vector3d &a, double v) { return a[k] < v; }) -
+                        sorted.begin());
+                    if (split < minSide || n - split < minSide)
                         continue;
-                    const detail::Hull ha = detail::convexHull(a, false, false);
-                    const detail::Hull hb = detail::convexHull(b, false, false);
-                    if (!ha.ok || !hb.ok)
-                        continue;
-                    if (ha.volume + hb.volume < bestVolume)
-                    {
-                        bestVolume = ha.volume + hb.volume;
-                        normal = n;
-                        offset = s + n.dot(node.frame.mean);
-                    }
+                    const double va = (prefixHi[split - 1] - prefixLo[split - 1]).prod();
+                    const double vb = (suffixHi[split] - suffixLo[split]).prod();
+                    cuts.push_back({va + vb, k, s});
+                }
+            }
+            if (cuts.empty())
+                return false;
+            const std::size_t keep = std::min<std::size_t>(3, cuts.size());
+            std::partial_sort(cuts.begin(), cuts.begin() + static_cast<std::ptrdiff_t>(keep), cuts.end(),
+                              [](const Cut &a, const Cut &b) { return a.boxVolume < b.boxVolume; });
+            const std::vector<Eigen::Vector3d> sample = strided(node.points, options.refinePoints);
+            double bestVolume = kInf;
+            std::vector<Eigen::Vector3d> a, b;
+            for (std::size_t c = 0; c < keep; ++c)
+            {
+                const Eigen::Vector3d axis = node.frame.R.col(cuts[c].axis);
+                a.clear();
+                b.clear();
+                for (const auto &p : sample)
+                    ((p - node.frame.mean).dot(axis) < cuts[c].position ? a : b).push_back(p);
+                const detail::Hull ha = detail::convexHull(a, false, false);
+                const detail::Hull hb = detail::convexHull(b, false, false);
+                // a side too thin for a hull has (nearly) no volume
+                const double volume = (ha.ok ? ha.volume : 0.0) + (hb.ok ? hb.volume : 0.0);
+                if (volume < bestVolume)
+                {
+                    bestVolume = volume;
+                    normal = axis;
+                    offset = cuts[c].position + axis.dot(node.frame.mean);
                 }
             }
             return bestVolume < kInf;
-        }
-
-        /** Error of a node's representation (fits it best primitive when ok, else its hull). */
-        void represent(Node &node)
-        {
-            if (!node.ok)
-                hullRepresentation(node);
         }
 
         AbstractionPart makePart(Node &node)
@@ -189,7 +237,7 @@ namespace ompl_grasp
             }
             else
             {
-                hullRepresentation(node);
+                represent(node);
                 part.convexPolyhedron = true;
                 part.vertices = node.hull.vertices;
             }
@@ -323,15 +371,10 @@ namespace ompl_grasp
         leaves[0].points = std::move(points);
         leaves[0].hullPoints = std::move(hullPoints);
         fitNode(leaves[0], options_, what);  // throws for degenerate input
-        {
-            detail::Hull hull = detail::convexHull(leaves[0].hullPoints, true, false);
-            if (!hull.ok)
-                hull = detail::convexHull(leaves[0].points, true, false);
-            result.hullVertices = std::move(hull.vertices);
-        }
         result.size = leaves[0].frame.size;
         result.candidates = leaves[0].fits;
-        represent(leaves[0]);
+        computeHull(leaves[0]);
+        result.hullVertices = leaves[0].hull.vertices;
 
         // Goldfeder-style greedy decomposition: split the worst-fitting non-convex leaf while it helps
         while (static_cast<int>(leaves.size()) < options_.maxParts)
@@ -339,7 +382,7 @@ namespace ompl_grasp
             int worst = -1;
             for (int i = 0; i < static_cast<int>(leaves.size()); ++i)
                 if (!leaves[i].ok && leaves[i].splittable &&
-                    (worst < 0 || leaves[i].rms / leaves[i].frame.size > leaves[worst].rms / leaves[worst].frame.size))
+                    (worst < 0 || leaves[i].fits[leaves[i].best].score > leaves[worst].fits[leaves[worst].best].score))
                     worst = i;
             if (worst < 0)
                 break;
@@ -369,7 +412,7 @@ namespace ompl_grasp
             represent(b);
             const double na = static_cast<double>(a.points.size()), nb = static_cast<double>(b.points.size());
             const double pooled = std::sqrt((na * a.rms * a.rms + nb * b.rms * b.rms) / (na + nb));
-            const double parent = std::min(node.rms, node.fits[node.best].fitRms);
+            const double parent = node.fits[node.best].fitRms;
             if (!(pooled < options_.splitGain * parent))
                 continue;
             leaves[worst] = std::move(a);

@@ -534,7 +534,7 @@ namespace ompl_grasp
                     coords[3 * i + j] = points[i][j];
             qhT qhStorage;
             qhT *qh = &qhStorage;
-            char command[] = "qhull Qt";
+            char command[] = "qhull";
             FILE *err = quietFile();
             qh_zero(qh, err);
             const int exitCode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, command,

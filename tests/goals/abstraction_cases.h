@@ -263,6 +263,35 @@ namespace ompl_grasp_test
         }
         return mesh;
     }
+    /** A mug mesh as two overlapping pieces in one triangle list (as convex decompositions are shipped): the body,
+        cylinderMesh(0.10, 0.04, segments, rings), and the handle, a half torus (major radius 3 cm, tube radius 7
+        mm) in the x-z plane centred on the body's +x side, \a handleU x \a handleV quads. */
+    inline ompl_grasp::TriangleMesh mugMesh(int segments, int rings, int handleU, int handleV)
+    {
+        ompl_grasp::TriangleMesh mesh = cylinderMesh(0.10, 0.04, segments, rings);
+        const double R = 0.04, major = 0.03, tube = 0.007;
+        const int base = static_cast<int>(mesh.vertices.size());
+        for (int i = 0; i <= handleU; ++i)
+        {
+            const double u = -0.5 * kAbstractionPi + kAbstractionPi * i / handleU;
+            for (int j = 0; j < handleV; ++j)
+            {
+                const double v = 2.0 * kAbstractionPi * j / handleV;
+                const double rr = major + tube * std::cos(v);
+                mesh.vertices.emplace_back(R + rr * std::cos(u), tube * std::sin(v), rr * std::sin(u));
+            }
+        }
+        for (int i = 0; i < handleU; ++i)
+            for (int j = 0; j < handleV; ++j)
+            {
+                const int jn = (j + 1) % handleV;
+                const int a = base + i * handleV + j, b = base + i * handleV + jn, c = base + (i + 1) * handleV + j,
+                          d = base + (i + 1) * handleV + jn;
+                mesh.triangles.emplace_back(a, b, d);
+                mesh.triangles.emplace_back(a, d, c);
+            }
+        return mesh;
+    }
 }  // namespace ompl_grasp_test
 
 #endif

@@ -73,8 +73,9 @@ namespace ompl_grasp
         double splitGain = 0.7;
 
         /** \brief Cut positions tried per principal axis when splitting (>= 1, <= 100), evenly spread over
-            10 %..90 % of the extent. */
-        int cutPositions = 15;
+            10 %..90 % of the extent (ranked by the summed box volumes of the two sides, the best three decided by
+            their summed hull volumes). */
+        int cutPositions = 40;
 
         /** \brief Throws ompl_grasp::Error naming the field if a value is out of range. */
         void validate() const;
