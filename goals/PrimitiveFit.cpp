@@ -78,7 +78,7 @@ namespace ompl_grasp
                 const double h = m.dims[0];
                 const double rb = m.dims[1];
                 const double rt = m.type == ShapeType::Cylinder ? rb : (m.type == ShapeType::Cone ? 0.0 : m.dims[2]);
-                const double qr = std::hypot(q.x(), q.y());
+                const double qr = std::sqrt(q.x() * q.x() + q.y() * q.y());
                 const double nr = qr > 0.0 ? (n.x() * q.x() + n.y() * q.y()) / qr : 0.0;
                 const double nz = n.z();
                 double gh, grb = 0.0, grt = 0.0;
@@ -188,7 +188,7 @@ namespace ompl_grasp
                             Jtr = JtrTrial;
                             lambda = std::max(lambda / 3.0, 1e-9);
                             accepted = true;
-                            if (decrease < 1e-7)
+                            if (decrease < 1e-5)
                                 break;
                         }
                     }
@@ -371,7 +371,7 @@ namespace ompl_grasp
             for (auto &b : best)
                 b.score = std::numeric_limits<double>::infinity();
             std::vector<double> scratch;
-            auto consider = [&](Model m)
+            auto consider = [&](Model m, double *scoreOut = nullptr)
             {
                 refine(m, refinePoints, size, options.maxIterations);
                 PrimitiveFitResult r;
@@ -383,6 +383,8 @@ namespace ompl_grasp
                 PrimitiveFitResult &slot = best[static_cast<int>(m.type)];
                 if (r.score < slot.score)
                     slot = r;
+                if (scoreOut)
+                    *scoreOut = r.score;
                 return m;
             };
             const Eigen::Vector3d half = (0.5 * (frame.hi - frame.lo)).cwiseMax(minDim);
@@ -446,21 +448,47 @@ namespace ompl_grasp
                     consider(b);
                 }
             }
-            for (int k = 0; k < 3; ++k)  // solids of revolution about each principal axis
+            // solids of revolution: a cylinder about each principal axis, then the other three categories about
+            // the axes whose cylinder scored within kAxisFactor of the best one (a cylinder about the wrong axis is
+            // far worse; this saves about a third of the fits on most objects)
+            constexpr double kAxisFactor = 1.5;
+            struct AxisStart
             {
                 Eigen::Matrix3d F;
                 Eigen::Vector3d c;
-                double h, rb, rt;
-                revolutionGuess(refinePoints, frame, k, F, c, h, rb, rt);
-                const double r = std::max(0.5 * (rb + rt), minDim);
+                double h, rb, rt, r, score;
+                Model cylinder;
+            };
+            AxisStart axes[3];
+            double bestAxis = std::numeric_limits<double>::infinity();
+            for (int k = 0; k < 3; ++k)
+            {
+                AxisStart &a = axes[k];
+                revolutionGuess(refinePoints, frame, k, a.F, a.c, a.h, a.rb, a.rt);
+                a.r = std::max(0.5 * (a.rb + a.rt), minDim);
+                Model m;
+                m.R = a.F;
+                m.t = a.c;
+                m.dimCount = 2;
+                m.type = ShapeType::Cylinder;
+                m.dims[0] = a.h;
+                m.dims[1] = a.r;
+                a.cylinder = consider(m, &a.score);
+                bestAxis = std::min(bestAxis, a.score);
+            }
+            for (int k = 0; k < 3; ++k)
+            {
+                const AxisStart &a = axes[k];
+                if (a.score > kAxisFactor * bestAxis)
+                    continue;
+                const Eigen::Matrix3d &F = a.F;
+                const Eigen::Vector3d &c = a.c;
+                const double h = a.h, rb = a.rb, rt = a.rt, r = a.r;
+                const Model &cylinder = a.cylinder;
                 Model m;
                 m.R = F;
                 m.t = c;
                 m.dimCount = 2;
-                m.type = ShapeType::Cylinder;
-                m.dims[0] = h;
-                m.dims[1] = r;
-                const Model cylinder = consider(m);
                 m.type = ShapeType::Capsule;
                 m.dims[0] = std::max(h - 2.0 * r, 0.1 * r);
                 m.dims[1] = r;
