@@ -144,11 +144,12 @@ namespace ompl_grasp
 
         Method (docs/ABSTRACTION.md): points (area-uniform samples of a mesh surface, or the cloud) get a principal
         frame (PCA); every category is initialised from it (each principal axis tried as the axis of revolution),
-        refined by Levenberg-Marquardt on the exact signed distances of Primitive (pose and dimensions), and scored
-        by the size-normalised, complexity-weighted error of AbstractionOptions::complexityWeight. The best
-        category is taken when within tolerance; otherwise a non-convex object is split by the plane (normal to a
-        principal axis) that minimises the summed hull volumes of the halves, recursively (Goldfeder-style, the
-        worst part first, up to maxParts), and a convex one becomes its convex hull.
+        refined by Levenberg-Marquardt on the exact distances of Primitive (pose and dimensions), and scored by the
+        size-normalised, complexity-weighted error plus a volume term (AbstractionOptions::complexityWeight). The
+        best category is taken when within tolerance (maxRms, maxP95); otherwise a non-convex object is split by a
+        plane normal to a principal axis that makes the two halves' hulls small, recursively (Goldfeder-style, the
+        worst part first, up to maxParts, a split kept only when it lowers the error by splitGain), and what still
+        fits nothing becomes its convex hull.
 
         Immutable after construction: abstract() is const and may be called from several threads. */
     class ObjectAbstractor
