@@ -177,6 +177,62 @@ TEST(ObjectAbstraction, MeshCylinderInAPose)
     EXPECT_EQ(a.hullVertices.size(), 2u * 64u);
 }
 
+// Real files: a triangle soup (no shared vertices, every other triangle wound the other way) samples the same surface;
+// a mug shipped as two overlapping pieces (body and handle) in one mesh decomposes.
+TEST(ObjectAbstraction, TriangleSoupAndOverlappingPieces)
+{
+    const TriangleMesh welded = ompl_grasp_test::cylinderMesh(0.08, 0.05, 48, 4);
+    TriangleMesh soup;
+    for (std::size_t t = 0; t < welded.triangles.size(); ++t)
+    {
+        const Eigen::Vector3i &tri = welded.triangles[t];
+        const int base = static_cast<int>(soup.vertices.size());
+        for (int j = 0; j < 3; ++j)
+            soup.vertices.push_back(welded.vertices[tri[j]]);
+        soup.triangles.push_back(t % 2 ? Eigen::Vector3i(base, base + 2, base + 1) : Eigen::Vector3i(base, base + 1, base + 2));
+    }
+    const Abstraction a = ObjectAbstractor().abstract(soup);
+    const Abstraction b = ObjectAbstractor().abstract(welded);
+    ASSERT_EQ(a.parts.size(), 1u);
+    ASSERT_EQ(a.parts[0].shape.type, ShapeType::Cylinder);
+    // the same triangles: samples on the same triangles (at other places where the winding differs)
+    for (std::size_t i = 0; i < 2; ++i)
+        EXPECT_NEAR(a.parts[0].shape.dimensions[i], b.parts[0].shape.dimensions[i], 1e-4);
+    EXPECT_EQ(a.hullVertices.size(), b.hullVertices.size());
+
+    const TriangleMesh mug = ompl_grasp_test::mugMesh(48, 10, 40, 12);
+    const Abstraction m = ObjectAbstractor().abstract(mug);
+    SCOPED_TRACE(describe(m));
+    ASSERT_GE(m.parts.size(), 2u);
+    std::size_t body = 0;
+    for (std::size_t i = 1; i < m.parts.size(); ++i)
+        if (m.parts[i].pointCount > m.parts[body].pointCount)
+            body = i;
+    ASSERT_EQ(m.parts[body].shape.type, ShapeType::Cylinder);
+    EXPECT_NEAR(m.parts[body].shape.dimensions[1], 0.04, 0.002);
+}
+
+// Errors and tolerances are relative to the object's size: the same object at 1/100 and 100 times the size.
+TEST(ObjectAbstraction, ScaleInvariant)
+{
+    ompl::RNG rng(13);
+    const ompl_grasp_test::AbstractionCase c = ompl_grasp_test::noisyPrimitive(ShapeType::Capsule, false, rng);
+    const Abstraction ref = ObjectAbstractor().abstract(c.cloud);
+    ASSERT_EQ(ref.parts[0].shape.type, ShapeType::Capsule);
+    for (double scale : {0.01, 100.0})
+    {
+        PointCloud scaled = c.cloud;
+        for (auto &p : scaled.points)
+            p *= scale;
+        const Abstraction a = ObjectAbstractor().abstract(scaled);
+        ASSERT_EQ(a.parts.size(), 1u);
+        ASSERT_EQ(a.parts[0].shape.type, ShapeType::Capsule) << "scale " << scale;
+        for (std::size_t i = 0; i < 2; ++i)
+            EXPECT_NEAR(a.parts[0].shape.dimensions[i], scale * ref.parts[0].shape.dimensions[i],
+                        1e-3 * scale * ref.size);
+    }
+}
+
 // A mug (cylinder body and a half-torus handle) is non-convex: at least two parts, the largest a cylinder of the
 // body's radius.
 TEST(ObjectAbstraction, MugDecomposesIntoParts)
