@@ -214,11 +214,16 @@ namespace ompl_grasp
             /** Initial solid of revolution about axis k of the principal frame: centre from a circle fit of the
                 middle 60 % (along the axis), radius profile r(z) = a + b z fitted to the largest radial distance
                 per slab. Writes F (z = axis), the centre c, height h and the end radii rb (z = -h/2), rt. */
-            void revolutionGuess(const std::vector<Eigen::Vector3d> &points, const PrincipalFrame &frame, int k,
-                                 Eigen::Matrix3d &F, Eigen::Vector3d &c, double &h, double &rb, double &rt)
+            void revolutionGuess(const std::vector<Eigen::Vector3d> &points, const PrincipalFrame &frame,
+                                 const Eigen::Matrix3d &F, Eigen::Vector3d &c, double &h, double &rb, double &rt)
             {
-                F = axisFrame(frame.R, k);
-                const double zlo = frame.lo[k], zhi = frame.hi[k];
+                double zlo = std::numeric_limits<double>::infinity(), zhi = -zlo;
+                for (const auto &x : points)
+                {
+                    const double z = F.col(2).dot(x - frame.mean);
+                    zlo = std::min(zlo, z);
+                    zhi = std::max(zhi, z);
+                }
                 h = std::max(zhi - zlo, 1e-6 * frame.size);
                 // algebraic circle fit u^2 + v^2 = 2 cu u + 2 cv v + e on the middle of the axis
                 Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
@@ -344,6 +349,7 @@ namespace ompl_grasp
             if (s2 < 1e-6 * s0 || s2 < 1e-9)
                 throwError(context, ": degenerate object: the points are coplanar (thickness ", s2, " m, extent ",
                            s0, " m)");
+            f.sigma = Eigen::Vector3d(s0, s1, s2);
             f.R.col(0) = eig.eigenvectors().col(2);
             f.R.col(1) = eig.eigenvectors().col(1);
             f.R.col(2) = f.R.col(0).cross(f.R.col(1)).normalized();
@@ -367,22 +373,31 @@ namespace ompl_grasp
         {
             const double size = frame.size;
             const double minDim = 0.01 * size;
-            std::vector<PrimitiveFitResult> best(7);
-            for (auto &b : best)
-                b.score = std::numeric_limits<double>::infinity();
+            // every start is refined and scored on the refinement subset; the best start of each category is
+            // then measured on all the points
             std::vector<double> scratch;
-            auto consider = [&](Model m, double *scoreOut = nullptr)
+            auto scoreOf = [&](const Model &m, const std::vector<Eigen::Vector3d> &on, PrimitiveFitResult &r)
             {
-                refine(m, refinePoints, size, options.maxIterations);
-                PrimitiveFitResult r;
-                const double volume = measure(m, points, scratch, r);
+                const double volume = measure(m, on, scratch, r);
                 const double excess = hullVolume > 0.0 ? std::max(0.0, volume / hullVolume - 1.0) : 0.0;
                 r.score = (r.fitRms + 0.5 * r.fitP95) / size * (1.0 + options.complexityWeight * categoryDof(m.type)) +
                           options.volumeWeight * std::min(excess, 10.0);
                 r.withinTolerance = r.fitRms <= options.maxRms * size && r.fitP95 <= options.maxP95 * size;
-                PrimitiveFitResult &slot = best[static_cast<int>(m.type)];
-                if (r.score < slot.score)
-                    slot = r;
+            };
+            Model bestModel[7];
+            double bestScore[7];
+            std::fill(bestScore, bestScore + 7, std::numeric_limits<double>::infinity());
+            auto consider = [&](Model m, double *scoreOut = nullptr)
+            {
+                refine(m, refinePoints, size, options.maxIterations);
+                PrimitiveFitResult r;
+                scoreOf(m, refinePoints, r);
+                const int slot = static_cast<int>(m.type);
+                if (r.score < bestScore[slot])
+                {
+                    bestScore[slot] = r.score;
+                    bestModel[slot] = m;
+                }
                 if (scoreOut)
                     *scoreOut = r.score;
                 return m;
@@ -448,9 +463,9 @@ namespace ompl_grasp
                     consider(b);
                 }
             }
-            // solids of revolution: a cylinder about each principal axis, then the other three categories about
-            // the axes whose cylinder scored within kAxisFactor of the best one (a cylinder about the wrong axis is
-            // far worse; this saves about a third of the fits on most objects)
+            // solids of revolution: a cylinder about each candidate axis, then the other three categories about the
+            // principal axes and the best diagonal (below) whose cylinder scored within kAxisFactor of the best one
+            // (a cylinder about the wrong axis is far worse; this saves about a third of the fits on most objects)
             constexpr double kAxisFactor = 1.5;
             struct AxisStart
             {
@@ -459,12 +474,45 @@ namespace ompl_grasp
                 double h, rb, rt, r, score;
                 Model cylinder;
             };
-            AxisStart axes[3];
-            double bestAxis = std::numeric_limits<double>::infinity();
+            // axes of revolution tried: the principal axes; where two principal spreads are within 15 % of each other
+            // (the axes in their plane are ill-defined) also the two diagonals of that plane, and where all three
+            // are, the four diagonals of the principal box
+            std::vector<Eigen::Matrix3d> frames;
             for (int k = 0; k < 3; ++k)
+                frames.push_back(axisFrame(frame.R, k));
+            auto addAxis = [&](const Eigen::Vector3d &direction)
+            {
+                const Eigen::Vector3d z = (frame.R * direction).normalized();
+                Eigen::Matrix3d F;
+                F.col(2) = z;
+                F.col(0) = z.unitOrthogonal();
+                F.col(1) = z.cross(F.col(0));
+                frames.push_back(F);
+            };
+            auto close = [&](int i, int j)
+            { return std::min(frame.sigma[i], frame.sigma[j]) > 0.85 * std::max(frame.sigma[i], frame.sigma[j]); };
+            for (int i = 0; i < 3; ++i)
+                for (int j = i + 1; j < 3; ++j)
+                    if (close(i, j))
+                    {
+                        Eigen::Vector3d d = Eigen::Vector3d::Zero();
+                        d[i] = 1.0;
+                        d[j] = 1.0;
+                        addAxis(d);
+                        d[j] = -1.0;
+                        addAxis(d);
+                    }
+            if (close(0, 1) && close(1, 2) && close(0, 2))
+                for (const Eigen::Vector3d &d : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, 1, -1),
+                                                Eigen::Vector3d(1, -1, 1), Eigen::Vector3d(-1, 1, 1)})
+                    addAxis(d);
+            std::vector<AxisStart> axes(frames.size());
+            double bestAxis = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < frames.size(); ++k)
             {
                 AxisStart &a = axes[k];
-                revolutionGuess(refinePoints, frame, k, a.F, a.c, a.h, a.rb, a.rt);
+                a.F = frames[k];
+                revolutionGuess(refinePoints, frame, a.F, a.c, a.h, a.rb, a.rt);
                 a.r = std::max(0.5 * (a.rb + a.rt), minDim);
                 Model m;
                 m.R = a.F;
@@ -476,7 +524,15 @@ namespace ompl_grasp
                 a.cylinder = consider(m, &a.score);
                 bestAxis = std::min(bestAxis, a.score);
             }
-            for (int k = 0; k < 3; ++k)
+            // the principal axes go on, and of the diagonals the one with the best cylinder
+            std::vector<std::size_t> order = {0, 1, 2};
+            std::size_t bestDiagonal = 0;
+            for (std::size_t k = 3; k < axes.size(); ++k)
+                if (bestDiagonal == 0 || axes[k].score < axes[bestDiagonal].score)
+                    bestDiagonal = k;
+            if (bestDiagonal != 0)
+                order.push_back(bestDiagonal);
+            for (const std::size_t k : order)
             {
                 const AxisStart &a = axes[k];
                 if (a.score > kAxisFactor * bestAxis)
@@ -539,6 +595,12 @@ namespace ompl_grasp
                     consider(cone);
                 }
             }
+            std::vector<PrimitiveFitResult> best(7);
+            for (int i = 0; i < 7; ++i)
+                if (bestScore[i] < std::numeric_limits<double>::infinity())
+                    scoreOf(bestModel[i], points, best[i]);
+                else
+                    best[i].score = std::numeric_limits<double>::infinity();
             return best;
         }
 

@@ -24,6 +24,7 @@ namespace ompl_grasp
             Eigen::Vector3d lo{Eigen::Vector3d::Zero()};
             Eigen::Vector3d hi{Eigen::Vector3d::Zero()};
             Eigen::Vector3d centre{Eigen::Vector3d::Zero()};
+            Eigen::Vector3d sigma{Eigen::Vector3d::Zero()};  // standard deviations along the axes (decreasing)
             double size{0.0};
         };
 
