@@ -229,15 +229,18 @@ namespace ompl_grasp
             part.size = node.frame.size;
             part.pointCount = node.points.size();
             part.candidates = node.fits;
-            if (node.ok)
+            if (!node.ok)
+                represent(node);
+            if (node.ok || !node.hull.ok)
             {
+                // within tolerance, or (qhull failed on both point sets, not seen: the points are known not to be
+                // flat) the best primitive regardless
                 const PrimitiveFitResult &b = node.fits[node.best];
                 part.shape = b.shape;
                 part.X_OP = b.X_OP;
             }
             else
             {
-                represent(node);
                 part.convexPolyhedron = true;
                 part.vertices = node.hull.vertices;
             }
