@@ -98,7 +98,7 @@ namespace ompl_grasp
 
         /** The error of a node's representation: its best primitive when that is within tolerance, else its hull
             (the distances of its points to the hull's surface, measured once, lazily). */
-        void represent(Node &node)
+        void represent(Node &node, const AbstractionOptions &options)
         {
             if (node.ok || node.rms < kInf)
                 return;
@@ -115,16 +115,9 @@ namespace ompl_grasp
                 std::max<std::size_t>(kMinAbstractionPoints, budget / std::max<std::size_t>(node.hull.planes.size(), 1));
             const std::vector<Eigen::Vector3d> sample = strided(node.points, count);
             std::vector<double> d(sample.size());
-            double sum = 0.0;
             for (std::size_t i = 0; i < sample.size(); ++i)
-            {
                 d[i] = hullDepth(node.hull.planes, sample[i]);
-                sum += d[i] * d[i];
-            }
-            const std::size_t k = std::min(d.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * d.size())) - 1);
-            std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
-            node.rms = std::sqrt(sum / static_cast<double>(d.size()));
-            node.p95 = d[k];
+            detail::distanceStatistics(d, options.outlierFraction, node.rms, node.p95);
         }
 
         /** Whether more than concavityFraction of the points lie deeper than concavityDepth * size inside the
@@ -223,14 +216,14 @@ namespace ompl_grasp
             return bestVolume < kInf;
         }
 
-        AbstractionPart makePart(Node &node)
+        AbstractionPart makePart(Node &node, const AbstractionOptions &options)
         {
             AbstractionPart part;
             part.size = node.frame.size;
             part.pointCount = node.points.size();
             part.candidates = node.fits;
             if (!node.ok)
-                represent(node);
+                represent(node, options);
             if (node.ok || !node.hull.ok)
             {
                 // within tolerance, or (qhull failed on both point sets, not seen: the points are known not to be
@@ -272,6 +265,9 @@ namespace ompl_grasp
         checkRange("maxP95", maxP95, 0.0, false, kInf, false);
         checkRange("complexityWeight", complexityWeight, 0.0, true, kInf, false);
         checkRange("volumeWeight", volumeWeight, 0.0, true, kInf, false);
+        checkRange("outlierFraction", outlierFraction, 0.0, true, 0.5, false);
+        if (std::isnan(robustScale) || robustScale <= 0.0)
+            throwError("AbstractionOptions.robustScale must be > 0 (infinity: plain least squares), got ", robustScale);
         if (maxParts < 1 || maxParts > 64)
             throwError("AbstractionOptions.maxParts must be in [1, 64], got ", maxParts);
         checkRange("minPartSize", minPartSize, 0.0, true, kInf, false);
@@ -411,8 +407,8 @@ namespace ompl_grasp
             {
                 continue;  // a flat side: keep the node whole
             }
-            represent(a);
-            represent(b);
+            represent(a, options_);
+            represent(b, options_);
             const double na = static_cast<double>(a.points.size()), nb = static_cast<double>(b.points.size());
             const double pooled = std::sqrt((na * a.rms * a.rms + nb * b.rms * b.rms) / (na + nb));
             const double parent = node.fits[node.best].fitRms;
@@ -429,7 +425,7 @@ namespace ompl_grasp
                 largest = i;
         for (std::size_t i = 0; i < leaves.size(); ++i)
             if (i == largest || leaves.size() == 1 || leaves[i].frame.size >= options_.minPartSize)
-                result.parts.push_back(makePart(leaves[i]));
+                result.parts.push_back(makePart(leaves[i], options_));
         return result;
     }
 

@@ -108,7 +108,7 @@ namespace ompl_grasp
             /** Sum of squared residuals over \a points, and the Gauss-Newton system in the parameters
                 (local translation, local rotation, log dimensions). */
             double evaluate(const Model &m, const Primitive &prim, const std::vector<Eigen::Vector3d> &points,
-                            double eps, Mat &JtJ, Vec &Jtr)
+                            double eps, double huber, Mat &JtJ, Vec &Jtr)
             {
                 const int np = 6 + m.dimCount;
                 JtJ.setZero();
@@ -127,9 +127,12 @@ namespace ompl_grasp
                     dimensionGradient(m, q, n, eps, g);
                     for (int j = 0; j < m.dimCount; ++j)
                         row[6 + j] = g[j] * m.dims[j];
-                    cost += r * r;
-                    JtJ.topLeftCorner(np, np).noalias() += row.head(np) * row.head(np).transpose();
-                    Jtr.head(np) += r * row.head(np);
+                    // Huber: quadratic up to the threshold, linear beyond (IRLS weight huber / |r|)
+                    const double a = std::abs(r);
+                    const double w = a <= huber ? 1.0 : huber / a;
+                    cost += a <= huber ? r * r : 2.0 * huber * a - huber * huber;
+                    JtJ.topLeftCorner(np, np).noalias() += w * row.head(np) * row.head(np).transpose();
+                    Jtr.head(np) += w * r * row.head(np);
                 }
                 return cost;
             }
@@ -143,7 +146,8 @@ namespace ompl_grasp
             }
 
             /** Levenberg-Marquardt refinement of \a m on \a points. */
-            void refine(Model &m, const std::vector<Eigen::Vector3d> &points, double size, int maxIterations)
+            void refine(Model &m, const std::vector<Eigen::Vector3d> &points, double size, int maxIterations,
+                        double huber)
             {
                 const double eps = 1e-9 * size;
                 const double minDim = 1e-6 * size;
@@ -151,7 +155,7 @@ namespace ompl_grasp
                 Mat JtJ, JtJTrial;
                 Vec Jtr, JtrTrial;
                 PrimitivePtr prim = Primitive::create(specOf(m));
-                double cost = evaluate(m, *prim, points, eps, JtJ, Jtr);
+                double cost = evaluate(m, *prim, points, eps, huber, JtJ, Jtr);
                 double lambda = 1e-3;
                 for (int it = 0; it < maxIterations; ++it)
                 {
@@ -177,7 +181,7 @@ namespace ompl_grasp
                     if (dimsValid(trial, minDim))
                     {
                         PrimitivePtr trialPrim = Primitive::create(specOf(trial));
-                        const double trialCost = evaluate(trial, *trialPrim, points, eps, JtJTrial, JtrTrial);
+                        const double trialCost = evaluate(trial, *trialPrim, points, eps, huber, JtJTrial, JtrTrial);
                         if (trialCost < cost)
                         {
                             const double decrease = (cost - trialCost) / std::max(cost, 1e-300);
@@ -281,30 +285,42 @@ namespace ompl_grasp
                 c = frame.mean + F * Eigen::Vector3d(centre2.x(), centre2.y(), 0.5 * (zlo + zhi));
             }
 
-            /** rms and p95 of the exact signed distances of \a points; returns the primitive's volume. */
-            double measure(const Model &m, const std::vector<Eigen::Vector3d> &points, std::vector<double> &scratch,
-                           PrimitiveFitResult &out)
+            /** rms (trimmed) and p95 of the exact signed distances of \a points; returns the primitive's volume. */
+            double measure(const Model &m, const std::vector<Eigen::Vector3d> &points, double outlierFraction,
+                           std::vector<double> &scratch, PrimitiveFitResult &out)
             {
                 const PrimitivePtr prim = Primitive::create(specOf(m));
                 scratch.resize(points.size());
-                double sum = 0.0;
                 for (std::size_t i = 0; i < points.size(); ++i)
-                {
-                    const double d = prim->signedDistance(m.R.transpose() * (points[i] - m.t));
-                    sum += d * d;
-                    scratch[i] = std::abs(d);
-                }
-                out.fitRms = std::sqrt(sum / static_cast<double>(points.size()));
-                const std::size_t k = std::min(points.size() - 1,
-                                               static_cast<std::size_t>(std::ceil(0.95 * points.size())) - 1);
-                std::nth_element(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(k), scratch.end());
-                out.fitP95 = scratch[k];
+                    scratch[i] = std::abs(prim->signedDistance(m.R.transpose() * (points[i] - m.t)));
+                distanceStatistics(scratch, outlierFraction, out.fitRms, out.fitP95);
                 out.shape = specOf(m);
                 out.X_OP.linear() = m.R;
                 out.X_OP.translation() = m.t;
                 return prim->volume();
             }
         }  // namespace
+
+        void distanceStatistics(std::vector<double> &d, double outlierFraction, double &rms, double &p95)
+        {
+            const std::size_t n = d.size();
+            const std::size_t keep =
+                std::max<std::size_t>(1, n - static_cast<std::size_t>(std::floor(outlierFraction * n)));
+            if (keep < n)
+                std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(keep), d.end());
+            double sum = 0.0;
+            for (std::size_t i = 0; i < keep; ++i)
+                sum += d[i] * d[i];
+            rms = std::sqrt(sum / static_cast<double>(keep));
+            const std::size_t k = std::min(n - 1, static_cast<std::size_t>(std::ceil(0.95 * n)) - 1);
+            if (k < keep)
+                std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k),
+                                 d.begin() + static_cast<std::ptrdiff_t>(keep));
+            else
+                std::nth_element(d.begin() + static_cast<std::ptrdiff_t>(keep), d.begin() + static_cast<std::ptrdiff_t>(k),
+                                 d.end());
+            p95 = d[k];
+        }
 
         int categoryDof(ShapeType type)
         {
@@ -378,7 +394,7 @@ namespace ompl_grasp
             std::vector<double> scratch;
             auto scoreOf = [&](const Model &m, const std::vector<Eigen::Vector3d> &on, PrimitiveFitResult &r)
             {
-                const double volume = measure(m, on, scratch, r);
+                const double volume = measure(m, on, options.outlierFraction, scratch, r);
                 const double excess = hullVolume > 0.0 ? std::max(0.0, volume / hullVolume - 1.0) : 0.0;
                 r.score = (r.fitRms + 0.5 * r.fitP95) / size * (1.0 + options.complexityWeight * categoryDof(m.type)) +
                           options.volumeWeight * std::min(excess, 10.0);
@@ -389,7 +405,7 @@ namespace ompl_grasp
             std::fill(bestScore, bestScore + 7, std::numeric_limits<double>::infinity());
             auto consider = [&](Model m, double *scoreOut = nullptr)
             {
-                refine(m, refinePoints, size, options.maxIterations);
+                refine(m, refinePoints, size, options.maxIterations, options.robustScale * size);
                 PrimitiveFitResult r;
                 scoreOf(m, refinePoints, r);
                 const int slot = static_cast<int>(m.type);

@@ -40,6 +40,10 @@ namespace ompl_grasp
                                                          const PrincipalFrame &frame, double hullVolume,
                                                          const AbstractionOptions &options);
 
+        /** \brief From the distances \a d (|.|, reordered): the RMS without the fraction \a outlierFraction of
+            largest ones, and the 95th percentile of all. */
+        void distanceStatistics(std::vector<double> &d, double outlierFraction, double &rms, double &p95);
+
         /** \brief Degrees of freedom of a category (pose and dimensions) used in the selection score. */
         int categoryDof(ShapeType type);
 

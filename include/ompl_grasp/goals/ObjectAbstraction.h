@@ -36,6 +36,14 @@ namespace ompl_grasp
         /** \brief Levenberg-Marquardt iterations per fit (>= 1, <= 1000). */
         int maxIterations = 30;
 
+        /** \brief Fraction (in [0, 0.5)) of the points farthest from a surface left out of its fitRms (a trimmed
+            RMS: scans have stray points); fitP95 is over all points. */
+        double outlierFraction = 0.02;
+
+        /** \brief Huber threshold of the refinement as a fraction of the size (> 0; infinity: plain least
+            squares): residuals beyond robustScale * size count linearly, so stray points pull the fit little. */
+        double robustScale = 0.02;
+
         /** \brief A primitive is accepted when fitRms <= maxRms * size and fitP95 <= maxP95 * size (both > 0,
             finite). Defaults: 2.5 % and 6 % (a surface with 1 % of size Gaussian noise gives about 1 % and 2 %). */
         double maxRms = 0.025;
@@ -88,7 +96,8 @@ namespace ompl_grasp
         ShapeSpec shape;
         /** \brief Pose of P in the object frame O. */
         Eigen::Isometry3d X_OP{Eigen::Isometry3d::Identity()};
-        /** \brief RMS of the exact signed distance of the points to the surface (m). */
+        /** \brief RMS of the exact signed distance of the points to the surface (m), without the
+            AbstractionOptions::outlierFraction farthest points. */
         double fitRms{0.0};
         /** \brief 95th percentile of |signed distance| (m). */
         double fitP95{0.0};
@@ -109,7 +118,8 @@ namespace ompl_grasp
         Eigen::Isometry3d X_OP{Eigen::Isometry3d::Identity()};
         /** \brief Vertices of the convex hull of the part's points in O (m), for a polyhedron part. */
         std::vector<Eigen::Vector3d> vertices;
-        /** \brief RMS and 95th percentile of the distance of the part's points to its surface (m). */
+        /** \brief RMS (trimmed, see AbstractionOptions::outlierFraction) and 95th percentile of the distance of the
+            part's points to its surface (m). */
         double fitRms{0.0};
         /** \brief See fitRms. */
         double fitP95{0.0};
