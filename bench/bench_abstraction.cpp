@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 
 #include <benchmark/benchmark.h>
 #include <ompl/util/RandomNumbers.h>
@@ -128,6 +129,43 @@ namespace
                     100.0 * totalRight[1] / totalRuns[1], 100.0 * dimsOk / totalRuns[0]);
         std::fflush(stdout);
     }
+    /** Right category on complete noisy primitives with a fraction of stray points added, uniform in their
+        bounding box grown by 50 % (not a goal: scans have such points). */
+    void outlierRate(int runs, const AbstractionOptions &options, int seedBase)
+    {
+        const ObjectAbstractor abstractor(options);
+        for (const double fraction : {0.01, 0.03})
+        {
+            int right = 0, total = 0;
+            for (ShapeType type : kTypes)
+            {
+                ompl::RNG rng(static_cast<std::uint_fast32_t>(seedBase + 100 + static_cast<int>(type)));
+                for (int i = 0; i < runs; ++i)
+                {
+                    ompl_grasp_test::AbstractionCase c = ompl_grasp_test::noisyPrimitive(type, false, rng);
+                    Eigen::Vector3d lo = c.cloud.points[0], hi = lo;
+                    for (const auto &p : c.cloud.points)
+                    {
+                        lo = lo.cwiseMin(p);
+                        hi = hi.cwiseMax(p);
+                    }
+                    const Eigen::Vector3d mid = 0.5 * (lo + hi), half = 0.75 * (hi - lo);
+                    const auto extra = static_cast<std::size_t>(fraction * c.cloud.points.size());
+                    for (std::size_t k = 0; k < extra; ++k)
+                        c.cloud.points.push_back(mid + Eigen::Vector3d(rng.uniformReal(-1, 1) * half.x(),
+                                                                       rng.uniformReal(-1, 1) * half.y(),
+                                                                       rng.uniformReal(-1, 1) * half.z()));
+                    const Abstraction a = abstractor.abstract(c.cloud);
+                    right += a.parts.size() == 1 && !a.parts[0].convexPolyhedron && a.parts[0].shape.type == type;
+                    ++total;
+                }
+            }
+            std::printf("with %.0f %% stray points (complete, %d per category): %.1f %% right category\n",
+                        100.0 * fraction, runs, 100.0 * right / total);
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+    }
 }  // namespace
 
 int main(int argc, char **argv)
@@ -157,7 +195,10 @@ int main(int argc, char **argv)
     }
     argc = out;
     if (runs > 0)
+    {
         recognitionRate(runs, verbose, options, seedBase);
+        outlierRate(std::max(1, runs / 5), options, seedBase);
+    }
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();

@@ -426,6 +426,9 @@ TEST(ObjectAbstraction, OptionsValidateNamesTheField)
     expectField("maxP95", [](AbstractionOptions &o) { o.maxP95 = std::numeric_limits<double>::quiet_NaN(); });
     expectField("complexityWeight", [](AbstractionOptions &o) { o.complexityWeight = -0.1; });
     expectField("volumeWeight", [](AbstractionOptions &o) { o.volumeWeight = std::numeric_limits<double>::infinity(); });
+    expectField("outlierFraction", [](AbstractionOptions &o) { o.outlierFraction = 0.5; });
+    expectField("robustScale", [](AbstractionOptions &o) { o.robustScale = 0.0; });
+    expectField("robustScale", [](AbstractionOptions &o) { o.robustScale = std::numeric_limits<double>::quiet_NaN(); });
     expectField("maxParts", [](AbstractionOptions &o) { o.maxParts = 0; });
     expectField("minPartSize", [](AbstractionOptions &o) { o.minPartSize = -0.01; });
     expectField("concavityFraction", [](AbstractionOptions &o) { o.concavityFraction = 1.0; });

@@ -45,10 +45,10 @@ namespace ompl_grasp
         double robustScale = 0.02;
 
         /** \brief A primitive is accepted when fitRms <= maxRms * size and fitP95 <= maxP95 * size (both > 0,
-            finite). Defaults: 2.5 % and 6 % (a surface with 1 % of size Gaussian noise gives about 1 % and 2 %). */
-        double maxRms = 0.025;
+            finite). Defaults: 2 % and 5 % (a surface with 1 % of size Gaussian noise gives about 1 % and 2 %). */
+        double maxRms = 0.02;
         /** \brief See maxRms. */
-        double maxP95 = 0.06;
+        double maxP95 = 0.05;
 
         /** \brief Complexity factor (>= 0, finite) of the selection score
             score = (rms + p95 / 2) / size * (1 + complexityWeight * dof) + volumeWeight * min(excess, 10),
