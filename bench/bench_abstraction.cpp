@@ -175,8 +175,8 @@ int main(int argc, char **argv)
     AbstractionOptions options;
     int seedBase = 1000;
     // own options before Google Benchmark's: --recognition-runs N (0 skips), --verbose (print the misses),
-    // --complexity-weight W and --volume-weight W (AbstractionOptions, recognition run only), --seed-base S (the
-    // generator's seeds are S + category index; 1000 is the set the weights were tuned on)
+    // --complexity-weight W, --volume-weight W and --robust-scale S (AbstractionOptions, recognition run only),
+    // --seed-base S (the generator's seeds are S + category index; 1000 is the set the weights were tuned on)
     int out = 1;
     for (int i = 1; i < argc; ++i)
     {
@@ -186,6 +186,8 @@ int main(int argc, char **argv)
             options.complexityWeight = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--volume-weight") == 0 && i + 1 < argc)
             options.volumeWeight = std::atof(argv[++i]);
+        else if (std::strcmp(argv[i], "--robust-scale") == 0 && i + 1 < argc)
+            options.robustScale = std::atof(argv[++i]);
         else if (std::strcmp(argv[i], "--seed-base") == 0 && i + 1 < argc)
             seedBase = std::atoi(argv[++i]);
         else if (std::strcmp(argv[i], "--verbose") == 0)

@@ -41,8 +41,9 @@ namespace ompl_grasp
         double outlierFraction = 0.02;
 
         /** \brief Huber threshold of the refinement as a fraction of the size (> 0; infinity: plain least
-            squares): residuals beyond robustScale * size count linearly, so stray points pull the fit little. */
-        double robustScale = 0.02;
+            squares): residuals beyond robustScale * size count linearly, so stray points pull the fit little.
+            (0.02 was as robust on the benchmark's stray points but made the refinement 1.5-2.3 times slower.) */
+        double robustScale = 0.1;
 
         /** \brief A primitive is accepted when fitRms <= maxRms * size and fitP95 <= maxP95 * size (both > 0,
             finite). Defaults: 2 % and 5 % (a surface with 1 % of size Gaussian noise gives about 1 % and 2 %). */
