@@ -89,7 +89,8 @@ namespace
     {
         const ObjectAbstractor abstractor(options);
         int totalRight[2] = {0, 0}, totalRuns[2] = {0, 0}, dimsOk = 0;
-        std::printf("recognition on generated primitives (1 %% noise, random pose, %d per category and view, seeds %d+)\n",
+        std::printf("recognition on generated primitives (1 %% noise, random pose, %d per category and view, "
+                    "seeds %d+)\n",
                     runs, seedBase);
         std::printf("%-16s %10s %10s %12s\n", "category", "complete", "partial", "dims<=5%");
         for (ShapeType type : kTypes)

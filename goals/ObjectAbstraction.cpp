@@ -111,8 +111,8 @@ namespace ompl_grasp
             }
             // the distance to a hull with F facets costs F per point: measure on a subset if F is large
             const std::size_t budget = 20000000;
-            const std::size_t count =
-                std::max<std::size_t>(kMinAbstractionPoints, budget / std::max<std::size_t>(node.hull.planes.size(), 1));
+            const std::size_t facets = std::max<std::size_t>(node.hull.planes.size(), 1);
+            const std::size_t count = std::max<std::size_t>(kMinAbstractionPoints, budget / facets);
             const std::vector<Eigen::Vector3d> sample = strided(node.points, count);
             std::vector<double> d(sample.size());
             for (std::size_t i = 0; i < sample.size(); ++i)

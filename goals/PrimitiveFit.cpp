@@ -317,8 +317,8 @@ namespace ompl_grasp
                 std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k),
                                  d.begin() + static_cast<std::ptrdiff_t>(keep));
             else
-                std::nth_element(d.begin() + static_cast<std::ptrdiff_t>(keep), d.begin() + static_cast<std::ptrdiff_t>(k),
-                                 d.end());
+                std::nth_element(d.begin() + static_cast<std::ptrdiff_t>(keep),
+                                 d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
             p95 = d[k];
         }
 

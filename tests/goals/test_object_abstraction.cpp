@@ -189,7 +189,8 @@ TEST(ObjectAbstraction, TriangleSoupAndOverlappingPieces)
         const int base = static_cast<int>(soup.vertices.size());
         for (int j = 0; j < 3; ++j)
             soup.vertices.push_back(welded.vertices[tri[j]]);
-        soup.triangles.push_back(t % 2 ? Eigen::Vector3i(base, base + 2, base + 1) : Eigen::Vector3i(base, base + 1, base + 2));
+        soup.triangles.push_back(t % 2 ? Eigen::Vector3i(base, base + 2, base + 1)
+                                       : Eigen::Vector3i(base, base + 1, base + 2));
     }
     const Abstraction a = ObjectAbstractor().abstract(soup);
     const Abstraction b = ObjectAbstractor().abstract(welded);
@@ -425,7 +426,8 @@ TEST(ObjectAbstraction, OptionsValidateNamesTheField)
     expectField("maxRms", [](AbstractionOptions &o) { o.maxRms = 0.0; });
     expectField("maxP95", [](AbstractionOptions &o) { o.maxP95 = std::numeric_limits<double>::quiet_NaN(); });
     expectField("complexityWeight", [](AbstractionOptions &o) { o.complexityWeight = -0.1; });
-    expectField("volumeWeight", [](AbstractionOptions &o) { o.volumeWeight = std::numeric_limits<double>::infinity(); });
+    expectField("volumeWeight",
+                [](AbstractionOptions &o) { o.volumeWeight = std::numeric_limits<double>::infinity(); });
     expectField("outlierFraction", [](AbstractionOptions &o) { o.outlierFraction = 0.5; });
     expectField("robustScale", [](AbstractionOptions &o) { o.robustScale = 0.0; });
     expectField("robustScale", [](AbstractionOptions &o) { o.robustScale = std::numeric_limits<double>::quiet_NaN(); });
