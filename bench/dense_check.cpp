@@ -12,11 +12,13 @@
    certification's cost.
 
    Usage: dense_check [--runs N] [--seed S] [--scenes a,b,...] [--planners A,B] [--step RAD] [--time S]
-                      [--certify off|final|all] [--shard K/M] [--verbose]
+                      [--certify off|final|all] [--certify-resolution S] [--certify-margin M] [--shard K/M]
+                      [--verbose]
    A scene name is a file under scenes/ without .yaml (shape_box, confined_cupboard) or under
    scenes/motion_bench_maker/ (table, box, bookshelf_small); default: all of them. OMPL's RNG is seeded once
    (--seed, default 1); runs continue the stream. --shard K/M does every M-th (scene, planner, run) starting at K
-   (0-based), so M processes cover the set between them. Prints one line per colliding trajectory and a Markdown
+   (0-based), so M processes cover the set between them. --certify-resolution and --certify-margin set
+   TrajectoryCertifyOptions::resolution and maxSamplingMargin. Prints one line per colliding trajectory and a Markdown
    table per scene; exit 0 when no certified trajectory collides, 1 otherwise, 2 on bad options. */
 
 #include <algorithm>
@@ -26,6 +28,7 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -86,6 +89,15 @@ namespace
         std::sort(own.begin(), own.end());
         out.insert(out.end(), own.begin(), own.end());
         return out;
+    }
+
+    /** Resident set size of this process (MB), for the --verbose progress lines. */
+    long rssMegabytes()
+    {
+        std::ifstream statm("/proc/self/statm");
+        long size = 0, resident = 0;
+        statm >> size >> resident;
+        return resident * 4096 / (1024 * 1024);
     }
 
     double median(std::vector<double> v)
@@ -220,6 +232,7 @@ int main(int argc, char **argv)
     bool verbose = false;
     std::vector<std::string> scenes, planners = {"BiGraspRRT"};
     CertifyMode certify = CertifyMode::Final;
+    TrajectoryCertifyOptions certifyOptions;
     try
     {
         for (int i = 1; i < argc; ++i)
@@ -244,6 +257,10 @@ int main(int argc, char **argv)
                 timeLimit = std::stod(value());
             else if (a == "--certify")
                 certify = parseCertifyMode(value());
+            else if (a == "--certify-resolution")
+                certifyOptions.resolution = std::stod(value());
+            else if (a == "--certify-margin")
+                certifyOptions.maxSamplingMargin = std::stod(value());
             else if (a == "--shard")
             {
                 const std::string s = value();
@@ -260,6 +277,8 @@ int main(int argc, char **argv)
         }
         if (runs < 1 || seed < 1 || !(step > 0.0) || !(timeLimit > 0.0) || shards < 1 || shard < 0 || shard >= shards)
             throwError("bad values: --runs >= 1, --seed >= 1, --step > 0, --time > 0, --shard K/M with 0 <= K < M");
+        certifyOptions.minChord = std::min(certifyOptions.minChord, certifyOptions.resolution);
+        certifyOptions.validate();
         if (scenes.empty())
             scenes = allScenes();
         for (const std::string &s : scenes)
@@ -299,9 +318,14 @@ int main(int argc, char **argv)
                 o.planner = planner;
                 ExecutionOptions e;
                 e.certify = certify;
+                e.certifyOptions = certifyOptions;
                 const PlanRecord rec = runPlan(o, e);
                 ++s.runs;
                 ++total;
+                if (verbose)
+                    std::cerr << sceneName << " " << planner << " run " << r << ": " << (rec.success ? "ok" : rec.reason)
+                              << ", " << rec.trajectory.points.size() << " samples, " << rec.executionDuration
+                              << " s, rss " << rssMegabytes() << " MB\n";
                 if (!rec.success)
                     continue;
                 ++s.solved;

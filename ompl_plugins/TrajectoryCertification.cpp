@@ -15,6 +15,10 @@ namespace ompl_grasp
         certify.validate();
         if (!(resolution > 0.0) || !std::isfinite(resolution))
             throwError("TrajectoryCertifyOptions.resolution must be finite and > 0 (s), got ", resolution);
+        if (!(maxSamplingMargin > 0.0) || !std::isfinite(maxSamplingMargin))
+            throwError("TrajectoryCertifyOptions.maxSamplingMargin must be finite and > 0 (m), got ", maxSamplingMargin);
+        if (!(minChord > 0.0) || !std::isfinite(minChord) || minChord > resolution)
+            throwError("TrajectoryCertifyOptions.minChord must be finite, > 0 and <= resolution (s), got ", minChord);
         if (!(supportRelease >= 0.0) || !std::isfinite(supportRelease))
             throwError("TrajectoryCertifyOptions.supportRelease must be finite and >= 0 (m), got ", supportRelease);
     }
@@ -67,14 +71,10 @@ namespace ompl_grasp
         const double objectRadius =
             object.primitives.empty() ? 0.0 : boundingRadius(object.primitives[0].shape);
 
-        // the sampling bound: max_j |acc_j| over the pieces, dt^2 / 8, times the reach from each axis
-        ArmVector acc = ArmVector::Zero();
-        for (const TrajectoryPiece &p : trajectory.pieces)
-            acc = acc.cwiseMax(p.acc.cwiseAbs());
-        const double dt = options.resolution;
-        out.margin = reachBound(model, *scene, objectRadius) * acc.sum() * dt * dt / 8.0;
-        CertifyOptions co = options.certify;
-        co.safetyMargin += out.margin;
+        // a chord's sampling bound: sum_j |acc_j| dt^2 / 8 in joint space (one piece, constant accelerations) times
+        // the reach from each axis
+        const double reach = reachBound(model, *scene, objectRadius);
+        const CertifyOptions co = options.certify;
 
         const auto si = problem.spaceInformation();
         const Eigen::VectorXd &travel = problem.validityChecker()->handConfiguration();
@@ -101,23 +101,42 @@ namespace ompl_grasp
         armForwardKinematics(model, rd, grasp.graspState);
         const double zGrasp = framePose(rd, model.graspFrame()).translation().z();
 
+        std::size_t piece = 0;  // pieces are in time order: the first one not ended before the chord's start
         for (const TrajectoryPhase &phase : trajectory.phases)
         {
-            const double T = phase.end - phase.start;
-            const int n = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
-            if (!(T > 0.0))
+            if (!(phase.end - phase.start > 0.0))
                 continue;
             const Carry carry = carryOf(phase.name);
             ArmVector qa = trajectory.sample(phase.start);
             Eigen::VectorXd ha = trajectory.sampleHand(phase.start);
-            for (int i = 1; i <= n; ++i)
+            for (double ta = phase.start; ta < phase.end - 1e-12;)
             {
-                const double ta = phase.start + T * (i - 1) / n, tb = phase.start + T * i / n;
+                // the chord ends at the piece's end, the phase's end, resolution, or where its bound reaches
+                // maxSamplingMargin, whichever comes first
+                while (piece + 1 < trajectory.pieces.size() && trajectory.pieces[piece].t1 <= ta + 1e-12)
+                    ++piece;
+                double tb = std::min(phase.end, ta + options.resolution);
+                double accSum = 0.0;
+                if (piece < trajectory.pieces.size())
+                {
+                    const TrajectoryPiece &p = trajectory.pieces[piece];
+                    if (p.t1 > ta + 1e-12)
+                        tb = std::min(tb, p.t1);
+                    accSum = p.acc.cwiseAbs().sum();
+                }
+                if (accSum * reach > 0.0)
+                    tb = std::min(tb, ta + std::max(options.minChord,
+                                                    std::sqrt(8.0 * options.maxSamplingMargin / (reach * accSum))));
+                const double dt = tb - ta;
+                const double margin = reach * accSum * dt * dt / 8.0;
+                out.margin = std::max(out.margin, margin);
+                CertifyOptions chord = co;
+                chord.safetyMargin += margin;
                 const ArmVector qb = trajectory.sample(tb);
                 const Eigen::VectorXd hb = trajectory.sampleHand(tb);
                 ++out.segments;
                 SegmentCertificate c;
-                const CertifiedMotionValidator *v = &free;
+                CertifiedMotionValidator *v = &free;
                 if (carry == Carry::Close)
                     v = &closing;
                 else if (carry == Carry::Held)
@@ -128,6 +147,7 @@ namespace ompl_grasp
                     if (early)
                     {
                         // the object may still touch its support: robot and object checked separately
+                        robotHeld.setOptions(chord);
                         c = robotHeld.certifyMovingHand(qa, qb, ha, hb);
                         v = &carriedOff;
                     }
@@ -135,7 +155,10 @@ namespace ompl_grasp
                         v = &carried;
                 }
                 if (c.certified())
+                {
+                    v->setOptions(chord);
                     c = v->certifyMovingHand(qa, qb, ha, hb);
+                }
                 if (!c.certified())
                 {
                     std::ostringstream os;
@@ -148,6 +171,7 @@ namespace ompl_grasp
                 }
                 qa = qb;
                 ha = hb;
+                ta = tb;
             }
         }
         out.certified = true;

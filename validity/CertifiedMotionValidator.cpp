@@ -152,6 +152,8 @@ namespace ompl_grasp
             throwError("CertifyOptions::safetyMargin must be a finite value >= 0 (m), got ", safetyMargin);
         if (!std::isfinite(minStep) || !(minStep > 0.0))
             throwError("CertifyOptions::minStep must be a finite value > 0 (rad), got ", minStep);
+        if (maxSplits < 1)
+            throwError("CertifyOptions::maxSplits must be >= 1, got ", maxSplits);
     }
 
     const char *certifyStatusName(CertifyStatus status)
@@ -1184,6 +1186,7 @@ namespace ompl_grasp
         // Depth first, left piece first: when a piece [a, b] fails, [0, a] is proven and every pair that is not
         // covered on [a, b] is free on [a, a + its reach from a].
         Workspace::Interval failed{-1, -1, 0, 0};
+        std::size_t splits = 0;  // pieces split so far (options_.maxSplits bounds the work and the stack)
         while (!ws.stack.empty())
         {
             const Workspace::Interval iv = ws.stack.back();
@@ -1254,7 +1257,7 @@ namespace ompl_grasp
                 }
             }
             if (out.status == CertifyStatus::Certified && static_cast<int>(ws.pairStack.size()) > ubegin &&
-                len <= minLen)
+                (len <= minLen || ++splits > options_.maxSplits))
                 fail(CertifyStatus::MinStepReached, na.t, ws.pairStack[ubegin]);
             if (out.status != CertifyStatus::Certified)
             {

@@ -499,7 +499,7 @@ namespace ompl_grasp
             ex.ok = true;
             if (options.certify != CertifyMode::Off)
             {
-                const TrajectoryCertificate c = certifyTrajectory(problem, grasp, ex.trajectory);
+                const TrajectoryCertificate c = certifyTrajectory(problem, grasp, ex.trajectory, options.certifyOptions);
                 ex.certified = c.certified && ex.liftOk;
                 ex.certifyTime = c.seconds;
                 ex.certifyNote = !c.certified ? "not certified: " + c.reason

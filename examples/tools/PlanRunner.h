@@ -11,6 +11,8 @@
 
 #include <ompl/base/Planner.h>
 
+#include <ompl_grasp/ompl_plugins/TrajectoryCertification.h>
+
 #include "tools/PlanRecord.h"
 
 namespace ompl_grasp
@@ -94,6 +96,7 @@ namespace ompl_grasp
         struct ExecutionOptions
         {
             CertifyMode certify = CertifyMode::Final;   ///< see CertifyMode
+            TrajectoryCertifyOptions certifyOptions;     ///< of certifyTrajectory() (chords, margins)
             double liftHeight = 0.1;                    ///< m, vertical (world +z) lift of the grasp frame
             double dt = 0.01;                           ///< s, trajectory sampling period
             double handSpeed = kBarrettHandCloseSpeed;  ///< rad/s, finger motor speed (proximal joint)

@@ -38,6 +38,12 @@ TEST(CertifyExecution, ModesParseAndBadOnesAreErrors)
     TrajectoryCertifyOptions o;
     o.resolution = 0.0;
     EXPECT_ERROR_MATCHES(o.validate(), "TrajectoryCertifyOptions.resolution");
+    o = TrajectoryCertifyOptions{};
+    o.maxSamplingMargin = -1e-3;
+    EXPECT_ERROR_MATCHES(o.validate(), "TrajectoryCertifyOptions.maxSamplingMargin");
+    o = TrajectoryCertifyOptions{};
+    o.minChord = 2.0 * o.resolution;
+    EXPECT_ERROR_MATCHES(o.validate(), "TrajectoryCertifyOptions.minChord");
 }
 
 TEST(CertifyExecution, TablePlanIsCertifiedAndSaysSo)

@@ -281,6 +281,9 @@ TEST(CertifyOptions, RejectsBadValuesNamingTheField)
     EXPECT_ERROR_MATCHES(o.validate(), "minStep");
     o.minStep = std::numeric_limits<double>::infinity();
     EXPECT_ERROR_MATCHES(o.validate(), "minStep");
+    o.minStep = 1e-6;
+    o.maxSplits = 0;
+    EXPECT_ERROR_MATCHES(o.validate(), "maxSplits");
 
     World w({});
     CertifyOptions bad;
@@ -732,6 +735,11 @@ TEST(CertifiedMotionValidator, MinStepEndsTheProofAsNotCertified)
     EXPECT_GE(c.failureTime, 0.0);
     EXPECT_LE(c.lastValid, c.failureTime + 1e-12);
     EXPECT_EQ(c.object, 0);
+    // the split budget ends a proof that needs more pieces the same way, whatever the min step
+    CertifyOptions budget;
+    budget.maxSplits = 3;
+    CertifiedMotionValidator few(w.si, *w.checker, budget);
+    EXPECT_EQ(few.certify(q0, q1).status, CertifyStatus::MinStepReached);
     // the margin: 1 mm is more than the segment keeps
     CertifyOptions wide;
     wide.safetyMargin = 1e-3;

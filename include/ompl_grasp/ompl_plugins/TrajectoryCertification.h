@@ -16,8 +16,13 @@ namespace ompl_grasp
     {
         /** \brief Of the segment proofs; safetyMargin is raised by the sampling bound (see certifyTrajectory()). */
         CertifyOptions certify;
-        /** \brief Time (s, > 0) between the certified samples of the exact trajectory. */
-        double resolution = 0.002;
+        /** \brief Longest chord (s, > 0): time between two certified samples of the exact trajectory. */
+        double resolution = 0.05;
+        /** \brief Largest sampling bound (m, > 0) of a chord: accelerating pieces get chords short enough that the
+            curve stays within this of the chord (constant-velocity pieces are straight in joint space). */
+        double maxSamplingMargin = 0.0005;
+        /** \brief Shortest chord (s, > 0, <= resolution), whatever its sampling bound. */
+        double minChord = 0.001;
         /** \brief The held object's supports are ignored until it has risen this far (m, >= 0) above
             AttachedObject::supportDepth, like PostGraspOptions::supportRelease (the robot is still checked against
             them). */
@@ -34,16 +39,17 @@ namespace ompl_grasp
         std::string phase;        ///< phase of the failed segment ("" when certified)
         double failureTime = -1;  ///< s, start of the failed segment
         std::size_t segments = 0; ///< segments certified (or tried)
-        double margin = 0.0;      ///< m, the sampling bound added to the safety margin
+        double margin = 0.0;      ///< m, the largest sampling bound added to a chord's safety margin
         double seconds = 0.0;     ///< wall time
     };
 
     /** \brief Prove \a trajectory (of a solution of \a problem ending in \a grasp) collision-free between every pair of
-        consecutive samples taken every options.resolution seconds of the exact trajectory (Trajectory::sample, the
-        pieces; phase boundaries are samples). Each segment joins two samples straight in arm and hand space, the hand
-        moving with the arm (CertifiedMotionValidator::certifyMovingHand). The exact curve departs from that chord by
-        at most |acc_j| dt^2 / 8 per joint (constant acceleration in every piece); that bound times the robot's
-        reach is added to the safety margin, so a certified chord proves the curve. Phases: transfer, preshape and
+        consecutive samples of the exact trajectory (Trajectory::sample; piece and phase boundaries are samples, and
+        no two are more than options.resolution apart). Each chord joins two samples straight in arm and hand space,
+        the hand moving with the arm (CertifiedMotionValidator::certifyMovingHand). Within one piece the exact curve
+        departs from its chord by at most sum_j |acc_j| dt^2 / 8 in joint space (constant accelerations; the hand is
+        linear in time); that bound times the robot's reach is added to the chord's safety margin, so a certified
+        chord proves the curve, and chords are cut short enough to keep it <= options.maxSamplingMargin. Phases: transfer, preshape and
         approach against the whole scene; close with the hand allowed to touch the target; lift, retreat and raise
         with the target attached to the grasp frame (checked against every other object; its supports only once it
         has risen supportRelease) and the robot checked against everything but the target. Stops at the first

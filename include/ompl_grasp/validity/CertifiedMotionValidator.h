@@ -32,6 +32,10 @@ namespace ompl_grasp
             to; a piece that is still not covered at this length ends the proof as "not certified: min step
             reached" (the segment is then rejected, never accepted). */
         double minStep = 1e-6;
+        /** \brief Most pieces one segment's proof may split (>= 1): a segment that grazes an obstacle over a long
+            stretch would otherwise need millions (and the memory for them); beyond this it ends as "not certified:
+            min step reached" too. */
+        std::size_t maxSplits = 20000;
 
         /** \brief Throws ompl_grasp::Error naming the field for a negative or non-finite safetyMargin or a minStep
             that is not a finite value > 0. */
@@ -55,7 +59,7 @@ namespace ompl_grasp
         Certified,       ///< every point of the segment is proven free (with the safety margin)
         Collision,       ///< a configuration on the segment collides (FCL's GJK finds a pair intersecting)
         MarginViolated,  ///< a configuration on the segment is closer than the safety margin, without touching
-        MinStepReached,  ///< not certified: a piece of minStep could not be covered (e.g. a grazing contact)
+        MinStepReached,  ///< not certified: a piece of minStep (or the maxSplits-th piece) could not be covered (a graze)
         InvalidState     ///< an end state is outside the joint limits or not finite
     };
 
