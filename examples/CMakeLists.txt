@@ -31,7 +31,12 @@ foreach(tool ompl_grasp_plan ompl_grasp_benchmark)
   target_compile_options(${tool} PRIVATE -Wall -Wextra)
   set_target_properties(${tool} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endforeach()
-install(TARGETS ompl_grasp_plan ompl_grasp_benchmark RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# ompl_grasp_abstract: a mesh or point cloud into primitives (ObjectAbstractor)
+add_executable(ompl_grasp_abstract ompl_grasp_abstract.cpp)
+target_link_libraries(ompl_grasp_abstract PRIVATE ompl_grasp::ompl_grasp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(ompl_grasp_abstract PRIVATE -Wall -Wextra)
+set_target_properties(ompl_grasp_abstract PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS ompl_grasp_plan ompl_grasp_benchmark ompl_grasp_abstract RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Short examples: one per primitive shape, and adding GraspGoalRegion to an existing SimpleSetup.
 foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone shape_truncated_cone

@@ -10,7 +10,8 @@
 #include "ompl_grasp/ompl_plugins/TrajectoryCertification.h"
 #include "tools/JsonWriter.h"
 #include "tools/PlanRunner.h"
-#include "../bundled_scenes.h"
+#include "ompl_grasp/validity/AttachedObject.h"
+#include "../confined_scenes.h"
 
 using namespace ompl_grasp;
 using namespace ompl_grasp::tools;
@@ -108,4 +109,51 @@ TEST(CertifyExecution, AThinPlateOnTheTransferIsFound)
     EXPECT_NE(c.reason.find("plate"), std::string::npos) << c.reason;
     // the unchanged scene certifies the same trajectory
     EXPECT_TRUE(certifyTrajectory(problem, g, ex.trajectory).certified);
+}
+
+TEST(CertifyExecution, ShelfPickNeverDrivesTheHeldCanThroughABoard)
+{
+    // 7 cm above the can: every trajectory sample after the close, with the can attached, is free of the boards
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(4);
+    PlanOptions o = tableOptions();
+    o.scene = ompl_grasp_test::shelfScene(0.07);
+    for (int run = 0; run < 3; ++run)
+    {
+        const PlanRecord r = runPlan(o);
+        ASSERT_TRUE(r.success) << r.reason;
+        EXPECT_TRUE(r.certified) << r.certifyNote;
+        ASSERT_NE(r.trajectory.findPhase("retreat"), nullptr);
+        GraspProblem problem(makeProblemConfig(o));
+        const auto held = problem.collisionScene()->withObjectMode("Can", ObjectMode::Ignored);
+        CollisionData cd(*held);
+        const AttachedObject can = attachObject(*held, cd, held->objectIndex("Can"),
+                                                static_cast<int>(problem.robotModel()->graspFrame()),
+                                                r.grasp.graspState, r.grasp.handJoints);
+        const double z0 = can.geometryPose(0, can.X_WL).translation().z();
+        double zEnd = z0, xEnd = 0.0;
+        int checked = 0;
+        for (const char *name : {"lift", "retreat", "raise"})
+        {
+            const TrajectoryPhase *phase = r.trajectory.findPhase(name);
+            if (phase == nullptr)
+                continue;
+            for (const TrajectoryPoint &pt : r.trajectory.points)
+            {
+                if (pt.t < phase->start || pt.t > phase->end)
+                    continue;
+                updateRobotGeometry(*held, cd, pt.q, pt.hand);
+                const Eigen::Vector3d p = can.geometryPose(0, cd.robot.X_WL[can.link]).translation();
+                CollisionReport report;
+                EXPECT_FALSE(inCollisionHolding(*held, cd, can, pt.q, pt.hand, p.z() - z0 >= 0.005, &report))
+                    << name << " at t = " << pt.t << ": " << report.describe(*held);
+                zEnd = p.z();
+                xEnd = p.x();
+                ++checked;
+            }
+        }
+        EXPECT_GT(checked, 10);
+        EXPECT_LT(xEnd, 0.4 - 0.03);     // out of the shelf (its front at x = 0.4)
+        EXPECT_NEAR(zEnd, z0 + 0.1, 0.01);  // and raised 0.1 m
+    }
 }
