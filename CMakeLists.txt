@@ -33,6 +33,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Qhull REQUIRED)
+find_package(assimp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 
@@ -41,6 +42,8 @@ set(OMPL_GRASP_SOURCES
   state_spaces/IkSolver.cpp
   state_spaces/ArmStateSpace.cpp
   validity/Shape.cpp
+  validity/Mesh.cpp
+  validity/PointCloud.cpp
   validity/Scene.cpp
   validity/CollisionScene.cpp
   validity/ArmValidityChecker.cpp
@@ -91,7 +94,7 @@ target_include_directories(ompl_grasp
 target_include_directories(ompl_grasp SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_link_libraries(ompl_grasp
   PUBLIC ${OMPL_LIBRARIES} fcl Eigen3::Eigen
-  PRIVATE ${urdfdom_LIBRARIES} yaml-cpp Qhull::qhull_r PkgConfig::CLP)
+  PRIVATE ${urdfdom_LIBRARIES} yaml-cpp Qhull::qhull_r PkgConfig::CLP assimp::assimp)
 target_include_directories(ompl_grasp SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 # ---- install and package config (build tree and install tree) ----

@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev libfcl-dev libccd-dev
   liburdfdom-dev liburdfdom-tools
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  coinor-libclp-dev libqhull-dev libyaml-cpp-dev
+  coinor-libclp-dev libqhull-dev libyaml-cpp-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev
   libmujoco-dev libjs-three chromium
