@@ -35,6 +35,7 @@ namespace ompl_grasp
                 throwError("GraspGoalRegion: unknown target object '", target, "' (scene objects: ", known.str(), ")");
             }
             const SceneObject &o = scene->objects()[i];
+            requirePrimitiveTarget(o, "GraspGoalRegion");
             if (o.primitives.size() != 1)
                 throwError("GraspGoalRegion: target '", target, "' must be a single primitive, it has ",
                            o.primitives.size(), " primitives");

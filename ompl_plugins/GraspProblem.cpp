@@ -23,7 +23,8 @@ namespace ompl_grasp
             target = *scene_.target;
         }
         config_.target = target;
-        scene_.object(target);  // throws "unknown object id" naming the known ones
+        // throws "unknown object id" naming the known ones, then for a mesh or plane target
+        requirePrimitiveTarget(scene_.object(target), config_.scene);
 
         RobotModelOptions ro;
         if (config_.basePose)

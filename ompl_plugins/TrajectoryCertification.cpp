@@ -64,6 +64,7 @@ namespace ompl_grasp
         const CollisionScenePtr &scene = problem.collisionScene();
         const std::string &target = problem.config().target;
         const SceneObject &object = scene->objects()[scene->objectIndex(target)];
+        requirePrimitiveTarget(object, "certifyTrajectory");  // the held object is carried as its primitives
         const double objectRadius =
             object.primitives.empty() ? 0.0 : boundingRadius(object.primitives[0].shape);
 

@@ -16,6 +16,7 @@ ompl_grasp_add_test(test_state_spaces
 ompl_grasp_add_test(test_validity
   validity/test_collision.cpp
   validity/test_scene.cpp
+  validity/test_mesh.cpp
   validity/test_hand.cpp
   validity/test_grasp_quality.cpp
   validity/test_grasp_quality_fastlp.cpp)
@@ -34,7 +35,8 @@ ompl_grasp_add_test(test_ompl_plugins
   ompl_plugins/test_time_parameterization.cpp
   ompl_plugins/test_path_shortcut.cpp
   ompl_plugins/test_planners.cpp
-  ompl_plugins/test_problem_start.cpp)
+  ompl_plugins/test_problem_start.cpp
+  ompl_plugins/test_mesh_planning.cpp)
 
 # scripts/run-benchmarks.sh rejects bad run counts before building anything
 add_test(NAME run_benchmarks_bad_arguments

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 #include <ompl/util/RandomNumbers.h>
@@ -160,14 +162,79 @@ namespace ompl_grasp
                 robotGeometries_.push_back(g);
             }
         for (std::size_t o = 0; o < objects_.size(); ++o)
-            for (const auto &p : objects_[o].primitives)
+        {
+            std::vector<ObjectGeometry> parts;
+            for (std::size_t k = 0; k < objects_[o].primitives.size(); ++k)
             {
+                const ScenePrimitive &p = objects_[o].primitives[k];
                 ObjectGeometry g;
-                g.object = static_cast<int>(o);
+                g.kind = ObjectGeometryKind::Primitive;
+                g.part = static_cast<int>(k);
                 g.shape = p.shape;
                 g.X_WS = p.X_WS;
                 g.geometry = createCollisionGeometry(p.shape);
-                g.halfExtents = shapeHalfExtents(p.shape);
+                parts.push_back(g);
+            }
+            for (std::size_t k = 0; k < objects_[o].meshes.size(); ++k)
+            {
+                const SceneMesh &m = objects_[o].meshes[k];
+                if (!m.mesh || m.mesh->triangles.empty())
+                    throwError("CollisionScene: object '", objects_[o].id, "' mesh ", k, " is empty");
+                // S: the mesh frame moved to the centre of the mesh's bounding box, so the box about S bounds it
+                Eigen::Vector3d lo = m.mesh->vertices.front(), hi = lo;
+                for (const Eigen::Vector3d &v : m.mesh->vertices)
+                {
+                    lo = lo.cwiseMin(v);
+                    hi = hi.cwiseMax(v);
+                }
+                const Eigen::Vector3d centre = (lo + hi) / 2.0;
+                // a flat mesh (a single quad) has a zero extent: keep the box valid
+                const Eigen::Vector3d size = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-9));
+                ObjectGeometry g;
+                g.kind = ObjectGeometryKind::Mesh;
+                g.part = static_cast<int>(k);
+                g.shape = ShapeSpec{ShapeType::Box, {size.x(), size.y(), size.z()}};
+                g.X_WS = m.X_WM * Eigen::Translation3d(centre);
+                auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSS<double>>>();
+                std::vector<Eigen::Vector3d> vertices;
+                vertices.reserve(m.mesh->vertices.size());
+                for (const Eigen::Vector3d &v : m.mesh->vertices)
+                    vertices.push_back(v - centre);
+                std::vector<fcl::Triangle> triangles;
+                triangles.reserve(m.mesh->triangles.size());
+                for (const Eigen::Vector3i &t : m.mesh->triangles)
+                    triangles.emplace_back(t[0], t[1], t[2]);
+                if (bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size())) !=
+                        fcl::BVH_OK ||
+                    bvh->addSubModel(vertices, triangles) != fcl::BVH_OK || bvh->endModel() != fcl::BVH_OK)
+                    throwError("CollisionScene: object '", objects_[o].id, "' mesh ", k,
+                               ": FCL could not build its bounding volume hierarchy");
+                g.geometry = bvh;
+                parts.push_back(g);
+            }
+            for (std::size_t k = 0; k < objects_[o].planes.size(); ++k)
+            {
+                const ScenePlane &pl = objects_[o].planes[k];
+                const Eigen::Vector3d nP = pl.coef.head<3>().normalized();
+                const double d = pl.coef[3] / pl.coef.head<3>().norm();
+                const Eigen::Vector3d n = pl.X_WP.linear() * nP;   // outward normal in W
+                const Eigen::Vector3d p0 = pl.X_WP * (-d * nP);     // point of the plane
+                // the plane's point nearest the world origin, so the slab is centred under the workspace
+                const Eigen::Vector3d foot = n * n.dot(p0);
+                ObjectGeometry g;
+                g.kind = ObjectGeometryKind::Plane;
+                g.part = static_cast<int>(k);
+                g.shape = ShapeSpec{ShapeType::Box, {kPlaneSlabWidth, kPlaneSlabWidth, kPlaneSlabDepth}};
+                g.X_WS = Eigen::Isometry3d::Identity();
+                g.X_WS.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+                g.X_WS.translation() = foot - n * (kPlaneSlabDepth / 2.0);
+                g.geometry = createCollisionGeometry(g.shape);
+                parts.push_back(g);
+            }
+            for (ObjectGeometry &g : parts)
+            {
+                g.object = static_cast<int>(o);
+                g.halfExtents = shapeHalfExtents(g.shape);
                 g.geometry->computeLocalAABB();
                 const fcl::AABB<double> &local = g.geometry->aabb_local;
                 g.aabb = fcl::AABB<double>(g.X_WS * local.min_, g.X_WS * local.min_);
@@ -180,6 +247,7 @@ namespace ompl_grasp
                 }
                 objectGeometries_.push_back(g);
             }
+        }
         computeSelfPairs(options);
     }
 

@@ -91,7 +91,7 @@ namespace ompl_grasp
         class SceneReader
         {
         public:
-            explicit SceneReader(std::string source) : source_(std::move(source))
+            SceneReader(std::string source, std::string baseDir) : source_(std::move(source)), baseDir_(std::move(baseDir))
             {
             }
 
@@ -111,7 +111,7 @@ namespace ompl_grasp
                 requireMap(world, "world");
                 checkKeys(world, "world", {"collision_objects", "octomap"});
                 if (present(world["octomap"]))
-                    fail("world.octomap", "octomaps are not supported (primitives only)");
+                    fail("world.octomap", "octomaps are not supported (primitives, meshes and planes are)");
 
                 const YAML::Node objects = world["collision_objects"];
                 const std::string objectsPath = "world.collision_objects";
@@ -289,13 +289,6 @@ namespace ompl_grasp
                          "', the world frame, is supported)");
             }
 
-            void rejectNonEmpty(const YAML::Node &object, const char *key, const std::string &path) const
-            {
-                const YAML::Node n = object[key];
-                if (present(n) && !(n.IsSequence() && n.size() == 0))
-                    fail(path + "." + key, "not supported (only primitives are)");
-            }
-
             ScenePrimitive readPrimitive(const YAML::Node &node, const std::string &path) const
             {
                 requireMap(node, path);
@@ -319,8 +312,6 @@ namespace ompl_grasp
                 SceneObject object;
                 object.id = readString(node["id"], path + ".id");
                 checkFrame(node["header"], path + ".header");
-                for (const char *key : {"meshes", "mesh_poses", "planes", "plane_poses"})
-                    rejectNonEmpty(node, key, path);
                 const YAML::Node operation = node["operation"];
                 if (present(operation))
                 {
@@ -334,24 +325,163 @@ namespace ompl_grasp
                 if (present(node["pose"]))
                     X_WO = readPose(node["pose"], path + ".pose");
 
-                const YAML::Node primitives = node["primitives"];
-                const YAML::Node poses = node["primitive_poses"];
-                const std::string primsPath = path + ".primitives";
-                const std::string posesPath = path + ".primitive_poses";
-                requireSequence(primitives, primsPath);
-                if (primitives.size() == 0)
-                    fail(primsPath, "must contain at least one primitive");
-                requireSequence(poses, posesPath);
-                if (poses.size() != primitives.size())
-                    fail(posesPath, "expected ", primitives.size(), " poses (one per primitive), got ", poses.size());
-
-                for (std::size_t j = 0; j < primitives.size(); ++j)
+                const std::size_t primitiveCount = countShapes(node, "primitives", "primitive_poses", "primitive", path);
+                const std::size_t meshCount = countShapes(node, "meshes", "mesh_poses", "mesh", path);
+                const std::size_t planeCount = countShapes(node, "planes", "plane_poses", "plane", path);
+                if (primitiveCount + meshCount + planeCount == 0)
+                    fail(path, "must contain at least one primitive, mesh or plane (primitives, meshes, planes)");
+                for (std::size_t j = 0; j < primitiveCount; ++j)
                 {
-                    ScenePrimitive primitive = readPrimitive(primitives[j], indexed(primsPath, j));
-                    primitive.X_WS = X_WO * readPose(poses[j], indexed(posesPath, j));
+                    ScenePrimitive primitive = readPrimitive(node["primitives"][j], indexed(path + ".primitives", j));
+                    primitive.X_WS = X_WO * readPose(node["primitive_poses"][j], indexed(path + ".primitive_poses", j));
                     object.primitives.push_back(std::move(primitive));
                 }
+                for (std::size_t j = 0; j < meshCount; ++j)
+                {
+                    SceneMesh mesh = readMesh(node["meshes"][j], indexed(path + ".meshes", j));
+                    mesh.X_WM = X_WO * readPose(node["mesh_poses"][j], indexed(path + ".mesh_poses", j));
+                    object.meshes.push_back(std::move(mesh));
+                }
+                for (std::size_t j = 0; j < planeCount; ++j)
+                {
+                    ScenePlane plane = readPlane(node["planes"][j], indexed(path + ".planes", j));
+                    plane.X_WP = X_WO * readPose(node["plane_poses"][j], indexed(path + ".plane_poses", j));
+                    object.planes.push_back(plane);
+                }
                 return object;
+            }
+
+            /// Number of shapes under \a key (absent or empty: 0), checking that \a posesKey has one pose each.
+            std::size_t countShapes(const YAML::Node &node, const char *key, const char *posesKey,
+                                    const char *singular, const std::string &path) const
+            {
+                const YAML::Node shapes = node[key];
+                const YAML::Node poses = node[posesKey];
+                const std::string shapesPath = path + "." + key;
+                const std::string posesPath = path + "." + posesKey;
+                std::size_t n = 0;
+                if (present(shapes))
+                {
+                    requireSequence(shapes, shapesPath);
+                    n = shapes.size();
+                }
+                std::size_t m = 0;
+                if (present(poses))
+                {
+                    requireSequence(poses, posesPath);
+                    m = poses.size();
+                }
+                // an empty list (MoveIt writes them) counts as absent
+                if (n > 0 && !present(poses))
+                    fail(posesPath, "missing");
+                if (m > 0 && !present(shapes))
+                    fail(shapesPath, "missing");
+                if (n != m)
+                    fail(posesPath, "expected ", n, " poses (one per ", singular, "), got ", m);
+                return n;
+            }
+
+            int readIndex(const YAML::Node &node, const std::string &path) const
+            {
+                const double v = readFinite(node, path);
+                if (v != std::floor(v) || v < 0 || v > 2147483647.0)
+                    fail(path, "expected a vertex index (integer >= 0), got ", v);
+                return static_cast<int>(v);
+            }
+
+            /// MoveIt's inline shape_msgs/Mesh ({vertices, triangles}) or our {mesh_file, scale}.
+            SceneMesh readMesh(const YAML::Node &node, const std::string &path) const
+            {
+                requireMap(node, path);
+                checkKeys(node, path, {"vertices", "triangles", "mesh_file", "scale"});
+                SceneMesh out;
+                const bool file = present(node["mesh_file"]);
+                if (file)
+                {
+                    if (present(node["vertices"]) || present(node["triangles"]))
+                        fail(path, "give either mesh_file or vertices and triangles, not both");
+                    if (present(node["scale"]))
+                    {
+                        const std::vector<double> s =
+                            readFiniteNumbers(node["scale"], path + ".scale", 3, "[sx, sy, sz]");
+                        out.scale = Eigen::Vector3d(s[0], s[1], s[2]);
+                        if (!(out.scale.minCoeff() > 0.0))
+                            fail(path + ".scale", "every component must be > 0, got [", s[0], ", ", s[1], ", ", s[2],
+                                 "]");
+                    }
+                    const std::string name = readString(node["mesh_file"], path + ".mesh_file");
+                    std::filesystem::path p(name);
+                    if (p.is_relative() && !baseDir_.empty())
+                        p = std::filesystem::path(baseDir_) / p;
+                    out.sourceFile = p.lexically_normal().string();
+                    try
+                    {
+                        out.mesh = std::make_shared<const TriangleMesh>(loadMeshFile(out.sourceFile, out.scale));
+                    }
+                    catch (const Error &e)
+                    {
+                        fail(path + ".mesh_file", e.what());
+                    }
+                    return out;
+                }
+                if (present(node["scale"]))
+                    fail(path + ".scale", "only allowed with mesh_file");
+                const YAML::Node vertices = node["vertices"];
+                const YAML::Node triangles = node["triangles"];
+                requireSequence(vertices, path + ".vertices");
+                requireSequence(triangles, path + ".triangles");
+                if (triangles.size() > kMaxMeshTriangles)
+                    fail(path + ".triangles", triangles.size(), " triangles, more than the limit ", kMaxMeshTriangles);
+                TriangleMesh mesh;
+                mesh.vertices.reserve(vertices.size());
+                for (std::size_t i = 0; i < vertices.size(); ++i)
+                {
+                    const std::vector<double> v =
+                        readComponents(vertices[i], indexed(path + ".vertices", i), {"x", "y", "z"}, "[x, y, z]");
+                    mesh.vertices.emplace_back(v[0], v[1], v[2]);
+                }
+                mesh.triangles.reserve(triangles.size());
+                for (std::size_t t = 0; t < triangles.size(); ++t)
+                {
+                    const std::string tPath = indexed(path + ".triangles", t);
+                    YAML::Node indices = triangles[t];
+                    std::string iPath = tPath;
+                    if (indices.IsDefined() && indices.IsMap())
+                    {
+                        checkKeys(indices, tPath, {"vertex_indices"});
+                        indices = indices["vertex_indices"];
+                        iPath = tPath + ".vertex_indices";
+                    }
+                    requireSequence(indices, iPath, "a sequence of 3 vertex indices");
+                    if (indices.size() != 3)
+                        fail(iPath, "expected 3 vertex indices, got ", indices.size());
+                    Eigen::Vector3i tri;
+                    for (int k = 0; k < 3; ++k)
+                    {
+                        tri[k] = readIndex(indices[k], indexed(iPath, k));
+                        if (tri[k] >= static_cast<int>(vertices.size()))
+                            fail(indexed(iPath, k), "vertex index ", tri[k], " out of range (", vertices.size(),
+                                 " vertices)");
+                    }
+                    mesh.triangles.push_back(tri);
+                }
+                out.mesh = std::make_shared<const TriangleMesh>(cleanMesh(std::move(mesh), source_ + ": " + path));
+                return out;
+            }
+
+            /// MoveIt's shape_msgs/Plane {coef: [a, b, c, d]}, normalised to a unit normal.
+            ScenePlane readPlane(const YAML::Node &node, const std::string &path) const
+            {
+                requireMap(node, path);
+                checkKeys(node, path, {"coef"});
+                const std::vector<double> c = readFiniteNumbers(node["coef"], path + ".coef", 4, "[a, b, c, d]");
+                ScenePlane plane;
+                plane.coef = Eigen::Vector4d(c[0], c[1], c[2], c[3]);
+                const double n = plane.coef.head<3>().norm();
+                if (!(n > 1e-12))
+                    fail(path + ".coef", "the normal (a, b, c) must not be zero");
+                plane.coef /= n;
+                return plane;
             }
 
             void readProblemBlock(const YAML::Node &block, Scene &scene) const
@@ -380,6 +510,7 @@ namespace ompl_grasp
             }
 
             std::string source_;
+            std::string baseDir_;  ///< directory relative mesh_file paths start from (empty: the working directory)
         };
 
         /// Shortest decimal text that reads back as the same double.
@@ -397,6 +528,20 @@ namespace ompl_grasp
             for (double v : values)
                 out << formatNumber(v);
             out << YAML::EndSeq;
+        }
+
+        void emitPose(YAML::Emitter &out, const Eigen::Isometry3d &X)
+        {
+            const Eigen::Vector3d t = X.translation();
+            Eigen::Quaterniond q(X.rotation());
+            q.normalize();
+            if (q.w() < 0.0)
+                q.coeffs() = -q.coeffs();
+            out << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
+            emitNumbers(out, std::array<double, 3>{t.x(), t.y(), t.z()});
+            out << YAML::Key << "orientation" << YAML::Value;
+            emitNumbers(out, std::array<double, 4>{q.x(), q.y(), q.z(), q.w()});
+            out << YAML::EndMap;
         }
     }  // namespace
 
@@ -424,6 +569,14 @@ namespace ompl_grasp
         return *o;
     }
 
+    void requirePrimitiveTarget(const SceneObject &object, const std::string &who)
+    {
+        if (!object.meshes.empty())
+            throwError(who, ": target '", object.id, "' is a mesh: mesh targets are not supported yet (issue 14)");
+        if (!object.planes.empty())
+            throwError(who, ": target '", object.id, "' is a plane: plane targets are not supported (issue 14)");
+    }
+
     Scene parseScene(const std::string &yamlText, const std::string &sourceName)
     {
         YAML::Node root;
@@ -438,7 +591,7 @@ namespace ompl_grasp
         }
         try
         {
-            return SceneReader(sourceName).read(root);
+            return SceneReader(sourceName, std::filesystem::path(sourceName).parent_path().string()).read(root);
         }
         catch (const YAML::Exception &e)  // not expected: the reader checks node types before use
         {
@@ -484,19 +637,51 @@ namespace ompl_grasp
             out << YAML::EndSeq;
             out << YAML::Key << "primitive_poses" << YAML::Value << YAML::BeginSeq;
             for (const auto &p : object.primitives)
-            {
-                const Eigen::Vector3d t = p.X_WS.translation();
-                Eigen::Quaterniond q(p.X_WS.rotation());
-                q.normalize();
-                if (q.w() < 0.0)
-                    q.coeffs() = -q.coeffs();
-                out << YAML::BeginMap << YAML::Key << "position" << YAML::Value;
-                emitNumbers(out, std::array<double, 3>{t.x(), t.y(), t.z()});
-                out << YAML::Key << "orientation" << YAML::Value;
-                emitNumbers(out, std::array<double, 4>{q.x(), q.y(), q.z(), q.w()});
-                out << YAML::EndMap;
-            }
+                emitPose(out, p.X_WS);
             out << YAML::EndSeq;
+            if (!object.meshes.empty())
+            {
+                out << YAML::Key << "meshes" << YAML::Value << YAML::BeginSeq;
+                for (const auto &m : object.meshes)
+                {
+                    out << YAML::BeginMap << YAML::Key << "vertices" << YAML::Value << YAML::BeginSeq;
+                    for (const Eigen::Vector3d &v : m.mesh->vertices)
+                    {
+                        out << YAML::Flow << YAML::BeginMap;
+                        out << YAML::Key << "x" << YAML::Value << formatNumber(v.x());
+                        out << YAML::Key << "y" << YAML::Value << formatNumber(v.y());
+                        out << YAML::Key << "z" << YAML::Value << formatNumber(v.z());
+                        out << YAML::EndMap;
+                    }
+                    out << YAML::EndSeq << YAML::Key << "triangles" << YAML::Value << YAML::BeginSeq;
+                    for (const Eigen::Vector3i &t : m.mesh->triangles)
+                    {
+                        out << YAML::Flow << YAML::BeginMap << YAML::Key << "vertex_indices" << YAML::Value;
+                        out << YAML::Flow << YAML::BeginSeq << t[0] << t[1] << t[2] << YAML::EndSeq << YAML::EndMap;
+                    }
+                    out << YAML::EndSeq << YAML::EndMap;
+                }
+                out << YAML::EndSeq;
+                out << YAML::Key << "mesh_poses" << YAML::Value << YAML::BeginSeq;
+                for (const auto &m : object.meshes)
+                    emitPose(out, m.X_WM);
+                out << YAML::EndSeq;
+            }
+            if (!object.planes.empty())
+            {
+                out << YAML::Key << "planes" << YAML::Value << YAML::BeginSeq;
+                for (const auto &p : object.planes)
+                {
+                    out << YAML::BeginMap << YAML::Key << "coef" << YAML::Value;
+                    emitNumbers(out, std::array<double, 4>{p.coef[0], p.coef[1], p.coef[2], p.coef[3]});
+                    out << YAML::EndMap;
+                }
+                out << YAML::EndSeq;
+                out << YAML::Key << "plane_poses" << YAML::Value << YAML::BeginSeq;
+                for (const auto &p : object.planes)
+                    emitPose(out, p.X_WP);
+                out << YAML::EndSeq;
+            }
             out << YAML::EndMap;
         }
         out << YAML::EndSeq << YAML::EndMap;

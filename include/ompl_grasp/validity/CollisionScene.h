@@ -63,10 +63,33 @@ namespace ompl_grasp
         int anchorLink = -1;
     };
 
-    /** \brief One collision primitive of a scene object, fixed in the world. */
+    /** \brief What an ObjectGeometry stands for. */
+    enum class ObjectGeometryKind
+    {
+        Primitive,  ///< SceneObject::primitives[part]: \a shape is the primitive, \a geometry its FCL shape
+        Mesh,       ///< SceneObject::meshes[part]: \a geometry an fcl::BVHModel<OBBRSS> (exact triangles), \a shape
+                    ///< the box (in S) that bounds the mesh; S is the mesh frame moved to that box's centre
+        Plane       ///< SceneObject::planes[part]: \a geometry and \a shape a slab (fcl::Box) kPlaneSlabWidth wide and
+                    ///< kPlaneSlabDepth deep whose top face is the plane, S at its centre, z along the plane normal
+    };
+
+    /** \brief Side length (m) of the square slab that stands for a plane's half-space (see ObjectGeometryKind::Plane):
+        FCL 0.7's distance query on an fcl::Halfspace dereferences a missing support function (crash), so a plane is a
+        box: exact (collision and distance, to FCL's accuracy) for everything within 100 m of the plane's point
+        nearest the world origin, far beyond any arm's reach. */
+    constexpr double kPlaneSlabWidth = 200.0;
+    /** \brief Depth (m) of a plane's slab below the plane. */
+    constexpr double kPlaneSlabDepth = 100.0;
+
+    /** \brief One collision geometry of a scene object (a primitive, a mesh or a plane), fixed in the world. */
     struct ObjectGeometry
     {
         int object = -1;  ///< index into CollisionScene::objects()
+        ObjectGeometryKind kind = ObjectGeometryKind::Primitive;
+        int part = 0;     ///< index into the object's primitives, meshes or planes (by \a kind)
+        /** \brief The primitive (kind Primitive), else a box in S that contains the geometry (kind Mesh: the mesh's
+            bounding box; kind Plane: the slab itself), so convex bounds (support functions, oriented boxes) taken
+            from it hold for the real geometry. */
         ShapeSpec shape;
         Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
         std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
@@ -105,7 +128,8 @@ namespace ompl_grasp
     };
 
     /** \brief Immutable collision model: robot link primitives (from the URDF), scene object
-        primitives (world frame), the self-collision pairs left after filtering (adjacent links,
+        primitives, meshes (BVH of the exact triangles, built once per mesh and shared by copies) and planes (world
+        frame), the self-collision pairs left after filtering (adjacent links,
         hand-hand pairs unless enabled, pairs never in collision over random samples) and the
         object modes. Share it across threads as shared_ptr<const CollisionScene>. */
     class CollisionScene

@@ -1,13 +1,15 @@
-/* ompl_grasp: a world of primitive obstacles loaded from MoveIt PlanningScene YAML. */
+/* ompl_grasp: a world of obstacles (primitives, triangle meshes, planes) loaded from MoveIt PlanningScene YAML. */
 #ifndef OMPL_GRASP_VALIDITY_SCENE_H
 #define OMPL_GRASP_VALIDITY_SCENE_H
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "ompl_grasp/validity/Mesh.h"
 #include "ompl_grasp/validity/Shape.h"
 
 namespace ompl_grasp
@@ -20,13 +22,46 @@ namespace ompl_grasp
         Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
     };
 
-    /** \brief A named collision object made of one or more primitives (they may overlap each other and
-        other objects; only contacts of the robot count as collisions). */
+    /** \brief One triangle mesh of a scene object: the (welded, checked, scaled) mesh in its own frame M, shared
+        and immutable, and the pose X_WM of M in the world W. Units: m. */
+    struct SceneMesh
+    {
+        std::shared_ptr<const TriangleMesh> mesh;
+        Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();
+        std::string sourceFile;            ///< the mesh_file as resolved (absolute or relative to the cwd); empty inline
+        Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< the scale applied to the file's vertices
+    };
+
+    /** \brief One plane of a scene object, MoveIt's shape_msgs/Plane a x + b y + c z + d = 0 in its frame P, taken
+        as the solid half-space a x + b y + c z + d <= 0 (FCL's Halfspace convention, n.x <= -d with n = (a, b, c)):
+        the normal (a, b, c) points out of the solid, so a floor is coef [0, 0, 1, 0]. \a coef is normalised to a
+        unit normal by the loader. */
+    struct ScenePlane
+    {
+        Eigen::Vector4d coef = Eigen::Vector4d(0.0, 0.0, 1.0, 0.0);
+        Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+    };
+
+    /** \brief A named collision object made of primitives, meshes and planes (at least one of them; they may
+        overlap each other and other objects; only contacts of the robot count as collisions). */
     struct SceneObject
     {
         std::string id;
         std::vector<ScenePrimitive> primitives;
+        std::vector<SceneMesh> meshes;
+        std::vector<ScenePlane> planes;
+
+        /** \brief True when the object has meshes or planes (grasp targets must be primitives only, for now). */
+        bool hasMeshesOrPlanes() const
+        {
+            return !meshes.empty() || !planes.empty();
+        }
     };
+
+    /** \brief The error a target with meshes or planes gets from the goal region and problem set-up:
+        "<who>: target 'X' is a mesh: mesh targets are not supported yet (issue 14)" (or "a plane"). Does nothing
+        for an object of primitives only. */
+    void requirePrimitiveTarget(const SceneObject &object, const std::string &who);
 
     /** \brief Pose of the robot base B in the world W on a floor-parallel mount: translation (x, y, z) in m
         and a rotation by \a yaw (rad) about the world z axis. z > 0 means the base stands on an implicit
@@ -78,7 +113,8 @@ namespace ompl_grasp
 
     /** \brief Write \a scene as YAML that parseScene() reads back into the same scene: objects in order
         with every primitive's world pose (position, unit quaternion [x, y, z, w] with w >= 0; numbers
-        in shortest round-trip form) and the `ompl_grasp:` block if any of its fields is set. */
+        in shortest round-trip form), meshes inline (MoveIt's shape_msgs/Mesh form, world poses) and planes
+        (unit coefficients, world poses), and the `ompl_grasp:` block if any of its fields is set. */
     std::string sceneToYaml(const Scene &scene);
 }  // namespace ompl_grasp
 
