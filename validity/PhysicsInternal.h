@@ -49,6 +49,9 @@ namespace ompl_grasp
         std::string linkName(const RobotLink &l);
         /** MJCF name of static geom \a p of scene object \a i ("static:<i>:<id>:<p>"). */
         std::string staticGeomName(std::size_t i, const SceneObject &object, std::size_t p);
+        /** Names of the static geom of mesh (plane) k of scene object i. */
+        std::string staticMeshGeomName(std::size_t i, const SceneObject &object, std::size_t k);
+        std::string staticPlaneGeomName(std::size_t i, const SceneObject &object, std::size_t k);
 
         /** A static box under a target that floats above its support (scenes are not always exact), so that the
             simulated object stays where the grasp was planned instead of dropping. */

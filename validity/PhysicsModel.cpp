@@ -138,6 +138,32 @@ namespace ompl_grasp
                            "/>\n";
                 }
 
+                /** A static mesh geom at pose X (MuJoCo collides with the convex hull of a mesh, so only a convex
+                    \a mesh is exact: the caller checks that). */
+                std::string meshGeom(const std::string &name, const TriangleMesh &mesh, const Eigen::Isometry3d &X,
+                                     const std::string &extra)
+                {
+                    const std::string meshName = "mesh" + std::to_string(meshCount_++);
+                    std::ostringstream v, f;
+                    for (const Eigen::Vector3d &p : mesh.vertices)
+                        v << num(p.x()) << " " << num(p.y()) << " " << num(p.z()) << " ";
+                    for (const Eigen::Vector3i &t : mesh.triangles)
+                        f << t[0] << " " << t[1] << " " << t[2] << " ";
+                    assets_ += "    <mesh name=\"" + meshName + "\" vertex=\"" + v.str() + "\" face=\"" + f.str() +
+                               "\"/>\n";
+                    return "<geom name=\"" + xmlEscape(name) + "\" type=\"mesh\" mesh=\"" + meshName + "\" " +
+                           poseAttrs(X) + " " + extra + "/>\n";
+                }
+
+                /** A static plane geom: MuJoCo's plane is the half-space z <= 0 of its frame X (infinite for
+                    collision; \a halfSize is its drawn size). */
+                std::string planeGeom(const std::string &name, const Eigen::Isometry3d &X, double halfSize,
+                                      const std::string &extra)
+                {
+                    return "<geom name=\"" + xmlEscape(name) + "\" type=\"plane\" size=\"" + num(halfSize) + " " +
+                           num(halfSize) + " 0.1\" " + poseAttrs(X) + " " + extra + "/>\n";
+                }
+
                 const std::string &assets() const
                 {
                     return assets_;
@@ -335,6 +361,7 @@ namespace ompl_grasp
                 if (objects[i].id == target)
                 {
                     index = i;
+                    requirePrimitiveTarget(objects[i], "validateGraspPhysics");
                     if (objects[i].primitives.empty())
                         throwError("validateGraspPhysics: target '", target, "' has no primitives");
                     return objects[i];
@@ -384,6 +411,65 @@ namespace ompl_grasp
         {
             return "static:" + std::to_string(i) + ":" + object.id + ":" + std::to_string(p);
         }
+        std::string staticMeshGeomName(std::size_t i, const SceneObject &object, std::size_t k)
+        {
+            return "static:" + std::to_string(i) + ":" + object.id + ":mesh:" + std::to_string(k);
+        }
+
+        std::string staticPlaneGeomName(std::size_t i, const SceneObject &object, std::size_t k)
+        {
+            return "static:" + std::to_string(i) + ":" + object.id + ":plane:" + std::to_string(k);
+        }
+
+        Eigen::Isometry3d planeFrame(const ScenePlane &plane)
+        {
+            const double len = plane.coef.head<3>().norm();
+            const Eigen::Vector3d nP = plane.coef.head<3>() / len;
+            const Eigen::Vector3d n = plane.X_WP.linear() * nP;
+            Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+            X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+            X.translation() = plane.X_WP * (-plane.coef[3] / len * nP);
+            return X;
+        }
+
+        bool meshIsConvex(const TriangleMesh &mesh)
+        {
+            // every vertex on the inner side of every triangle's plane (either winding: the side is taken from the
+            // first vertex off the plane), within a tolerance relative to the mesh's size; O(triangles x vertices),
+            // so large meshes are refused rather than checked
+            constexpr std::size_t kMaxChecked = 20000;
+            if (mesh.triangles.size() > kMaxChecked)
+                return false;
+            Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
+            for (const Eigen::Vector3d &v : mesh.vertices)
+            {
+                lo = lo.cwiseMin(v);
+                hi = hi.cwiseMax(v);
+            }
+            const double tol = 1e-6 * std::max((hi - lo).norm(), 1e-9);
+            for (const Eigen::Vector3i &t : mesh.triangles)
+            {
+                const Eigen::Vector3d a = mesh.vertices[t[0]];
+                const Eigen::Vector3d n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+                const double len = n.norm();
+                if (!(len > 1e-18))
+                    continue;  // a sliver: no plane of its own
+                int side = 0;
+                for (const Eigen::Vector3d &v : mesh.vertices)
+                {
+                    const double s = n.dot(v - a) / len;
+                    if (std::abs(s) <= tol)
+                        continue;
+                    const int sv = s > 0 ? 1 : -1;
+                    if (side == 0)
+                        side = sv;
+                    else if (sv != side)
+                        return false;
+                }
+            }
+            return true;
+        }
+
         std::string buildXml(const RobotModel &model, const std::vector<SceneObject> &objects,
                              const std::string &target, const PhysicsOptions &options)
         {
@@ -414,7 +500,7 @@ namespace ompl_grasp
             const std::string objectGeom = contact + " contype=\"1\" conaffinity=\"1\"";
 
             std::ostringstream world;
-            // static objects
+            // static objects: primitives, convex meshes (else an error: MuJoCo would collide with the hull), planes
             for (std::size_t i = 0; i < objects.size(); ++i)
             {
                 if (i == targetIndex)
@@ -426,6 +512,21 @@ namespace ompl_grasp
                           << w.geom(staticGeomName(i, objects[i], p),
                                     prim.shape, prim.X_WS, objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
                 }
+                for (std::size_t k = 0; k < objects[i].meshes.size(); ++k)
+                {
+                    const SceneMesh &m = objects[i].meshes[k];
+                    if (!m.mesh || !meshIsConvex(*m.mesh))
+                        throwError("validateGraspPhysics: physics check: mesh obstacle '", objects[i].id, "' (mesh ", k,
+                                   ") is not convex; MuJoCo collides with a mesh's convex hull, so non-convex mesh "
+                                   "obstacles (a convex decomposition) are not supported yet (issue 14)");
+                    world << "    "
+                          << w.meshGeom(staticMeshGeomName(i, objects[i], k), *m.mesh, m.X_WM,
+                                        objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
+                }
+                for (std::size_t k = 0; k < objects[i].planes.size(); ++k)
+                    world << "    "
+                          << w.planeGeom(staticPlaneGeomName(i, objects[i], k), planeFrame(objects[i].planes[k]), 5.0,
+                                         objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
             }
             const SupportPad pad = supportPad(objects, targetIndex);
             if (pad.present)

@@ -125,8 +125,14 @@ namespace ompl_grasp
             if (clearance > 0.0)
                 for (std::size_t i = 0; i < objects.size(); ++i)
                     if (i != target)
+                    {
                         for (auto &p : objects[i].primitives)
                             p.shape = inflated(p.shape, clearance);
+                        // a plane moves out by the clearance; a mesh keeps its surface (no offset surface is
+                        // computed), so the replay's clearance is not applied to mesh obstacles
+                        for (auto &pl : objects[i].planes)
+                            pl.coef[3] -= clearance * pl.coef.head<3>().norm();
+                    }
             CollisionSceneOptions o;
             o.objectModes[objects[target].id] = ObjectMode::Ignored;
             o.selfCollisionSamples = kSelfCollisionSamples;
@@ -341,8 +347,14 @@ namespace ompl_grasp
         std::map<int, std::string> staticOwner;  // static geom id -> scene object id
         for (std::size_t i = 0; i < objects.size(); ++i)
             if (i != targetIndex)
+            {
                 for (std::size_t p = 0; p < objects[i].primitives.size(); ++p)
                     staticOwner[requireId(m.get(), mjOBJ_GEOM, staticGeomName(i, objects[i], p))] = objects[i].id;
+                for (std::size_t k = 0; k < objects[i].meshes.size(); ++k)
+                    staticOwner[requireId(m.get(), mjOBJ_GEOM, staticMeshGeomName(i, objects[i], k))] = objects[i].id;
+                for (std::size_t k = 0; k < objects[i].planes.size(); ++k)
+                    staticOwner[requireId(m.get(), mjOBJ_GEOM, staticPlaneGeomName(i, objects[i], k))] = objects[i].id;
+            }
         const SupportPad pad = supportPad(objects, targetIndex);
         if (pad.present)
             staticOwner[requireId(m.get(), mjOBJ_GEOM, pad.geomName)] = objects[pad.object].id;

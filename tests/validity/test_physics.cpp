@@ -14,6 +14,7 @@
 #include "ompl_grasp/ompl_plugins/BiGraspRRT.h"
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 #include "ompl_grasp/state_spaces/IkSolver.h"
+#include "ompl_grasp/validity/Mesh.h"
 #include "ompl_grasp/validity/PhysicsValidation.h"
 #include "../test_common.h"
 
@@ -268,6 +269,34 @@ TEST(PhysicsValidation, ConeTargetUsesMesh)
     const PhysicsResult r = in.run();
     EXPECT_FALSE(r.pass);
     EXPECT_FALSE(r.lifted);
+}
+
+TEST(PhysicsValidation, ConvexMeshAndPlaneObstaclesBecomeGeomsNonConvexMeshIsRefused)
+{
+    Inputs in;
+    // a convex mesh (a tetrahedron) and a floor plane beside the target
+    SceneObject extra;
+    extra.id = "Extras";
+    auto tetra = std::make_shared<TriangleMesh>();
+    tetra->vertices = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}};
+    tetra->triangles = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};  // mixed winding: the check does not care
+    extra.meshes.push_back({tetra, Eigen::Isometry3d(Eigen::Translation3d(0.9, -0.3, 0.72)), "", Eigen::Vector3d::Ones()});
+    ScenePlane floor;
+    floor.coef = Eigen::Vector4d(0, 0, 1, 0);
+    extra.planes.push_back(floor);
+    in.scene.objects.push_back(extra);
+    const std::string xml = physicsModelXml(*in.model, in.scene.objects, "Target");
+    EXPECT_NE(xml.find(":Extras:mesh:0\" type=\"mesh\""), std::string::npos);
+    EXPECT_NE(xml.find(":Extras:plane:0\" type=\"plane\""), std::string::npos);
+    EXPECT_NO_THROW(in.run());
+
+    // an L-shaped (non-convex) prism: refused with a clear error
+    auto ell = std::make_shared<TriangleMesh>(
+        loadMeshFile(ompl_grasp_test::sourcePath("scenes/objects/l_bracket.obj")));
+    in.scene.objects.back().meshes[0].mesh = ell;
+    EXPECT_ERROR_MATCHES(physicsModelXml(*in.model, in.scene.objects, "Target"),
+                         "physics check: mesh obstacle 'Extras' \\(mesh 0\\) is not convex");
+    EXPECT_ERROR_MATCHES(in.run(), "is not convex");
 }
 
 TEST(PhysicsValidation, BadArmAndHandInputThrows)
