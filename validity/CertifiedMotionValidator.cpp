@@ -21,6 +21,10 @@ namespace ompl_grasp
         constexpr double kInf = std::numeric_limits<double>::infinity();
         /** Rounding allowance (m) subtracted from every clearance bound. */
         constexpr double kRound = 1e-9;
+        /** Taken off FCL's distance to a mesh obstacle (m) before it serves as a lower bound: 50 x the GJK
+            tolerance of a triangle-shape distance (DistanceRequest::distance_tolerance, 1e-6 m; tests/validity/
+            test_mesh.cpp saw up to 3.3e-6 m between a mesh box and the primitive box at that tolerance). */
+        constexpr double kMeshDistanceAllowance = 5e-5;
 
         /** Exact support function data of a primitive in its frame S (see ShapeType for the conventions). */
         struct Support
@@ -968,6 +972,11 @@ namespace ompl_grasp
                 try
                 {
                     d = fcl::distance(A.geometry, XA, gb, *XB, ws.distanceRequest, ws.distanceResult);
+                    // a mesh obstacle is not convex: its support here is its bounding box's, so no separating plane
+                    // proves a link in a notch apart; FCL's distance to the triangles does, less its GJK tolerance
+                    if (og && og->kind == ObjectGeometryKind::Mesh && d > kMeshDistanceAllowance &&
+                        d - kMeshDistanceAllowance > n.lb[p])
+                        n.lb[p] = d - kMeshDistanceAllowance;
                     const Eigen::Vector3d v = ws.distanceResult.nearest_points[1] - ws.distanceResult.nearest_points[0];
                     const double vn = v.norm();
                     if (d > 0.0 && vn > 1e-12 && std::isfinite(vn))

@@ -481,9 +481,12 @@ namespace
 {
     /** \a count short segments starting near the obstacles of a bundled scene (and the robot itself): the certified
         ones are brute-force checked every 1e-5 rad and must be free; a reported collision must be one. */
-    void expectAgreementWithDenseCheck(const std::string &sceneName, int count, unsigned seed)
+    void expectAgreementWithDenseCheck(const std::string &sceneName, int count, unsigned seed,
+                                       const std::vector<SceneObject> &extra = {})
     {
-        World w = World::bundled(sceneName);
+        Scene sc = loadScene(ompl_grasp_test::sourcePath("scenes/" + sceneName + ".yaml"));
+        sc.objects.insert(sc.objects.end(), extra.begin(), extra.end());
+        World w(sc.objects, sc.basePose->toIsometry());
         CertifiedMotionValidator cmv(w.si, *w.checker);
         ompl::RNG rng(seed);
         int segments = 0, certified = 0, denseHits = 0, rejectedFree = 0;
@@ -530,6 +533,19 @@ TEST(CertifiedMotionValidator, NeverCertifiesWhatTheDenseCheckHitsNearPrimitives
     // the cone, the truncated cone (FCL's polytope) and the ellipsoid targets
     for (const char *scene : {"shape_cone", "shape_truncated_cone", "shape_ellipsoid"})
         expectAgreementWithDenseCheck(scene, 250, 7);
+}
+
+TEST(CertifiedMotionValidator, NeverCertifiesWhatTheDenseCheckHitsNearMeshesAndPlanes)
+{
+    // the non-convex L-bracket mesh of mesh_obstacle_table (its notch: only FCL's distance to the triangles proves a
+    // link there apart), and the table with a tilted wall (a plane: solid beyond x ~ 1.05)
+    SceneObject wall;
+    wall.id = "Wall";
+    ScenePlane plane;
+    plane.coef = Eigen::Vector4d(-1, 0.1, 0.05, 1.05);
+    wall.planes.push_back(plane);
+    expectAgreementWithDenseCheck("mesh_obstacle_table", 600, 11);
+    expectAgreementWithDenseCheck("motion_bench_maker/table", 600, 11, {wall});
 }
 
 TEST(CertifiedMotionValidator, SelfCollisionIsCovered)

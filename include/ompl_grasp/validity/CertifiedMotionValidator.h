@@ -152,8 +152,10 @@ namespace ompl_grasp
         (a distance query). A query is made only where the cheaper bounds do not cover the piece and may be far
         off: no positive bound (a possible contact), or no FCL direction found within two piece lengths (rad) of
         the node, in this segment or an earlier one (a direction from nearby gives nearly the distance already).
-        FCL's distance value itself is never trusted (GJK can overestimate); a pair it reports intersecting (and
-        whose bounds are <= 0) is a collision. FCL's own GJK (GST_INDEP) is used: no allocation, faster than
+        FCL's distance value itself is never trusted (GJK can overestimate), except against a mesh obstacle
+        (CollisionScene's ObjectGeometryKind::Mesh): a mesh is not convex, its support functions are its bounding
+        box's, so a link in a notch of the mesh is proven apart by FCL's distance to the triangles less 5e-5 m (50 x
+        the GJK tolerance). A pair FCL reports intersecting (and whose bounds are <= 0) is a collision. FCL's own GJK (GST_INDEP) is used: no allocation, faster than
         libccd on these primitives. A segment that starts where the previous one ended takes its bounds there.
 
         Hands. The fixed-hand case (the hand vector of an ArmValidityChecker and its hand variants, hand links
