@@ -204,6 +204,20 @@ namespace ompl_grasp
                         if (!finitePose(object.primitives[p].X_WS))
                             throwError(field.str(), ".X_WS: pose must be finite");
                     }
+                    for (std::size_t m = 0; m < object.meshes.size(); ++m)
+                    {
+                        std::ostringstream field;
+                        field << pre << "objects[" << o << "] ('" << object.id << "').meshes[" << m << "]";
+                        if (!object.meshes[m].mesh || object.meshes[m].mesh->triangles.empty())
+                            throwError(field.str(), ".mesh: no triangles");
+                        if (!finitePose(object.meshes[m].X_WM))
+                            throwError(field.str(), ".X_WM: pose must be finite");
+                    }
+                    for (std::size_t m = 0; m < object.planes.size(); ++m)
+                        if (!finitePose(object.planes[m].X_WP) || !object.planes[m].coef.allFinite() ||
+                            !(object.planes[m].coef.head<3>().norm() > 0.0))
+                            throwError(pre, "objects[", o, "] ('", object.id, "').planes[", m,
+                                       "]: pose and coefficients must be finite, the normal non-zero");
                 }
                 const std::vector<TrajectoryPoint> &points = record.trajectory.points;
                 for (std::size_t k = 0; k < points.size(); ++k)
@@ -298,6 +312,41 @@ namespace ompl_grasp
                             out += ',';
                         const ScenePrimitive &prim = object.primitives[p];
                         out += "{" + jsonShape(prim.shape) + ",\"X\":" + jsonPose(prim.X_WS) + "}";
+                    }
+                    bool first = object.primitives.empty();
+                    // meshes: their triangles (vertices in the mesh frame, 9 significant digits)
+                    for (const SceneMesh &m : object.meshes)
+                    {
+                        out += first ? "" : ",";
+                        first = false;
+                        out += "{\"t\":\"mesh\",\"v\":[";
+                        for (std::size_t i = 0; i < m.mesh->vertices.size(); ++i)
+                        {
+                            const Eigen::Vector3d &v = m.mesh->vertices[i];
+                            out += (i ? "," : "") + jsonNumber(v.x()) + "," + jsonNumber(v.y()) + "," + jsonNumber(v.z());
+                        }
+                        out += "],\"f\":[";
+                        for (std::size_t i = 0; i < m.mesh->triangles.size(); ++i)
+                        {
+                            const Eigen::Vector3i &t = m.mesh->triangles[i];
+                            out += (i ? "," : "") + std::to_string(t[0]) + "," + std::to_string(t[1]) + "," +
+                                   std::to_string(t[2]);
+                        }
+                        out += "],\"X\":" + jsonPose(m.X_WM) + "}";
+                    }
+                    // planes: drawn as a 3 m square, 2 mm thin box whose top face is the plane, centred at the plane's
+                    // point nearest the world origin
+                    for (const ScenePlane &pl : object.planes)
+                    {
+                        out += first ? "" : ",";
+                        first = false;
+                        const double len = pl.coef.head<3>().norm();
+                        const Eigen::Vector3d n = pl.X_WP.linear() * (pl.coef.head<3>() / len);
+                        const Eigen::Vector3d p0 = pl.X_WP * (-pl.coef[3] / len * (pl.coef.head<3>() / len));
+                        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+                        X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+                        X.translation() = n * n.dot(p0) - 0.001 * n;
+                        out += "{\"t\":\"box\",\"d\":[3,3,0.002],\"X\":" + jsonPose(X) + "}";
                     }
                     out += "]}";
                 }
@@ -658,6 +707,15 @@ window.onerror = function (message) {
         }
         return g;
     }
+    // A triangle mesh from flat vertex (x y z ...) and index (i j k ...) arrays; normals per vertex (winding of real
+    // files may be inconsistent: the material is double-sided).
+    function triangleGeometry(v, f) {
+        var g = new THREE.BufferGeometry();
+        g.setAttribute('position', new THREE.Float32BufferAttribute(v, 3));
+        g.setIndex(f);
+        g.computeVertexNormals();
+        return g;
+    }
     function material(color, opacity) {
         var m = new THREE.MeshPhongMaterial({ color: color, side: THREE.DoubleSide, shininess: 30 });
         if (opacity < 1) { m.transparent = true; m.opacity = opacity; m.depthWrite = false; }
@@ -674,7 +732,7 @@ window.onerror = function (message) {
         var isTarget = o.id === D.target;
         o.prims.forEach(function (p) {
             // a failed plan shows the obstacles translucent, so that a target inside a cage or a shelf is seen
-            var mesh = new THREE.Mesh(geometryFor(p.t, p.d),
+            var mesh = new THREE.Mesh(p.t === 'mesh' ? triangleGeometry(p.v, p.f) : geometryFor(p.t, p.d),
                                       material(isTarget ? 0xe8833a : 0xa7b1bd, isTarget || D.success ? 1 : 0.35));
             mesh.position.fromArray(p.X.p);
             mesh.quaternion.fromArray(p.X.q);

@@ -3,6 +3,7 @@
 #define OMPL_GRASP_TESTS_HTML_SAMPLE_RECORD_H
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "../../examples/tools/PlanRecord.h"
@@ -56,15 +57,25 @@ namespace ompl_grasp_test
         r.armMotionDuration = 0.6789;
 
         // scene: table, can, shelf of other primitives
-        SceneObject table{"table", {{shape(ShapeType::Box, {1.0, 0.8, 0.05}), pose(0.7, 0.0, 0.375)}}};
-        SceneObject can{"Can1", {{shape(ShapeType::Cylinder, {0.12, 0.033}), pose(0.6, 0.1, 0.46)}}};
+        SceneObject table{"table", {{shape(ShapeType::Box, {1.0, 0.8, 0.05}), pose(0.7, 0.0, 0.375)}}, {}, {}};
+        SceneObject can{"Can1", {{shape(ShapeType::Cylinder, {0.12, 0.033}), pose(0.6, 0.1, 0.46)}}, {}, {}};
         SceneObject shelf{"shelf",
                           {{shape(ShapeType::Sphere, {0.04}), pose(0.9, -0.25, 0.44)},
                            {shape(ShapeType::Cone, {0.1, 0.04}), pose(0.9, -0.1, 0.45)},
                            {shape(ShapeType::Ellipsoid, {0.05, 0.03, 0.02}), pose(0.9, 0.05, 0.42, 0.5)},
                            {shape(ShapeType::Capsule, {0.08, 0.02}), pose(0.9, 0.2, 0.44, 0.0, 1.2)},
-                           {shape(ShapeType::TruncatedCone, {0.08, 0.04, 0.02}), pose(0.75, -0.3, 0.44)}}};
-        r.objects = {table, can, shelf};
+                           {shape(ShapeType::TruncatedCone, {0.08, 0.04, 0.02}), pose(0.75, -0.3, 0.44)}},
+                          {},
+                          {}};
+        // a mesh obstacle (a tetrahedron) and a floor plane
+        SceneObject bracket{"bracket", {}, {}, {}};
+        auto tetra = std::make_shared<TriangleMesh>();
+        tetra->vertices = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {0, 0, 0.1}};
+        tetra->triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+        bracket.meshes.push_back({tetra, pose(0.4, -0.3, 0.4), "", Eigen::Vector3d::Ones()});
+        SceneObject floor{"floor", {}, {}, {}};
+        floor.planes.push_back(ScenePlane{});
+        r.objects = {table, can, shelf, bracket, floor};
 
         // robot: a planar two-link arm on a pedestal at the origin reaching from above towards the can
         r.trajectory.dt = dt;

@@ -184,6 +184,11 @@ TEST(HtmlReport, EmbedsSceneRobotGraspAndTree)
     EXPECT_TRUE(contains(html, "{\"id\":\"Can1\",\"prims\":[{\"t\":\"cylinder\",\"d\":[0.12,0.033],"
                                "\"X\":{\"p\":[0.6,0.1,0.46],\"q\":[0,0,0,1]}}]}"));
     EXPECT_TRUE(contains(html, "\"target\":\"Can1\""));
+    // a mesh obstacle as its triangles, a plane as a thin 3 m box with its top face on the plane (z = 0)
+    EXPECT_TRUE(contains(html, "{\"id\":\"bracket\",\"prims\":[{\"t\":\"mesh\",\"v\":[0,0,0,0.1,0,0,0,0.1,0,0,0,0.1],"
+                               "\"f\":[0,2,1,0,1,3,0,3,2,1,2,3],\"X\":"));
+    EXPECT_TRUE(contains(html, "{\"id\":\"floor\",\"prims\":[{\"t\":\"box\",\"d\":[3,3,0.002],"
+                               "\"X\":{\"p\":[0,0,-0.001],"));
     EXPECT_TRUE(contains(html, "{\"name\":\"bh_palm\",\"t\":\"box\",\"d\":[0.08,0.08,0.04]}"));
     // 50 samples at 50 Hz (0..0.98 s) are thinned to 25 fps plus the last sample
     const std::vector<double> t = jsonArrayAfter(html, "\"frames\":{\"t\":[");
