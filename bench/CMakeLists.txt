@@ -10,6 +10,7 @@ ompl_grasp_add_bench(bench_primitives bench_primitives.cpp)
 ompl_grasp_add_bench(bench_grasp_quality bench_grasp_quality.cpp)
 ompl_grasp_add_bench(bench_grasp bench_grasp.cpp)
 ompl_grasp_add_bench(bench_certify bench_certify.cpp)  # a program: certified vs discrete path checks
+ompl_grasp_add_bench(bench_mesh bench_mesh.cpp)  # isValid with a 50 k-triangle mesh obstacle (issue 14)
 # Physics pass rate of planned grasps (a program, not a Google Benchmark): needs MuJoCo.
 if(OMPL_GRASP_WITH_MUJOCO)
   add_executable(physics_rate physics_rate.cpp)
