@@ -180,6 +180,17 @@ namespace ompl_grasp
                 const SceneMesh &m = objects_[o].meshes[k];
                 if (!m.mesh || m.mesh->triangles.empty())
                     throwError("CollisionScene: object '", objects_[o].id, "' mesh ", k, " is empty");
+                // meshes built in code skip the loaders' checks (cleanMesh): FCL must not see NaN or bad indices
+                const int nv = static_cast<int>(m.mesh->vertices.size());
+                for (const Eigen::Vector3d &v : m.mesh->vertices)
+                    if (!v.allFinite())
+                        throwError("CollisionScene: object '", objects_[o].id, "' mesh ", k, " has a non-finite vertex");
+                for (const Eigen::Vector3i &t : m.mesh->triangles)
+                    if (t.minCoeff() < 0 || t.maxCoeff() >= nv)
+                        throwError("CollisionScene: object '", objects_[o].id, "' mesh ", k,
+                                   " has a vertex index out of range [0, ", nv, ")");
+                if (!m.X_WM.matrix().allFinite())
+                    throwError("CollisionScene: object '", objects_[o].id, "' mesh ", k, ": pose is not finite");
                 // S: the mesh frame moved to the centre of the mesh's bounding box, so the box about S bounds it
                 Eigen::Vector3d lo = m.mesh->vertices.front(), hi = lo;
                 for (const Eigen::Vector3d &v : m.mesh->vertices)
@@ -215,6 +226,9 @@ namespace ompl_grasp
             for (std::size_t k = 0; k < objects_[o].planes.size(); ++k)
             {
                 const ScenePlane &pl = objects_[o].planes[k];
+                if (!pl.coef.allFinite() || !(pl.coef.head<3>().norm() > 0.0) || !pl.X_WP.matrix().allFinite())
+                    throwError("CollisionScene: object '", objects_[o].id, "' plane ", k,
+                               ": coefficients and pose must be finite, the normal non-zero");
                 const Eigen::Vector3d nP = pl.coef.head<3>().normalized();
                 const double d = pl.coef[3] / pl.coef.head<3>().norm();
                 const Eigen::Vector3d n = pl.X_WP.linear() * nP;   // outward normal in W

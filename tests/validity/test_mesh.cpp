@@ -606,6 +606,29 @@ TEST(MeshCollision, PlaneCollidesAndMeasuresLikeAThickBoxBelowIt)
     EXPECT_GE(near, 20);
 }
 
+TEST(MeshCollision, BadMeshesAndPlanesBuiltInCodeThrow)
+{
+    RobotModelOptions opt;
+    const RobotModelPtr model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), opt);
+    CollisionSceneOptions o;
+    o.selfCollisionSamples = 0;
+    SceneObject obj;
+    obj.id = "M";
+    auto bad = std::make_shared<TriangleMesh>(boxMesh({1, 1, 1}));
+    bad->vertices[0].x() = std::nan("");
+    obj.meshes.push_back({bad, Eigen::Isometry3d::Identity(), "", Eigen::Vector3d::Ones()});
+    EXPECT_ERROR_MATCHES(CollisionScene(model, {obj}, o), "object 'M' mesh 0 has a non-finite vertex");
+    auto range = std::make_shared<TriangleMesh>(boxMesh({1, 1, 1}));
+    range->triangles[3][2] = 8;
+    obj.meshes[0].mesh = range;
+    EXPECT_ERROR_MATCHES(CollisionScene(model, {obj}, o), "object 'M' mesh 0 has a vertex index out of range");
+    obj.meshes.clear();
+    ScenePlane plane;
+    plane.coef = Eigen::Vector4d(0, 0, 0, 1);
+    obj.planes.push_back(plane);
+    EXPECT_ERROR_MATCHES(CollisionScene(model, {obj}, o), "object 'M' plane 0: coefficients and pose must be finite");
+}
+
 TEST(MeshCollision, CopiesShareTheBvh)
 {
     const MeshVsPrimitive f({{Eigen::Vector3d(0.5, 0.6, 0.03), pose({0.8, 0.0, 0.95})}});
