@@ -59,9 +59,12 @@ void operator delete[](void *p, std::size_t) noexcept
 
 using namespace ompl_grasp;
 
-TEST(CertifiedMotionValidatorAlloc, NoAllocationAfterWarmUp)
+namespace
 {
-    const Scene scene = loadScene(ompl_grasp_test::sourcePath("scenes/motion_bench_maker/table.yaml"));
+    void expectNoAllocationAfterWarmUp(const std::string &sceneFile, const std::vector<SceneObject> &extra = {})
+{
+    Scene scene = loadScene(ompl_grasp_test::sourcePath(sceneFile));
+    scene.objects.insert(scene.objects.end(), extra.begin(), extra.end());
     RobotModelOptions opt;
     opt.X_WB = scene.basePose->toIsometry();
     auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), opt);
@@ -115,4 +118,22 @@ TEST(CertifiedMotionValidatorAlloc, NoAllocationAfterWarmUp)
     EXPECT_EQ(warm, again);
     EXPECT_GT(again, 0);
     EXPECT_EQ(after - before, 0) << "allocations in the certification hot path after warm-up";
+}
+}  // namespace
+
+TEST(CertifiedMotionValidatorAlloc, NoAllocationAfterWarmUp)
+{
+    expectNoAllocationAfterWarmUp("scenes/motion_bench_maker/table.yaml");
+}
+
+TEST(CertifiedMotionValidatorAlloc, NoAllocationAfterWarmUpWithAPlane)
+{
+    // a floor plane (a box slab for FCL) 5 cm under the table legs' feet. Mesh obstacles are not covered: FCL 0.7's
+    // shape-mesh collide() and distance() allocate 2 blocks per call (measured), inside FCL
+    SceneObject floor;
+    floor.id = "Floor";
+    ScenePlane plane;
+    plane.coef = Eigen::Vector4d(0, 0, 1, 0.05);
+    floor.planes.push_back(plane);
+    expectNoAllocationAfterWarmUp("scenes/motion_bench_maker/table.yaml", {floor});
 }

@@ -68,7 +68,9 @@ namespace ompl_grasp
     {
         Primitive,  ///< SceneObject::primitives[part]: \a shape is the primitive, \a geometry its FCL shape
         Mesh,       ///< SceneObject::meshes[part]: \a geometry an fcl::BVHModel<OBBRSS> (exact triangles), \a shape
-                    ///< the box (in S) that bounds the mesh; S is the mesh frame moved to that box's centre
+                    ///< the box (in S) that bounds the mesh; S is the mesh frame moved to that box's centre. FCL 0.7's
+                    ///< collide() and distance() against a BVHModel allocate (2 blocks per call, inside FCL), so
+                    ///< queries that reach a mesh are not allocation-free
         Plane       ///< SceneObject::planes[part]: \a geometry and \a shape a slab (fcl::Box) kPlaneSlabWidth wide and
                     ///< kPlaneSlabDepth deep whose top face is the plane, S at its centre, z along the plane normal
     };
