@@ -176,6 +176,32 @@ TEST(MeshLoader, AsciiStlBinaryStlAndAsciiPlyLoad)
     EXPECT_TRUE(lowerCorner(m).isApprox(Eigen::Vector3d(-0.2, -0.1, -0.05), 1e-6));
 }
 
+TEST(MeshLoader, ColladaKeepsTheFilesFrame)
+{
+    // one triangle, Z_UP: assimp's conversion to y-up is off, so z stays z (ROS meshes are z-up)
+    const std::string dae = R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri"><mesh>
+      <source id="tri-pos"><float_array id="tri-pos-array" count="9">0 0 0 0.1 0 0 0 0 0.3</float_array>
+        <technique_common><accessor source="#tri-pos-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common></source>
+      <vertices id="tri-vtx"><input semantic="POSITION" source="#tri-pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#tri"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+    const TriangleMesh m = loadMeshFile(write(tempDir(), "tri.dae", dae));
+    ASSERT_EQ(m.triangles.size(), 1u);
+    EXPECT_TRUE(upperCorner(m).isApprox(Eigen::Vector3d(0.1, 0, 0.3), 1e-6)) << upperCorner(m).transpose();
+}
+
 TEST(MeshLoader, BadFilesNameTheFileAndTheProblem)
 {
     const std::string dir = tempDir();
