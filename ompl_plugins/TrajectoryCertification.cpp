@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/validity/AttachedObject.h"
@@ -102,6 +104,7 @@ namespace ompl_grasp
         armForwardKinematics(model, rd, grasp.graspState);
         const double zGrasp = framePose(rd, model.graspFrame()).translation().z();
 
+        std::vector<std::pair<double, double>> pieces;  // the chord's parts still to prove (time order: back first)
         std::size_t piece = 0;  // pieces are in time order: the first one not ended before the chord's start
         for (const TrajectoryPhase &phase : trajectory.phases)
         {
@@ -128,48 +131,73 @@ namespace ompl_grasp
                 if (accSum * reach > 0.0)
                     tb = std::min(tb, ta + std::max(options.minChord,
                                                     std::sqrt(8.0 * options.maxSamplingMargin / (reach * accSum))));
-                const double dt = tb - ta;
-                const double margin = reach * accSum * dt * dt / 8.0;
-                out.margin = std::max(out.margin, margin);
-                CertifyOptions chord = co;
-                chord.safetyMargin += margin;
-                const ArmVector qb = trajectory.sample(tb);
-                const Eigen::VectorXd hb = trajectory.sampleHand(tb);
-                ++out.segments;
-                SegmentCertificate c;
-                CertifiedMotionValidator *v = &free;
-                if (carry == Carry::Close)
-                    v = &closing;
-                else if (carry == Carry::Held)
+                // prove [ta, tb]; a piece rejected only for its clearance, while its sampling bound is part of the
+                // margin, is split in halves (a quarter of the bound each) before it counts as a failure: a finger
+                // that passes a few um from the object is proven with short chords only there
+                const ArmVector qEnd = trajectory.sample(tb);
+                const Eigen::VectorXd hEnd = trajectory.sampleHand(tb);
+                pieces.clear();
+                pieces.push_back({ta, tb});
+                ArmVector qs = qa;
+                Eigen::VectorXd hs = ha;
+                while (!pieces.empty())
                 {
-                    armForwardKinematics(model, rd, qb);
-                    const bool early = framePose(rd, model.graspFrame()).translation().z() - zGrasp <
-                                       held.supportDepth + options.supportRelease + 1e-3;
-                    if (early)
+                    const auto [a, b] = pieces.back();
+                    pieces.pop_back();
+                    const double dt = b - a;
+                    const double margin = reach * accSum * dt * dt / 8.0;
+                    CertifyOptions chord = co;
+                    chord.safetyMargin += margin;
+                    const ArmVector qb = b == tb ? qEnd : trajectory.sample(b);
+                    const Eigen::VectorXd hb = b == tb ? hEnd : trajectory.sampleHand(b);
+                    ++out.segments;
+                    SegmentCertificate c;
+                    CertifiedMotionValidator *v = &free;
+                    if (carry == Carry::Close)
+                        v = &closing;
+                    else if (carry == Carry::Held)
                     {
-                        // the object may still touch its support: robot and object checked separately
-                        robotHeld.setOptions(chord);
-                        c = robotHeld.certifyMovingHand(qa, qb, ha, hb);
-                        v = &carriedOff;
+                        armForwardKinematics(model, rd, qb);
+                        const bool early = framePose(rd, model.graspFrame()).translation().z() - zGrasp <
+                                           held.supportDepth + options.supportRelease + 1e-3;
+                        if (early)
+                        {
+                            // the object may still touch its support: robot and object checked separately
+                            robotHeld.setOptions(chord);
+                            c = robotHeld.certifyMovingHand(qs, qb, hs, hb);
+                            v = &carriedOff;
+                        }
+                        else
+                            v = &carried;
                     }
-                    else
-                        v = &carried;
+                    if (c.certified())
+                    {
+                        v->setOptions(chord);
+                        c = v->certifyMovingHand(qs, qb, hs, hb);
+                    }
+                    if (!c.certified() && c.status == CertifyStatus::MarginViolated && margin > 0.0 &&
+                        dt > 2.0 * options.minChord)
+                    {
+                        pieces.push_back({0.5 * (a + b), b});
+                        pieces.push_back({a, 0.5 * (a + b)});
+                        continue;
+                    }
+                    if (!c.certified())
+                    {
+                        std::ostringstream os;
+                        os << phase.name << " at t = " << a << " s: " << c.describe(*v->scene());
+                        out.reason = os.str();
+                        out.phase = phase.name;
+                        out.failureTime = a;
+                        out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                        return out;
+                    }
+                    out.margin = std::max(out.margin, margin);
+                    qs = qb;
+                    hs = hb;
                 }
-                if (c.certified())
-                {
-                    v->setOptions(chord);
-                    c = v->certifyMovingHand(qa, qb, ha, hb);
-                }
-                if (!c.certified())
-                {
-                    std::ostringstream os;
-                    os << phase.name << " at t = " << ta << " s: " << c.describe(*v->scene());
-                    out.reason = os.str();
-                    out.phase = phase.name;
-                    out.failureTime = ta;
-                    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                    return out;
-                }
+                const ArmVector &qb = qEnd;
+                const Eigen::VectorXd &hb = hEnd;
                 qa = qb;
                 ha = hb;
                 ta = tb;

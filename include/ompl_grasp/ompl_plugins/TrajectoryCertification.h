@@ -21,8 +21,9 @@ namespace ompl_grasp
         /** \brief Largest sampling bound (m, > 0) of a chord: accelerating pieces get chords short enough that the
             curve stays within this of the chord (constant-velocity pieces are straight in joint space). */
         double maxSamplingMargin = 0.0005;
-        /** \brief Shortest chord (s, > 0, <= resolution), whatever its sampling bound. */
-        double minChord = 0.001;
+        /** \brief Shortest chord (s, > 0, <= resolution): a chord rejected only because its sampling bound
+            leaves too little clearance is split in halves down to this before it counts as not certified. */
+        double minChord = 1e-5;
         /** \brief The held object's supports are ignored until it has risen this far (m, >= 0) above
             AttachedObject::supportDepth, like PostGraspOptions::supportRelease (the robot is still checked against
             them). */
@@ -49,7 +50,8 @@ namespace ompl_grasp
         the hand moving with the arm (CertifiedMotionValidator::certifyMovingHand). Within one piece the exact curve
         departs from its chord by at most sum_j |acc_j| dt^2 / 8 in joint space (constant accelerations; the hand is
         linear in time); that bound times the robot's reach is added to the chord's safety margin, so a certified
-        chord proves the curve, and chords are cut short enough to keep it <= options.maxSamplingMargin. Phases: transfer, preshape and
+        chord proves the curve; chords are cut short enough to keep it <= options.maxSamplingMargin, and one rejected
+        within that margin is split (down to options.minChord) before the trajectory counts as not certified. Phases: transfer, preshape and
         approach against the whole scene; close with the hand allowed to touch the target; lift, retreat and raise
         with the target attached to the grasp frame (checked against every other object; its supports only once it
         has risen supportRelease) and the robot checked against everything but the target. Stops at the first
