@@ -16,7 +16,7 @@
                       [--verbose]
    A scene name is a file under scenes/ without .yaml (shape_box, confined_cupboard) or under
    scenes/motion_bench_maker/ (table, box, bookshelf_small); default: all of them. OMPL's RNG is seeded once
-   (--seed, default 1); runs continue the stream. --shard K/M does every M-th (scene, planner, run) starting at K
+   (--seed + K for shard K, default 1); runs continue the stream. --shard K/M does every M-th (scene, planner, run) starting at K
    (0-based), so M processes cover the set between them. --certify-resolution and --certify-margin set
    TrajectoryCertifyOptions::resolution and maxSamplingMargin. Prints one line per colliding trajectory and a Markdown
    table per scene; exit 0 when no certified trajectory collides, 1 otherwise, 2 on bad options. */
@@ -291,7 +291,7 @@ int main(int argc, char **argv)
     }
     if (!verbose)
         ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    ompl::RNG::setSeed(seed);
+    ompl::RNG::setSeed(seed + static_cast<unsigned>(shard));  // each shard its own stream: no run done twice
     const std::string robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/robots/wam7_bh280.urdf";
 
     std::map<std::string, SceneStats> stats;
