@@ -43,28 +43,15 @@
 #include "ompl_grasp/validity/AttachedObject.h"
 #include "tools/PlanRunner.h"
 
+#include "bench_util.h"
+
 namespace
 {
     using namespace ompl_grasp;
     using namespace ompl_grasp::tools;
 
-    double threadCpuSeconds()
-    {
-        timespec ts;
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-        return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-    }
-
-    std::vector<std::string> splitList(const std::string &s)
-    {
-        std::vector<std::string> out;
-        std::stringstream ss(s);
-        std::string item;
-        while (std::getline(ss, item, ','))
-            if (!item.empty())
-                out.push_back(item);
-        return out;
-    }
+    using ompl_grasp_bench::splitList;
+    using ompl_grasp_bench::threadCpuSeconds;
 
     std::string scenePath(const std::string &name)
     {

@@ -48,25 +48,12 @@
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 #include "ompl_grasp/validity/PhysicsValidation.h"
 
+#include "bench_util.h"
+
 namespace
 {
-    double threadCpuSeconds()
-    {
-        timespec ts;
-        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-        return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-    }
-
-    std::vector<std::string> splitList(const std::string &s)
-    {
-        std::vector<std::string> out;
-        std::stringstream ss(s);
-        std::string item;
-        while (std::getline(ss, item, ','))
-            if (!item.empty())
-                out.push_back(item);
-        return out;
-    }
+    using ompl_grasp_bench::splitList;
+    using ompl_grasp_bench::threadCpuSeconds;
 
     /** The failure reason without numbers, for grouping ("the object drifted # m in the hand (limit # m)"). */
     std::string reasonClass(const std::string &reason)
