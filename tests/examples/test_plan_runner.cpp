@@ -444,11 +444,15 @@ TEST_F(PlanRunnerTest, UnreachableTargetFailsWithAReason)
 TEST_F(PlanRunnerTest, FailedPlanKeepsTheGraspsItFound)
 {
     // a failed run whose goal region holds a grasp: the view lists it with the closed hand's primitives
+    // one findGrasp() call tries attemptsPerSample candidates only: call it until one is found (as the
+    // planners do); the bound keeps a broken region from looping
     PlanOptions o = tableOptions("BiGraspRRT");
     GraspProblem problem(makeProblemConfig(o));
-    ompl::RNG::setSeed(1);
     Grasp g;
-    ASSERT_TRUE(problem.goalRegion()->findGrasp(g));
+    bool found = false;
+    for (int call = 0; call < 200 && !found; ++call)
+        found = problem.goalRegion()->findGrasp(g);
+    ASSERT_TRUE(found);
     problem.goalRegion()->addGrasp(g);
     PlanRecord r;
     fillFailureView(problem, r);
