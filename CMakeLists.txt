@@ -12,17 +12,31 @@ option(OMPL_GRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OMPL_GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(OMPL_GRASP_BUILD_EXAMPLES "Build the examples and command-line tools" ON)
 option(OMPL_GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF: only the libraries are instrumented, the test and tool programs link the sanitizer runtime but are compiled
+# plainly (the checks cover the library code the tests call; instrumented test code costs 2.7x its compile time)
+option(OMPL_GRASP_SANITIZE_PROGRAMS "With OMPL_GRASP_SANITIZE: instrument the test and tool programs too" ON)
+# ON: test_goals and test_ompl_plugins are built from the sources of the sanitized CI subset only
+option(OMPL_GRASP_TEST_SUBSET "Build only the test sources of the sanitize_subset label" OFF)
 
 set(OMPL_GRASP_SANITIZER_FLAGS -fsanitize=address,undefined)
-if(OMPL_GRASP_SANITIZE)
-  add_compile_options(${OMPL_GRASP_SANITIZER_FLAGS} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(${OMPL_GRASP_SANITIZER_FLAGS})
-  # GCC's sanitizers make -Wmaybe-uninitialized report false positives (its manual says so; here inside
-  # libstdc++'s <regex>): off in this build only, the Release build keeps it
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    add_compile_options(-Wno-maybe-uninitialized)
-  endif()
+set(OMPL_GRASP_SANITIZER_COMPILE_FLAGS ${OMPL_GRASP_SANITIZER_FLAGS} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+# GCC's sanitizers make -Wmaybe-uninitialized report false positives (its manual says so; here inside
+# libstdc++'s <regex>): off in this build only, the Release build keeps it
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND OMPL_GRASP_SANITIZER_COMPILE_FLAGS -Wno-maybe-uninitialized)
 endif()
+if(OMPL_GRASP_SANITIZE)
+  if(OMPL_GRASP_SANITIZE_PROGRAMS)
+    add_compile_options(${OMPL_GRASP_SANITIZER_COMPILE_FLAGS})
+  endif()
+  add_link_options(${OMPL_GRASP_SANITIZER_FLAGS})
+endif()
+# ompl_grasp_sanitize_library(<target>): instruments a library of ours when the programs are not (see above).
+function(ompl_grasp_sanitize_library target)
+  if(OMPL_GRASP_SANITIZE AND NOT OMPL_GRASP_SANITIZE_PROGRAMS)
+    target_compile_options(${target} PRIVATE ${OMPL_GRASP_SANITIZER_COMPILE_FLAGS})
+  endif()
+endfunction()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -58,6 +72,7 @@ set(OMPL_GRASP_SOURCES
   validity/GraspValidityChecker.cpp
   goals/Primitive.cpp
   goals/ApproachRules.cpp
+  goals/GraspTarget.cpp
   goals/GraspGoalRegion.cpp
   goals/PostGraspMotion.cpp
   goals/ObjectAbstraction.cpp
@@ -77,6 +92,7 @@ set_target_properties(ompl_grasp PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   EXPORT_NAME ompl_grasp)
 target_compile_options(ompl_grasp PRIVATE -Wall -Wextra)
+ompl_grasp_sanitize_library(ompl_grasp)
 # Eigen's heap convention of the Debian libraries we link (libompl, libfcl: built for baseline x86-64 / arm64 with
 # glibc and no sanitizer, so EIGEN_MAX_ALIGN_BYTES 16 and malloc used directly). Eigen derives it per translation
 # unit: -fsanitize=address (__SANITIZE_ADDRESS__) or -mavx and up switch it to handmade_aligned_malloc, and since
@@ -132,6 +148,7 @@ if(OMPL_GRASP_WITH_MUJOCO)
   set_target_properties(ompl_grasp_physics PROPERTIES VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME ompl_grasp_physics)
   target_compile_options(ompl_grasp_physics PRIVATE -Wall -Wextra)
+  ompl_grasp_sanitize_library(ompl_grasp_physics)
   target_link_libraries(ompl_grasp_physics PUBLIC ompl_grasp PRIVATE mujoco::mujoco)
   install(TARGETS ompl_grasp_physics EXPORT ompl_graspTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()

@@ -312,7 +312,7 @@ int run(int argc, char **argv)
                     ompl_grasp::Grasp stored;
                     const auto &region = problem.goalRegion();
                     if (region->graspForState(g.graspState, stored) && stored.rule >= 0)
-                        ruleName = region->approachRules().rules()[static_cast<std::size_t>(stored.rule)].name;
+                        ruleName = region->ruleName(stored.rule);
                     for (const auto &c : g.contacts)
                         links += (links.empty() ? "" : " ") +
                                  (c.link >= 0 ? problem.robotModel()->links()[static_cast<std::size_t>(c.link)].name

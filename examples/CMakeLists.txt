@@ -14,6 +14,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.h AND EXISTS ${CMAKE_CURR
 endif()
 add_library(ompl_grasp_tools STATIC ${OMPL_GRASP_TOOLS_SOURCES})
 target_include_directories(ompl_grasp_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+ompl_grasp_sanitize_library(ompl_grasp_tools)
 target_link_libraries(ompl_grasp_tools PUBLIC ompl_grasp::ompl_grasp CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 # --validate-physics: MuJoCo lift and shake (ompl_grasp_physics exists only with OMPL_GRASP_WITH_MUJOCO)
 if(OMPL_GRASP_WITH_MUJOCO AND TARGET ompl_grasp::ompl_grasp_physics)

@@ -34,12 +34,7 @@ namespace ompl_grasp
                     known << (k ? ", " : "") << scene->objects()[k].id;
                 throwError("GraspGoalRegion: unknown target object '", target, "' (scene objects: ", known.str(), ")");
             }
-            const SceneObject &o = scene->objects()[i];
-            requirePrimitiveTarget(o, "GraspGoalRegion");
-            if (o.primitives.size() != 1)
-                throwError("GraspGoalRegion: target '", target, "' must be a single primitive, it has ",
-                           o.primitives.size(), " primitives");
-            return o;
+            return scene->objects()[i];
         }
 
         /* \a o with the approach rules' hand measured from the robot (when not given) and the stand-off resolved. */
@@ -91,8 +86,9 @@ namespace ompl_grasp
       , scene_(std::move(scene))
       , target_(target)
       , targetIndex_(scene_ ? scene_->objectIndex(target) : -1)
-      , primitive_(Primitive::create(requireTarget(scene_, target).primitives[0].shape))
-      , X_WO_(scene_->objects()[targetIndex_].primitives[0].X_WS)
+      , graspTarget_(GraspTarget::create(requireTarget(scene_, target), options.abstraction, "GraspGoalRegion"))
+      , primitive_(graspTarget_->approachParts().front().primitive)
+      , X_WO_(graspTarget_->approachParts().front().X_WP)
       , options_(withHandGeometry(std::move(options), scene_, targetIndex_))
       , rules_(primitive_, options_.approach)
       , fallbackRules_(primitive_,
@@ -134,14 +130,25 @@ namespace ompl_grasp
         if (!(options_.slideStep > 0.0) || !(options_.contactGap >= 0.0))
             throwError("GraspGoalRegion: slideStep must be > 0 and contactGap >= 0");
         makeChecker();
-        ruleOffsets_G_.assign(rules_.rules().size(), Eigen::Vector3d::Zero());
-        if (options_.centreCirclePreshape)
-            for (std::size_t r = 0; r < rules_.rules().size(); ++r)
-            {
-                const ApproachRuleInfo &info = rules_.rules()[r];
-                if (info.anyRoll && info.spread > 0.0)
-                    ruleOffsets_G_[r] = circumcentreXY(checker_->hand().knuckles_G(info.spread));
-            }
+        // the approach parts (one for a primitive target), their rules numbered one after the other
+        double cumulative = 0.0;
+        int firstRule = 0;
+        for (std::size_t k = 0; k < graspTarget_->approachParts().size(); ++k)
+        {
+            const ApproachPart &part = graspTarget_->approachParts()[k];
+            PartRules pr{k == 0 ? rules_ : ApproachRules(part.primitive, options_.approach),
+                         k == 0 ? fallbackRules_ : ApproachRules(part.primitive, fallbackRules_.options()), part.X_WP,
+                         0.0, firstRule};
+            // a part the hand does not fit for any rule is not sampled
+            cumulative += pr.rules.empty() && pr.fallback.empty() ? 0.0 : part.weight;
+            pr.cumulativeWeight = cumulative;
+            firstRule += static_cast<int>(pr.rules.rules().size());
+            for (const ApproachRuleInfo &info : pr.rules.rules())
+                ruleOffsets_G_.push_back(options_.centreCirclePreshape && info.anyRoll && info.spread > 0.0
+                                             ? circumcentreXY(checker_->hand().knuckles_G(info.spread))
+                                             : Eigen::Vector3d::Zero());
+            parts_.push_back(std::move(pr));
+        }
         for (std::size_t g = 0; g < scene_->robotGeometries().size(); ++g)
             if (scene_->robotGeometries()[g].isHand)
                 handGeoms_.push_back(static_cast<int>(g));
@@ -156,6 +163,20 @@ namespace ompl_grasp
             postGrasp_.minLiftHeight = std::min(postGrasp_.minLiftHeight, postGrasp_.liftHeight);
             postGrasp_.validate();
         }
+    }
+
+    std::string GraspGoalRegion::ruleName(int rule) const
+    {
+        for (std::size_t k = 0; k < parts_.size(); ++k)
+        {
+            const int local = rule - parts_[k].firstRule;
+            if (local >= 0 && local < static_cast<int>(parts_[k].rules.rules().size()))
+            {
+                const std::string &name = parts_[k].rules.rules()[static_cast<std::size_t>(local)].name;
+                return graspTarget_->isMesh() ? "part " + std::to_string(k) + ": " + name : name;
+            }
+        }
+        return "";
     }
 
     void GraspGoalRegion::setAcceptance(const std::string &scorer, double minQuality, int minContacts)
@@ -176,24 +197,17 @@ namespace ompl_grasp
 
     void GraspGoalRegion::makeChecker()
     {
-        const Eigen::Vector3d com_W = X_WO_ * primitive_->centerOfMass();
         GraspValidityOptions go = options_.grasp;
-        const Eigen::Isometry3d X_WO = X_WO_;
-        const PrimitivePtr prim = primitive_;
-        go.hand.inwardNormal = [X_WO, prim](const Eigen::Vector3d &p_W) {
-            Eigen::Vector3d n_O;
-            prim->closestSurfacePoint(X_WO.inverse() * p_W, &n_O);
-            return Eigen::Vector3d(-(X_WO.linear() * n_O));
-        };
-        // hand closing skips FCL queries against the target that the primitive's distance bound proves clear: it
-        // bounds the distance to the target's collision geometry (the same shape, or for a frustum an inscribed
-        // polyhedron) from below
-        const Eigen::Isometry3d X_OW = X_WO_.inverse();
-        go.hand.targetDistance = [X_OW, prim](const Eigen::Vector3d &p_W) {
-            return prim->distanceLowerBound(X_OW * p_W);
-        };
-        checker_ = std::make_shared<GraspValidityChecker>(scene_, target_, createGraspScorer(options_.scorer), com_W,
-                                                          primitive_->characteristicLength(), go);
+        const GraspTargetPtr target = graspTarget_;
+        // a primitive's analytic normals; a mesh's come from FCL's nearest points on its triangles
+        if (target->hasExactNormals())
+            go.hand.inwardNormal = [target](const Eigen::Vector3d &p_W) { return target->inwardNormal(p_W); };
+        // hand closing skips FCL queries against the target that the distance bound proves clear: it bounds the
+        // distance to the target's collision geometry (the same shape, a frustum's inscribed polyhedron, a mesh
+        // inside its bounding polytope) from below
+        go.hand.targetDistance = [target](const Eigen::Vector3d &p_W) { return target->distanceLowerBound(p_W); };
+        checker_ = std::make_shared<GraspValidityChecker>(scene_, target_, createGraspScorer(options_.scorer),
+                                                          target->centerOfMass(), target->characteristicLength(), go);
     }
 
     void GraspGoalRegion::prepareHand(ThreadData &td, double spread) const
@@ -292,7 +306,6 @@ namespace ompl_grasp
         const auto &og = scene_->objectGeometries();
         CollisionData &cd = td.collision;
         const Eigen::Vector3d z = X_WG.linear().col(2);
-        const Eigen::Isometry3d X_OW = X_WO_.inverse();
         const double margin = 1e-6;  // m, against rounding in the bounds
         hitsTarget = false;
         bool obstacle = false;
@@ -321,12 +334,12 @@ namespace ompl_grasp
                 }
                 if (skip && isTarget)
                 {
-                    // the primitive's distance bound (Primitive::distanceLowerBound) bounds the distance to the
-                    // target's collision geometry (the same shape, or for a frustum an inscribed polyhedron) from
-                    // below; taken at the cover spheres, tighter than the bounding sphere for the long links
+                    // the target's distance bound (GraspTarget::distanceLowerBound) bounds the distance to its
+                    // collision geometry from below; taken at the cover spheres, tighter than the bounding sphere
+                    // for the long links
                     double clear = std::numeric_limits<double>::infinity();
                     for (const Eigen::Vector3d &c : rg[g].coverCentres)
-                        clear = std::min(clear, primitive_->distanceLowerBound(X_OW * (X * c)) - rg[g].coverRadius);
+                        clear = std::min(clear, graspTarget_->distanceLowerBound(X * c) - rg[g].coverRadius);
                     if (clear > margin)
                     {
                         freeUntil = s + clear - margin;
@@ -365,7 +378,6 @@ namespace ompl_grasp
         if (!standoffClear && (handBlocked(td, at(0.0), touching) || touching))
             return false;  // blocked or already touching at the stand-off
         double free = 0.0, hit = -1.0;
-        const Eigen::Isometry3d X_OW = X_WO_.inverse();
         td.slideFreeUntil.assign(handGeoms_.size() * scene_->objectGeometries().size(), 0.0);
         for (double s = options_.slideStep; s <= maxTravel; s += options_.slideStep)
         {
@@ -379,8 +391,8 @@ namespace ompl_grasp
                 const Eigen::Vector3d p = at(free).translation();
                 const Eigen::Vector3d tips = p + options_.approach.hand->fingertipReach * z;
                 if (!(options_.obstacleStopDistance >= 0.0) ||
-                    (primitive_->signedDistance(X_OW * p) > options_.obstacleStopDistance &&
-                     (tips - X_WO_ * primitive_->centerOfMass()).dot(z) < 0.0))
+                    (graspTarget_->distanceLowerBound(p) > options_.obstacleStopDistance &&
+                     (tips - graspTarget_->centerOfMass()).dot(z) < 0.0))
                     return false;
                 hit = s;
                 break;
@@ -409,7 +421,7 @@ namespace ompl_grasp
 
     double GraspGoalRegion::slideTravel() const
     {
-        return options_.approach.standoff + 2.0 * primitive_->boundingRadius() + 0.05;
+        return options_.approach.standoff + 2.0 * graspTarget_->boundingRadius() + 0.05;
     }
 
     Eigen::Isometry3d GraspGoalRegion::preGraspPose(const Eigen::Isometry3d &X_WG) const
@@ -434,13 +446,23 @@ namespace ompl_grasp
     {
         passedOver = false;
         ++local.attempts;
-        const ApproachCandidate cand = (circleFallbackActive_.load() ? fallbackRules_ : rules_).sample(td.rng);
+        // the part by weight (one for a primitive target; no draw then, the random stream stays as it was)
+        std::size_t pi = 0;
+        if (parts_.size() > 1)
+        {
+            const double u = td.rng.uniform01() * parts_.back().cumulativeWeight;
+            while (pi + 1 < parts_.size() && parts_[pi].cumulativeWeight <= u)
+                ++pi;
+        }
+        const PartRules &part = parts_[pi];
+        ApproachCandidate cand = (circleFallbackActive_.load() ? part.fallback : part.rules).sample(td.rng);
         if (cand.rule < 0)
         {
             ++local.noCandidate;
             return false;
         }
-        const Eigen::Isometry3d X_WGc = X_WO_ * cand.X_OG;
+        cand.rule += part.firstRule;
+        const Eigen::Isometry3d X_WGc = part.X_WP * cand.X_OG;
         const Eigen::Vector3d &offset = ruleOffsets_G_[static_cast<std::size_t>(cand.rule)];
         // Reachability first (a few flops): when no pose of the whole slide (or of its centred variants, at most
         // |offset| away) can be reached by the arm, neither the slide nor IK are worth running.
@@ -925,7 +947,7 @@ namespace ompl_grasp
         if (grasps_.empty())
         {
             // no grasp yet: distance of the grasp frame to the target surface
-            best = std::abs(primitive_->signedDistance(X_WO_.inverse() * X.translation()));
+            best = std::abs(graspTarget_->distanceLowerBound(X.translation()));
             best += 1.0;  // never below the threshold without a grasp
         }
         return best;
@@ -1029,7 +1051,7 @@ namespace ompl_grasp
         if (s.attempts == 0)
             return "no grasp searched yet";
         if (s.noCandidate == s.attempts)
-            os << "target " << target_ << " (" << primitive_->describe() << ") does not fit the hand for any approach rule";
+            os << "target " << target_ << " (" << graspTarget_->describe() << ") does not fit the hand for any approach rule";
         else if (s.ikFailed > 0 && s.ikFailed + s.handBlocked + s.noCandidate == s.attempts && s.ikFailed >= s.handBlocked)
             os << "target " << target_ << " out of reach: closest IK error " << s.closestIkError << " m";
         else if (s.handBlocked == s.attempts)

@@ -23,8 +23,9 @@ namespace ompl_grasp
             target = *scene_.target;
         }
         config_.target = target;
-        // throws "unknown object id" naming the known ones, then for a mesh or plane target
-        requirePrimitiveTarget(scene_.object(target), config_.scene);
+        // throws "unknown object id" naming the known ones, then for a plane target (meshes are abstracted)
+        if (!scene_.object(target).planes.empty())
+            throwError(config_.scene, ": target '", target, "' is a plane: plane targets are not supported");
 
         RobotModelOptions ro;
         if (config_.basePose)

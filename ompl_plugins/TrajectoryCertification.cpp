@@ -70,13 +70,9 @@ namespace ompl_grasp
         const CollisionScenePtr &scene = problem.collisionScene();
         const std::string &target = problem.config().target;
         const SceneObject &object = scene->objects()[scene->objectIndex(target)];
-        requirePrimitiveTarget(object, "certifyTrajectory");  // the held object is carried as its primitives
-        const double objectRadius =
-            object.primitives.empty() ? 0.0 : boundingRadius(object.primitives[0].shape);
+        if (!object.planes.empty())
+            throwError("certifyTrajectory: target '", target, "' is a plane: it cannot be held");
 
-        // a chord's sampling bound: sum_j |acc_j| dt^2 / 8 in joint space (one piece, constant accelerations) times
-        // the reach from each axis
-        const double reach = reachBound(model, *scene, objectRadius);
         const CertifyOptions co = options.certify;
 
         const auto si = problem.spaceInformation();
@@ -95,11 +91,19 @@ namespace ompl_grasp
             noSupports = noSupports->withObjectMode(scene->objects()[s].id, ObjectMode::Ignored);
         CertifiedMotionValidator carried(si, heldScene, travel, co), carriedOff(si, noSupports, travel, co);
         const std::string &linkName = model.links()[graspLink].name;
-        for (std::size_t k = 0; k < held.geometries.size() && k < object.primitives.size(); ++k)
+        // each held geometry as its shape: a primitive exactly, a mesh as its bounding box (conservative: the box
+        // contains the mesh, so a certified carry never touches an obstacle, but a tight one may go uncertified)
+        double objectRadius = 0.0;  // of the held object about the grasp link's origin
+        for (std::size_t k = 0; k < held.geometries.size(); ++k)
         {
-            carried.attachObject(linkName, object.primitives[k].shape, held.X_LS[k]);
-            carriedOff.attachObject(linkName, object.primitives[k].shape, held.X_LS[k]);
+            const ShapeSpec &shape = heldScene->objectGeometries()[static_cast<std::size_t>(held.geometries[k])].shape;
+            carried.attachObject(linkName, shape, held.X_LS[k]);
+            carriedOff.attachObject(linkName, shape, held.X_LS[k]);
+            objectRadius = std::max(objectRadius, boundingRadius(shape) + held.X_LS[k].translation().norm());
         }
+        // a chord's sampling bound: sum_j |acc_j| dt^2 / 8 in joint space (one piece, constant accelerations) times
+        // the reach from each axis
+        const double reach = reachBound(model, *scene, objectRadius);
         RobotData rd(model);
         armForwardKinematics(model, rd, grasp.graspState);
         const double zGrasp = framePose(rd, model.graspFrame()).translation().z();

@@ -36,8 +36,11 @@ if [ "$mode" = "--sanitize-subset" ]; then
   # the subset's test programs only (no examples, benchmarks or MuJoCo library): the CI budget is 2 cores
   sanitize_env
   build="$root/build-sanitize"
+  # the libraries are instrumented, the test programs only link the runtime (OMPL_GRASP_SANITIZE_PROGRAMS=OFF), and
+  # only the subset's test sources are built (OMPL_GRASP_TEST_SUBSET): less than half the compile time
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${sanitize_args[@]}" \
-    -DOMPL_GRASP_BUILD_EXAMPLES=OFF -DOMPL_GRASP_WITH_MUJOCO=OFF >/dev/null
+    -DOMPL_GRASP_BUILD_EXAMPLES=OFF -DOMPL_GRASP_WITH_MUJOCO=OFF \
+    -DOMPL_GRASP_SANITIZE_PROGRAMS=OFF -DOMPL_GRASP_TEST_SUBSET=ON >/dev/null
   phase "sanitized build (subset)" \
     cmake --build "$build" -j2 --target test_state_spaces test_validity test_goals test_ompl_plugins
   phase "sanitized subset tests" ctest --test-dir "$build" --output-on-failure -j2 -L sanitize_subset
@@ -48,7 +51,8 @@ build="$root/build"
 args=()
 if [ "$mode" = "--sanitize" ]; then
   build="$root/build-sanitize"
-  args=("${sanitize_args[@]}" -DOMPL_GRASP_BUILD_EXAMPLES=ON -DOMPL_GRASP_WITH_MUJOCO=ON)
+  args=("${sanitize_args[@]}" -DOMPL_GRASP_BUILD_EXAMPLES=ON -DOMPL_GRASP_WITH_MUJOCO=ON
+        -DOMPL_GRASP_SANITIZE_PROGRAMS=ON -DOMPL_GRASP_TEST_SUBSET=OFF)
   sanitize_env
 fi
 phase "build" "$root/scripts/build.sh" "$build" "${args[@]}"

@@ -26,18 +26,25 @@ ompl_grasp_add_test(test_grasp_quality_alloc
 # CertifiedMotionValidator; its allocation test replaces operator new too
 ompl_grasp_add_test(test_certified_motion validity/test_certified_motion.cpp)
 ompl_grasp_add_test(test_certified_motion_alloc validity/test_certified_motion_alloc.cpp)
-ompl_grasp_add_test(test_goals
-  goals/test_primitives.cpp
-  goals/test_approach_rules.cpp
-  goals/test_goal_region.cpp
-  goals/test_post_grasp.cpp
-  goals/test_object_abstraction.cpp)
-ompl_grasp_add_test(test_ompl_plugins
-  ompl_plugins/test_time_parameterization.cpp
-  ompl_plugins/test_path_shortcut.cpp
-  ompl_plugins/test_planners.cpp
-  ompl_plugins/test_problem_start.cpp
-  ompl_plugins/test_mesh_planning.cpp)
+if(OMPL_GRASP_TEST_SUBSET)
+  # the sanitize_subset label's planner cases only (tests/sanitize_subset.cmake)
+  ompl_grasp_add_test(test_goals goals/test_goal_region.cpp)
+  ompl_grasp_add_test(test_ompl_plugins ompl_plugins/test_planners.cpp)
+else()
+  ompl_grasp_add_test(test_goals
+    goals/test_primitives.cpp
+    goals/test_approach_rules.cpp
+    goals/test_goal_region.cpp
+    goals/test_post_grasp.cpp
+    goals/test_object_abstraction.cpp)
+  ompl_grasp_add_test(test_ompl_plugins
+    ompl_plugins/test_time_parameterization.cpp
+    ompl_plugins/test_path_shortcut.cpp
+    ompl_plugins/test_planners.cpp
+    ompl_plugins/test_problem_start.cpp
+    ompl_plugins/test_mesh_planning.cpp
+    ompl_plugins/test_mesh_targets.cpp)
+endif()
 
 # scripts/run-benchmarks.sh rejects bad run counts before building anything
 add_test(NAME run_benchmarks_bad_arguments

@@ -53,9 +53,9 @@ namespace ompl_grasp
         const RobotModel &model = *scene.robot();
         if (link < 0 || link >= static_cast<int>(model.links().size()))
             throwError("attachObject: link index ", link, " not in [0, ", model.links().size(), ")");
-        // a held object is carried as its primitives (CertifiedMotionValidator, the certificate): meshes and planes
-        // would be carried as their bounding boxes, so they are refused rather than approximated
-        requirePrimitiveTarget(scene.objects()[object], "attachObject");
+        // a held object is carried as its collision geometries (primitives and meshes); planes cannot be carried
+        if (!scene.objects()[object].planes.empty())
+            throwError("attachObject: object '", scene.objects()[object].id, "' is a plane: it cannot be held");
         if (qHand.size() != model.handDof())
             throwError("attachObject: hand vector has ", qHand.size(), " values, the model ", model.handDof());
         updateRobotGeometry(scene, data, qArm, qHand);

@@ -10,6 +10,7 @@
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/validity/detail/Broadphase.h"
+#include "ompl_grasp/validity/detail/NearestPoints.h"
 
 namespace ompl_grasp
 {
@@ -81,7 +82,7 @@ namespace ompl_grasp
                 obstacleGeoms_.push_back(static_cast<int>(g));
         }
         if (targetGeoms_.empty())
-            throwError("BarrettHand: target '", scene_->objects()[target_].id, "' has no primitives");
+            throwError("BarrettHand: target '", scene_->objects()[target_].id, "' has no collision geometry");
     }
 
     int BarrettHand::fingerOfLink(int link) const
@@ -296,11 +297,13 @@ namespace ompl_grasp
                 cd.distanceResult.clear();
                 const double d = fcl::distance(rg[g].geometry.get(), cd.X_WG[g], og[o].geometry.get(), og[o].X_WS,
                                                cd.distanceRequest, cd.distanceResult);
-                if (d < best)
+                Eigen::Vector3d a, b;
+                if (d < best && detail::nearestPointsWorld(cd.distanceResult, og[o].kind == ObjectGeometryKind::Mesh,
+                                                           cd.X_WG[g], og[o].X_WS, d, a, b))
                 {
                     best = d;
-                    pLink = cd.distanceResult.nearest_points[0];
-                    pObj = cd.distanceResult.nearest_points[1];
+                    pLink = a;
+                    pObj = b;
                     center = og[o].X_WS.translation();
                 }
             }

@@ -13,6 +13,7 @@
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"
 #include "ompl_grasp/validity/ArmValidityChecker.h"
+#include "ompl_grasp/validity/detail/NearestPoints.h"
 
 namespace ompl_grasp
 {
@@ -979,8 +980,11 @@ namespace ompl_grasp
                     if (og && og->kind == ObjectGeometryKind::Mesh && d > kMeshDistanceAllowance &&
                         d - kMeshDistanceAllowance > n.lb[p])
                         n.lb[p] = d - kMeshDistanceAllowance;
-                    const Eigen::Vector3d v = ws.distanceResult.nearest_points[1] - ws.distanceResult.nearest_points[0];
-                    const double vn = v.norm();
+                    Eigen::Vector3d pa, pb;
+                    const bool points = detail::nearestPointsWorld(
+                        ws.distanceResult, og && og->kind == ObjectGeometryKind::Mesh, XA, *XB, d, pa, pb);
+                    const Eigen::Vector3d v = pb - pa;
+                    const double vn = points ? v.norm() : 0.0;
                     if (d > 0.0 && vn > 1e-12 && std::isfinite(vn))
                     {
                         const Eigen::Vector3d nd = v / vn;

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <unordered_map>
 
+#include <Eigen/Geometry>
+
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -189,5 +191,13 @@ namespace ompl_grasp
         for (Eigen::Vector3d &v : mesh.vertices)
             v = v.cwiseProduct(scale);
         return cleanMesh(std::move(mesh), path);
+    }
+
+    double meshSignedVolume(const TriangleMesh &mesh)
+    {
+        double v = 0.0;
+        for (const Eigen::Vector3i &t : mesh.triangles)
+            v += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]])) / 6.0;
+        return v;
     }
 }  // namespace ompl_grasp

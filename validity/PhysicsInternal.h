@@ -69,6 +69,13 @@ namespace ompl_grasp
             it fills that gap over the footprint. */
         SupportPad supportPad(const std::vector<SceneObject> &objects, std::size_t targetIndex);
 
+        /** The frame O of a target: its first primitive's pose, or its first mesh's frame (mesh targets). */
+        Eigen::Isometry3d targetFrame(const SceneObject &target);
+
+        /** The target's points that bound it, in its frame O: the half extents of each primitive, or the corners of
+            each mesh's bounding box. */
+        std::vector<Eigen::Vector3d> targetExtremePoints(const SceneObject &target);
+
         /** Throws Error naming the field (validateGraspPhysics: options.<field> must be ...). */
         void validateOptions(const PhysicsOptions &options);
 

@@ -279,6 +279,12 @@ namespace ompl_grasp
                 lo = lo.cwiseMin(l);
                 hi = hi.cwiseMax(h);
             }
+            for (const SceneMesh &m : objects[targetIndex].meshes)
+                for (const Eigen::Vector3d &v : m.mesh->vertices)
+                {
+                    lo = lo.cwiseMin(m.X_WM * v);
+                    hi = hi.cwiseMax(m.X_WM * v);
+                }
             SupportPad pad;
             std::size_t padPrimitive = 0;
             double top = -std::numeric_limits<double>::infinity();
@@ -354,6 +360,39 @@ namespace ompl_grasp
                         "a finite value >= 2 timestep (s)", o.contactTimeConstant);
         }
 
+        Eigen::Isometry3d targetFrame(const SceneObject &target)
+        {
+            return target.primitives.empty() ? target.meshes.front().X_WM : target.primitives.front().X_WS;
+        }
+
+        std::vector<Eigen::Vector3d> targetExtremePoints(const SceneObject &target)
+        {
+            std::vector<Eigen::Vector3d> points;
+            const Eigen::Isometry3d X_OW = targetFrame(target).inverse();
+            for (const auto &prim : target.primitives)
+            {
+                const Eigen::Isometry3d X_OS = X_OW * prim.X_WS;
+                const Eigen::Vector3d e = shapeHalfExtents(prim.shape);
+                for (int a = 0; a < 3; ++a)
+                    for (int sgn = -1; sgn <= 1; sgn += 2)
+                        points.push_back(X_OS * (sgn * e[a] * Eigen::Vector3d::Unit(a)));
+            }
+            for (const SceneMesh &m : target.meshes)
+            {
+                Eigen::Vector3d lo = m.mesh->vertices.front(), hi = lo;
+                for (const Eigen::Vector3d &v : m.mesh->vertices)
+                {
+                    lo = lo.cwiseMin(v);
+                    hi = hi.cwiseMax(v);
+                }
+                const Eigen::Isometry3d X_OM = X_OW * m.X_WM;
+                for (int c = 0; c < 8; ++c)
+                    points.push_back(X_OM * Eigen::Vector3d(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(),
+                                                            c & 4 ? hi.z() : lo.z()));
+            }
+            return points;
+        }
+
         const SceneObject &findTarget(const std::vector<SceneObject> &objects, const std::string &target,
                                       std::size_t &index)
         {
@@ -361,9 +400,13 @@ namespace ompl_grasp
                 if (objects[i].id == target)
                 {
                     index = i;
-                    requirePrimitiveTarget(objects[i], "validateGraspPhysics");
-                    if (objects[i].primitives.empty())
-                        throwError("validateGraspPhysics: target '", target, "' has no primitives");
+                    if (!objects[i].planes.empty())
+                        throwError("validateGraspPhysics: target '", target, "' is a plane: it cannot be grasped");
+                    if (objects[i].primitives.empty() && objects[i].meshes.empty())
+                        throwError("validateGraspPhysics: target '", target, "' has no primitives or meshes");
+                    for (const SceneMesh &m : objects[i].meshes)
+                        if (!m.mesh || m.mesh->triangles.empty())
+                            throwError("validateGraspPhysics: target '", target, "' has an empty mesh");
                     return objects[i];
                 }
             std::ostringstream known;
@@ -538,12 +581,19 @@ namespace ompl_grasp
                       << w.geom(pad.geomName, box, Eigen::Isometry3d(Eigen::Translation3d(pad.centre)),
                                 objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
             }
-            // the target: a free body in the frame of its first primitive, mass split by volume
+            // the target: a free body in the frame of its first primitive (or mesh), mass split by volume; a mesh is
+            // a mesh geom (MuJoCo collides with its convex hull: a non-convex target is simulated as its hull)
             {
-                const Eigen::Isometry3d X_WO = obj.primitives.front().X_WS;
+                const Eigen::Isometry3d X_WO = targetFrame(obj);
                 double total = 0.0;
                 for (const auto &prim : obj.primitives)
                     total += shapeVolume(prim.shape);
+                std::vector<double> meshVolume;
+                for (const SceneMesh &m : obj.meshes)
+                {
+                    meshVolume.push_back(std::max(std::abs(meshSignedVolume(*m.mesh)), 1e-9));
+                    total += meshVolume.back();
+                }
                 world << "    <body name=\"object:" << xmlEscape(target) << "\" " << poseAttrs(X_WO) << ">\n";
                 world << "      <freejoint name=\"object_free\"/>\n";
                 for (std::size_t p = 0; p < obj.primitives.size(); ++p)
@@ -554,6 +604,14 @@ namespace ompl_grasp
                           << w.geom("object:" + target + ":" + std::to_string(p), prim.shape,
                                     X_WO.inverse() * prim.X_WS,
                                     objectGeom + " mass=\"" + num(m) + "\" rgba=\"0.2 0.6 0.9 1\"");
+                }
+                for (std::size_t k = 0; k < obj.meshes.size(); ++k)
+                {
+                    const double m = options.objectMass * meshVolume[k] / total;
+                    world << "      "
+                          << w.meshGeom("object:" + target + ":mesh" + std::to_string(k), *obj.meshes[k].mesh,
+                                        X_WO.inverse() * obj.meshes[k].X_WM,
+                                        objectGeom + " mass=\"" + num(m) + "\" rgba=\"0.2 0.6 0.9 1\"");
                 }
                 world << "    </body>\n";
             }

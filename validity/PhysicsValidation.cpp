@@ -365,17 +365,8 @@ namespace ompl_grasp
 
         // characteristic points of the object in its frame O (origin, +- half extents of each primitive)
         std::vector<Eigen::Vector3d> points{Eigen::Vector3d::Zero()};
-        {
-            const Eigen::Isometry3d X_OW = obj.primitives.front().X_WS.inverse();
-            for (const auto &prim : obj.primitives)
-            {
-                const Eigen::Isometry3d X_OS = X_OW * prim.X_WS;
-                const Eigen::Vector3d e = shapeHalfExtents(prim.shape);
-                for (int a = 0; a < 3; ++a)
-                    for (int sgn = -1; sgn <= 1; sgn += 2)
-                        points.push_back(X_OS * (sgn * e[a] * Eigen::Vector3d::Unit(a)));
-            }
-        }
+        for (const Eigen::Vector3d &p : targetExtremePoints(obj))
+            points.push_back(p);
 
         // initial state: arm at the pre-grasp, hand at the preshape, object as in the scene
         for (int i = 0; i < kArmDof; ++i)

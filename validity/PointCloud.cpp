@@ -7,6 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include <libqhull_r/qhull_ra.h>
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/validity/Mesh.h"
@@ -578,5 +583,60 @@ namespace ompl_grasp
         if (ext == ".pcd")
             return readPcd(text, path);
         return readXyz(text, path);
+    }
+    TriangleMesh convexHullMesh(const std::vector<Eigen::Vector3d> &points, const std::string &context)
+    {
+        if (points.size() < 4)
+            throwError(context, ": ", points.size(), " points, a convex hull needs at least 4");
+        std::vector<double> coords(3 * points.size());
+        for (std::size_t i = 0; i < points.size(); ++i)
+        {
+            if (!points[i].allFinite())
+                throwError(context, ": point ", i, " is not finite");
+            for (int j = 0; j < 3; ++j)
+                coords[3 * i + j] = points[i][j];
+        }
+        qhT qhStorage;
+        qhT *qh = &qhStorage;
+        char command[] = "qhull Qt";  // triangulated output
+        static FILE *const quiet = std::fopen("/dev/null", "w");
+        qh_zero(qh, quiet != nullptr ? quiet : stderr);
+        const int exitCode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, command,
+                                          nullptr, quiet != nullptr ? quiet : stderr);
+        TriangleMesh mesh;
+        if (exitCode == 0)
+        {
+            std::vector<int> index(points.size(), -1);  // input point -> hull vertex
+            facetT *facet;
+            FORALLfacets
+            {
+                if (qh_setsize(qh, facet->vertices) != 3)
+                    continue;
+                Eigen::Vector3i tri;
+                for (int k = 0; k < 3; ++k)
+                {
+                    const auto *vertex = static_cast<vertexT *>(facet->vertices->e[k].p);
+                    const int id = qh_pointid(qh, vertex->point);
+                    if (index[static_cast<std::size_t>(id)] < 0)
+                    {
+                        index[static_cast<std::size_t>(id)] = static_cast<int>(mesh.vertices.size());
+                        mesh.vertices.push_back(points[static_cast<std::size_t>(id)]);
+                    }
+                    tri[k] = index[static_cast<std::size_t>(id)];
+                }
+                // wind it counter-clockwise about the facet's outward normal
+                const Eigen::Vector3d n(facet->normal[0], facet->normal[1], facet->normal[2]);
+                const Eigen::Vector3d &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+                if ((b - a).cross(c - a).dot(n) < 0.0)
+                    std::swap(tri[1], tri[2]);
+                mesh.triangles.push_back(tri);
+            }
+        }
+        qh_freeqhull(qh, !qh_ALL);
+        int curLong = 0, totLong = 0;
+        qh_memfreeshort(qh, &curLong, &totLong);
+        if (exitCode != 0 || mesh.triangles.size() < 4)
+            throwError(context, ": the points span no volume (coplanar, collinear or coincident): no convex hull");
+        return mesh;
     }
 }  // namespace ompl_grasp

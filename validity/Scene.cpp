@@ -393,13 +393,15 @@ namespace ompl_grasp
             SceneMesh readMesh(const YAML::Node &node, const std::string &path) const
             {
                 requireMap(node, path);
-                checkKeys(node, path, {"vertices", "triangles", "mesh_file", "scale"});
+                checkKeys(node, path, {"vertices", "triangles", "mesh_file", "points_file", "scale"});
                 SceneMesh out;
-                const bool file = present(node["mesh_file"]);
+                const bool points = present(node["points_file"]);
+                const bool file = present(node["mesh_file"]) || points;
                 if (file)
                 {
-                    if (present(node["vertices"]) || present(node["triangles"]))
-                        fail(path, "give either mesh_file or vertices and triangles, not both");
+                    if (present(node["vertices"]) || present(node["triangles"]) ||
+                        (points && present(node["mesh_file"])))
+                        fail(path, "give one of mesh_file, points_file, or vertices and triangles");
                     if (present(node["scale"]))
                     {
                         const std::vector<double> s =
@@ -409,23 +411,34 @@ namespace ompl_grasp
                             fail(path + ".scale", "every component must be > 0, got [", s[0], ", ", s[1], ", ", s[2],
                                  "]");
                     }
-                    const std::string name = readString(node["mesh_file"], path + ".mesh_file");
+                    const std::string key = points ? "points_file" : "mesh_file";
+                    const std::string name = readString(node[key], path + "." + key);
                     std::filesystem::path p(name);
                     if (p.is_relative() && !baseDir_.empty())
                         p = std::filesystem::path(baseDir_) / p;
                     out.sourceFile = p.lexically_normal().string();
                     try
                     {
-                        out.mesh = std::make_shared<const TriangleMesh>(loadMeshFile(out.sourceFile, out.scale));
+                        if (points)
+                        {
+                            // a point cloud's collision geometry is the convex hull of its (scaled) points
+                            PointCloud cloud = loadPointCloudFile(out.sourceFile);
+                            for (Eigen::Vector3d &q : cloud.points)
+                                q = q.cwiseProduct(out.scale);
+                            out.mesh = std::make_shared<const TriangleMesh>(
+                                cleanMesh(convexHullMesh(cloud.points, out.sourceFile), out.sourceFile));
+                        }
+                        else
+                            out.mesh = std::make_shared<const TriangleMesh>(loadMeshFile(out.sourceFile, out.scale));
                     }
                     catch (const Error &e)
                     {
-                        fail(path + ".mesh_file", e.what());
+                        fail(path + "." + key, e.what());
                     }
                     return out;
                 }
                 if (present(node["scale"]))
-                    fail(path + ".scale", "only allowed with mesh_file");
+                    fail(path + ".scale", "only allowed with mesh_file or points_file");
                 const YAML::Node vertices = node["vertices"];
                 const YAML::Node triangles = node["triangles"];
                 requireSequence(vertices, path + ".vertices");
@@ -567,14 +580,6 @@ namespace ompl_grasp
         if (o == nullptr)
             throwError("scene ", source, ": unknown object id '", id, "' (known: ", knownIds(objects), ")");
         return *o;
-    }
-
-    void requirePrimitiveTarget(const SceneObject &object, const std::string &who)
-    {
-        if (!object.meshes.empty())
-            throwError(who, ": target '", object.id, "' is a mesh: mesh targets are not supported yet (issue 14)");
-        if (!object.planes.empty())
-            throwError(who, ": target '", object.id, "' is a plane: plane targets are not supported (issue 14)");
     }
 
     Scene parseScene(const std::string &yamlText, const std::string &sourceName)

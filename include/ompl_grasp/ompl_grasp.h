@@ -5,6 +5,7 @@
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/goals/ApproachRules.h"
 #include "ompl_grasp/goals/GraspGoalRegion.h"
+#include "ompl_grasp/goals/GraspTarget.h"
 #include "ompl_grasp/goals/ObjectAbstraction.h"
 #include "ompl_grasp/goals/PostGraspMotion.h"
 #include "ompl_grasp/goals/Primitive.h"

@@ -1,5 +1,5 @@
 /* Planning with mesh obstacles (issue 14): the table scene with an obstacle given as a mesh, the bundled
-   scenes/mesh_obstacle_table.yaml, and the refusal of a mesh target. */
+   scenes/mesh_obstacle_table.yaml, a mesh as the target, and the refusal of a plane target. */
 #include <filesystem>
 #include <fstream>
 
@@ -109,13 +109,17 @@ TEST(MeshPlanning, BundledMeshObstacleTablePlans)
     planAndCheck(ompl_grasp_test::sceneConfig("mesh_obstacle_table"), 1);
 }
 
-TEST(MeshPlanning, MeshOrPlaneTargetIsRefused)
+TEST(MeshPlanning, MeshTargetIsAbstractedPlaneTargetIsRefused)
 {
     Scene scene = loadScene(ompl_grasp_test::sourcePath("scenes/mesh_obstacle_table.yaml"));
     GraspProblem::Config cfg = ompl_grasp_test::sceneConfig("mesh_obstacle_table");
     cfg.target = "Bracket";
-    EXPECT_ERROR_MATCHES(GraspProblem problem(cfg),
-                         "target 'Bracket' is a mesh: mesh targets are not supported yet \\(issue 14\\)");
+    {
+        // the non-convex L (0.25 m; today abstracted as its hull, approached as a box too wide for the hand)
+        GraspProblem problem(cfg);
+        EXPECT_TRUE(problem.goalRegion()->graspTarget()->isMesh());
+        EXPECT_GE(problem.goalRegion()->approachPartCount(), 1u) << problem.goalRegion()->graspTarget()->describe();
+    }
     SceneObject floor;
     floor.id = "Floor";
     floor.planes.push_back(ScenePlane{});

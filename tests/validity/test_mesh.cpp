@@ -661,3 +661,48 @@ TEST(MeshCollision, CopiesShareTheBvh)
     const auto copy = f.mesh->withObjectMode("box0", ObjectMode::Ignored);
     EXPECT_EQ(copy->objectGeometries()[0].geometry.get(), f.mesh->objectGeometries()[0].geometry.get());
 }
+
+TEST(PointCloudHull, ConvexHullMeshIsClosedAndOutward)
+{
+    // the 8 corners of a 0.2 x 0.1 x 0.3 box and points inside it: the hull is the box
+    std::vector<Eigen::Vector3d> points;
+    for (int k = 0; k < 8; ++k)
+        points.push_back(corner(k, Eigen::Vector3d(0.1, 0.05, 0.15)));
+    ompl::RNG rng(5);
+    for (int i = 0; i < 50; ++i)
+        points.emplace_back(rng.uniformReal(-0.09, 0.09), rng.uniformReal(-0.04, 0.04), rng.uniformReal(-0.1, 0.1));
+    const TriangleMesh hull = convexHullMesh(points, "cloud");
+    EXPECT_EQ(hull.vertices.size(), 8u);  // only the corners are hull vertices
+    EXPECT_NEAR(meshSignedVolume(hull), 0.2 * 0.1 * 0.3, 1e-12);  // outward winding: positive volume
+    std::vector<Eigen::Vector3d> flat = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.5, 0}};
+    EXPECT_ERROR_MATCHES(convexHullMesh(flat, "flat.xyz"), "^flat\\.xyz: the points span no volume");
+    EXPECT_ERROR_MATCHES(convexHullMesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "three"),
+                         "^three: 3 points, a convex hull needs at least 4");
+    points[3].x() = std::nan("");
+    EXPECT_ERROR_MATCHES(convexHullMesh(points, "nan"), "^nan: point 3 is not finite");
+}
+
+TEST(PointCloudHull, SceneTakesAPointsFileAsItsHull)
+{
+    const std::string dir = tempDir();
+    std::ostringstream xyz;
+    for (int k = 0; k < 8; ++k)
+        xyz << corner(k, Eigen::Vector3d(0.03, 0.02, 0.05)).transpose() << "\n";
+    xyz << "0 0 0\n";
+    write(dir, "box.xyz", xyz.str());
+    write(dir, "flat.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 0\n");
+    auto scene = [&](const std::string &meshLine) {
+        return "world:\n  collision_objects:\n    - id: Scan\n      meshes:\n        - " + meshLine +
+               "\n      mesh_poses:\n        - position: [1, 0, 0.5]\n          orientation: [0, 0, 0, 1]\n";
+    };
+    const Scene s = loadScene(write(dir, "ok.yaml", scene("{points_file: box.xyz, scale: [2, 1, 1]}")));
+    ASSERT_EQ(s.objects[0].meshes.size(), 1u);
+    EXPECT_NEAR(meshSignedVolume(*s.objects[0].meshes[0].mesh), 0.12 * 0.04 * 0.1, 1e-12);
+    EXPECT_NE(s.objects[0].meshes[0].sourceFile.find("box.xyz"), std::string::npos);
+    EXPECT_ERROR_MATCHES(loadScene(write(dir, "flat.yaml", scene("{points_file: flat.xyz}"))),
+                         "flat\\.yaml.*meshes\\[0\\]\\.points_file.*span no volume");
+    EXPECT_ERROR_MATCHES(loadScene(write(dir, "none.yaml", scene("{points_file: absent.ply}"))),
+                         "none\\.yaml.*points_file.*absent\\.ply: cannot open point cloud file");
+    EXPECT_ERROR_MATCHES(loadScene(write(dir, "both.yaml", scene("{points_file: box.xyz, mesh_file: box.obj}"))),
+                         "both\\.yaml.*give one of mesh_file, points_file");
+}

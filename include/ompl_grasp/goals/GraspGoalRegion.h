@@ -14,6 +14,7 @@
 
 #include "ompl_grasp/detail/PerThread.h"
 #include "ompl_grasp/goals/ApproachRules.h"
+#include "ompl_grasp/goals/GraspTarget.h"
 #include "ompl_grasp/goals/PostGraspMotion.h"
 #include "ompl_grasp/goals/Primitive.h"
 #include "ompl_grasp/state_spaces/IkSolver.h"
@@ -44,6 +45,7 @@ namespace ompl_grasp
     struct GraspGoalOptions
     {
         ApproachOptions approach;          ///< approach rules (stand-off, aperture, jitter)
+        AbstractionOptions abstraction;    ///< how a mesh target is abstracted into approach parts (seeded)
         GraspValidityOptions grasp;        ///< acceptance (contacts, closure, min score, hand closing)
         std::string scorer = "epsilon";    ///< "epsilon" | "lp" | "harada"
         int attemptsPerSample = 40;        ///< approach candidates tried per sampleGoal() call
@@ -260,19 +262,39 @@ namespace ompl_grasp
         {
             return targetIndex_;
         }
+        /** \brief The target: its approach parts, the bounds of its real surface and (mesh) its abstraction. */
+        const GraspTargetPtr &graspTarget() const
+        {
+            return graspTarget_;
+        }
+        /** \brief The primitive of the first approach part (the target itself when it is a primitive). */
         const PrimitivePtr &primitive() const
         {
             return primitive_;
         }
-        /** \brief Object pose X_WO of the target primitive. */
+        /** \brief Pose X_WO of primitive() (the first approach part). */
         const Eigen::Isometry3d &targetPose() const
         {
             return X_WO_;
         }
+        /** \brief The rules of the first approach part (see approachRules(std::size_t) for the others). */
         const ApproachRules &approachRules() const
         {
             return rules_;
         }
+        /** \brief Number of approach parts (1 for a primitive target). */
+        std::size_t approachPartCount() const
+        {
+            return parts_.size();
+        }
+        /** \brief The rules of approach part \a part (< approachPartCount()). */
+        const ApproachRules &approachRules(std::size_t part) const
+        {
+            return parts_.at(part).rules;
+        }
+        /** \brief Name of a Grasp::rule: rule indices number the rules of all parts in part order; for a mesh target
+            the name is prefixed by the part ("part 1: box_face_short_side"). "" for an unknown index. */
+        std::string ruleName(int rule) const;
         /** \brief The rules sampled after GraspGoalOptions::fallbackAttempts attempts without a grasp (the
             same rule table as approachRules(), circle-preshape rules at Miller's weights). */
         const ApproachRules &fallbackApproachRules() const
@@ -386,11 +408,23 @@ namespace ompl_grasp
         CollisionScenePtr scene_;
         std::string target_;
         int targetIndex_ = -1;
+        GraspTargetPtr graspTarget_;
         PrimitivePtr primitive_;
         Eigen::Isometry3d X_WO_ = Eigen::Isometry3d::Identity();
         GraspGoalOptions options_;
         ApproachRules rules_;
         ApproachRules fallbackRules_;
+        /** One approach part's rules (the first is rules_ / fallbackRules_), its pose and where its rules start in
+            the numbering of Grasp::rule. */
+        struct PartRules
+        {
+            ApproachRules rules;
+            ApproachRules fallback;
+            Eigen::Isometry3d X_WP;
+            double cumulativeWeight;
+            int firstRule;
+        };
+        std::vector<PartRules> parts_;
         GraspValidityCheckerPtr checker_;
         std::vector<int> handGeoms_;
         std::vector<Eigen::Vector3d> ruleOffsets_G_;  ///< approachOffset() per rule

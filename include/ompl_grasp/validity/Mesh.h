@@ -25,6 +25,10 @@ namespace ompl_grasp
         std::vector<Eigen::Vector3d> normals;
     };
 
+    /** \brief Signed volume (m^3) enclosed by \a mesh (divergence theorem): the volume of a closed, outward-wound
+        surface; negative when wound inward; meaningless for an open surface. */
+    double meshSignedVolume(const TriangleMesh &mesh);
+
     /** \brief Largest number of triangles loadMeshFile() and the scene loader accept (documented limit). */
     constexpr std::size_t kMaxMeshTriangles = 2000000;
 
@@ -44,6 +48,11 @@ namespace ompl_grasp
         ompl_grasp::Error naming \a path for an unreadable or truncated file, an unknown extension, NaN/inf
         values or no points. */
     PointCloud loadPointCloudFile(const std::string &path);
+
+    /** \brief The convex hull of \a points as a closed, outward-wound triangle mesh (qhull, triangulated facets):
+        the collision geometry of a point-cloud object. Throws ompl_grasp::Error prefixed by \a context for fewer
+        than 4 points, non-finite points, or points that span no volume (coplanar, collinear, coincident). */
+    TriangleMesh convexHullMesh(const std::vector<Eigen::Vector3d> &points, const std::string &context);
 }  // namespace ompl_grasp
 
 #endif

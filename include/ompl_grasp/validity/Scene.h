@@ -51,17 +51,12 @@ namespace ompl_grasp
         std::vector<SceneMesh> meshes;
         std::vector<ScenePlane> planes;
 
-        /** \brief True when the object has meshes or planes (grasp targets must be primitives only, for now). */
+        /** \brief True when the object has meshes or planes. */
         bool hasMeshesOrPlanes() const
         {
             return !meshes.empty() || !planes.empty();
         }
     };
-
-    /** \brief The error a target with meshes or planes gets from the goal region and problem set-up:
-        "<who>: target 'X' is a mesh: mesh targets are not supported yet (issue 14)" (or "a plane"). Does nothing
-        for an object of primitives only. */
-    void requirePrimitiveTarget(const SceneObject &object, const std::string &who);
 
     /** \brief Pose of the robot base B in the world W on a floor-parallel mount: translation (x, y, z) in m
         and a rotation by \a yaw (rad) about the world z axis. z > 0 means the base stands on an implicit
