@@ -351,6 +351,12 @@ namespace ompl_grasp
                     out += "]}";
                 }
                 out += ']';
+                // a mesh target's abstraction (its approach parts)
+                out += ",\"abstraction\":[";
+                for (std::size_t p = 0; p < record.targetParts.size(); ++p)
+                    out += (p ? "," : "") + std::string("{") + jsonShape(record.targetParts[p].shape) +
+                           ",\"X\":" + jsonPose(record.targetParts[p].X_WS) + "}";
+                out += ']';
 
                 // robot primitives
                 out += ",\"links\":[";
@@ -741,6 +747,15 @@ window.onerror = function (message) {
             mesh.updateMatrixWorld(true);
             box.union(tmpBox.setFromObject(mesh));
         });
+    });
+
+    // a mesh target's abstraction: the primitives its approach rules come from, translucent over the mesh
+    D.abstraction.forEach(function (p) {
+        var mesh = new THREE.Mesh(geometryFor(p.t, p.d), material(0x3aa7e8, 0.3));
+        mesh.position.fromArray(p.X.p);
+        mesh.quaternion.fromArray(p.X.q);
+        mesh.name = D.target + ' (abstraction)';
+        objectGroup.add(mesh);
     });
 
     // robot primitives, posed per frame

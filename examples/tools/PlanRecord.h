@@ -60,6 +60,8 @@ namespace ompl_grasp
 
             // scene for drawing
             std::vector<SceneObject> objects;
+            /** \brief A mesh target's approach parts (its abstraction; world frame), drawn translucent over it. */
+            std::vector<ScenePrimitive> targetParts;
             std::vector<LinkTrack> links;  ///< robot primitives along the trajectory (same sampling as trajectory.points)
             /** \brief Grasps found by a failed run (best quality first, at most kMaxFoundGrasps); empty on success. */
             std::vector<FoundGrasp> foundGrasps;

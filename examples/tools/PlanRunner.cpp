@@ -694,6 +694,9 @@ namespace ompl_grasp
             r.timeLimit = options.timeLimit;
             r.params = options.params;
             r.objects = problem.scene().objects;
+            if (problem.goalRegion()->graspTarget()->isMesh())
+                for (const ApproachPart &part : problem.goalRegion()->graspTarget()->approachParts())
+                    r.targetParts.push_back(ScenePrimitive{part.primitive->spec(), part.X_WP});
             const RobotModel &model = *problem.robotModel();
             r.armJointNames = model.armJointNames();
             for (int j : model.handJoints())
