@@ -13,6 +13,16 @@ option(OMPL_GRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(OMPL_GRASP_BUILD_EXAMPLES "Build the examples and command-line tools" ON)
 option(OMPL_GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+# Python module ompl_grasp (python/, pybind11): built against Debian's /usr/bin/python3 unless Python_EXECUTABLE is
+# given (not whatever python3 comes first on PATH); default ON when pybind11 (Debian pybind11-dev) is found.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the ompl_grasp module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+option(OMPL_GRASP_BUILD_PYTHON "Build the Python module ompl_grasp (needs pybind11 and the examples' tools)"
+  ${pybind11_FOUND})
+
 set(OMPL_GRASP_SANITIZER_FLAGS -fsanitize=address,undefined)
 if(OMPL_GRASP_SANITIZE)
   add_compile_options(${OMPL_GRASP_SANITIZER_FLAGS} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -140,6 +150,15 @@ set(OMPL_GRASP_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(OMPL_GRASP_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(OMPL_GRASP_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "OMPL_GRASP_BUILD_PYTHON=ON needs pybind11 (Debian pybind11-dev)")
+  endif()
+  if(NOT OMPL_GRASP_BUILD_EXAMPLES)
+    message(FATAL_ERROR "OMPL_GRASP_BUILD_PYTHON=ON needs OMPL_GRASP_BUILD_EXAMPLES=ON (it wraps the tools library)")
+  endif()
+  add_subdirectory(python)
 endif()
 if(OMPL_GRASP_BUILD_BENCHMARKS)
   add_subdirectory(bench)

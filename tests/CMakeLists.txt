@@ -87,6 +87,16 @@ if(TARGET ompl_grasp_tools)
 endif()
 # ---- end examples ----
 
+# ---- Python module (python/tests, pytest with Debian's /usr/bin/python3) ----
+if(TARGET ompl_grasp_python)
+  foreach(case api cli_equivalence threads abstract sweep)
+    add_test(NAME python_${case}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests/test_${case}.py)
+    set_tests_properties(python_${case} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OMPL_GRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMPL_GRASP_PLAN=$<TARGET_FILE:ompl_grasp_plan>")
+  endforeach()
+endif()
+
 if(OMPL_GRASP_WITH_MUJOCO)
   ompl_grasp_add_test(test_physics validity/test_physics.cpp)
   target_link_libraries(test_physics PRIVATE ompl_grasp::ompl_grasp_physics)
