@@ -6,6 +6,8 @@
 # time_ik; grouped on a log axis, the sum labelled).
 #
 #   scripts/bench-report.sh FILE.log     -> FILE.db, FILE.pdf, FILE.png, table on stdout
+#   scripts/bench-report.sh FILE.db      the same from a database (e.g. the sweep.db of python3 -m ompl_grasp.sweep,
+#                                        docs/PYTHON.md): FILE.pdf, FILE.png, table; the database is kept
 #
 # Times over all runs (an unsolved run counts with the time it used, i.e. about the time limit); breakdown,
 # quality and execution over the solved runs. Needs ompl-demos (ompl_benchmark_statistics), /usr/bin/python3
@@ -17,6 +19,8 @@ if [ $# -ne 1 ] || [ ! -f "$1" ]; then
 fi
 log="$1"
 db="${log%.log}.db"
+from_db=0
+case "$log" in *.db) db="$log"; from_db=1 ;; esac
 pdf="${db%.db}.pdf"
 png="${db%.db}.png"
 py=/usr/bin/python3
@@ -31,8 +35,14 @@ if [ -z "$stats" ]; then
   exit 2
 fi
 
-rm -f "$db" "$pdf" "$png"
-"$py" "$stats" "$log" -d "$db" -p >"${db%.db}.statistics.txt" 2>&1 || {
+if [ "$from_db" -eq 1 ]; then
+  rm -f "$pdf" "$png"
+  stats_input=()
+else
+  rm -f "$db" "$pdf" "$png"
+  stats_input=("$log")
+fi
+"$py" "$stats" "${stats_input[@]}" -d "$db" -p >"${db%.db}.statistics.txt" 2>&1 || {
   cat "${db%.db}.statistics.txt" >&2
   echo "bench-report: ompl_benchmark_statistics failed on $log" >&2
   exit 1

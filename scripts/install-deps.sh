@@ -14,6 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev libcli11-dev
   libmujoco-dev libjs-three chromium
   python3 python3-matplotlib sqlite3
+  python3-dev pybind11-dev python3-numpy python3-distributed python3-pytest
 )
 
 missing=()

@@ -515,6 +515,7 @@ def run(config, client=None, on_result=None, out=sys.stdout, err=sys.stderr):
         progress = Progress(len(todo), err)
         failed = []
         t0 = _time.perf_counter()
+        startup = 0.0
         if todo and config["serial"]:
             for t in todo:
                 try:
@@ -533,6 +534,9 @@ def run(config, client=None, on_result=None, out=sys.stdout, err=sys.stderr):
             if client is None:
                 own_client, cluster = _make_client(config)
                 client = own_client
+                startup = _time.perf_counter() - t0
+                t0 = _time.perf_counter()  # throughput: from a ready cluster
+                progress.t0 = t0
             window = max(64, 16 * max(1, len(client.scheduler_info().get("workers", {}))))
             it = iter(todo)
             by_key = {}
@@ -564,15 +568,17 @@ def run(config, client=None, on_result=None, out=sys.stdout, err=sys.stderr):
         keys = {task_key(t) for t in tasks}
         rows = db.rows(keys)
         ran = len(todo) - len(failed)
-        out.write("sweep: ran %d task(s) in %.2f s (%.2f tasks/s), %d failed; %d of %d tasks in the database; "
-                  "%s (%d grasps)\n" % (ran, seconds, ran / seconds if seconds > 0 else 0.0, len(failed), len(rows),
-                                        len(tasks), os.path.join(config["out"], "grasps.csv"), ncsv))
+        out.write("sweep: ran %d task(s) in %.2f s (%.2f tasks/s%s), %d failed; %d of %d tasks in the database; "
+                  "%s (%d grasps)\n" % (ran, seconds, ran / seconds if seconds > 0 else 0.0,
+                                        ", after %.2f s of cluster start-up" % startup if startup else "",
+                                        len(failed), len(rows), len(tasks), os.path.join(config["out"], "grasps.csv"),
+                                        ncsv))
         for key, text in failed[:20]:
             err.write("sweep: task %s failed: %s\n" % ("/".join(map(str, key)), text))
         if rows:
             out.write(summary_table(rows) + "\n")
         return {"total": len(tasks), "done_before": len(tasks) - len(todo), "ran": ran, "failed": failed,
-                "seconds": seconds, "rows": rows}
+                "seconds": seconds, "startup_seconds": startup, "rows": rows}
     finally:
         db.close()
         if own_client is not None:

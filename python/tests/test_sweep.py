@@ -2,13 +2,15 @@
 none twice; a rerun skips finished tasks; bad input exits 2 with a message naming the option or file."""
 import csv
 import os
+import re
 import signal
 import sqlite3
+import subprocess
 
 import pytest
 
 from ompl_grasp import sweep
-from conftest import ROBOT, SPHERE, CYLINDER, TABLE
+from conftest import ROBOT, SOURCE_DIR, SPHERE, CYLINDER, TABLE
 
 # the columns that may differ between two runs of one task: wall-clock times and where it ran
 VOLATILE = sweep.TIMING_COLUMNS | {"worker_pid", "worker_host", "task_seconds"}
@@ -61,6 +63,12 @@ def test_local_cluster_matches_serial(tmp_path):
     assert len(rows) == 20 and all(r["scene"] for r in rows)
     solved = [r for r in rows if r["success"] == "1"]
     assert solved and all(float(r["grasp_quality"]) > 0 and int(r["contact_count"]) >= 2 for r in solved)
+    # the existing plots work on it: ompl_benchmark_statistics' PDF and scripts/bench-report.sh's table and PNG
+    report = subprocess.run(["bash", os.path.join(SOURCE_DIR, "scripts", "bench-report.sh"),
+                             str(tmp_path / "dask" / "sweep.db")], check=True, capture_output=True, text=True).stdout
+    assert re.search(r"^BiGraspRRT +10 ", report, re.M) and re.search(r"^RRTConnect +10 ", report, re.M), report
+    assert (tmp_path / "dask" / "sweep.pdf").stat().st_size > 10000
+    assert (tmp_path / "dask" / "sweep.png").stat().st_size > 10000
 
 
 def test_killed_worker_loses_no_task(tmp_path):
