@@ -2,7 +2,14 @@
 # package (ompl_grasp/__init__.py, ompl_grasp/sweep.py). The build tree holds an importable package:
 #   PYTHONPATH=<build>/python /usr/bin/python3 -c "import ompl_grasp"
 # (the .py files are symlinks to the sources). Installed to ${OMPL_GRASP_PYTHON_INSTALL_DIR}/ompl_grasp.
-set(OMPL_GRASP_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+# Default: where Debian's python3 looks (sys.path): /usr/lib/python3/dist-packages for the prefix /usr, else
+# <prefix>/lib/python3.X/dist-packages (e.g. /usr/local/lib/python3.11/dist-packages)
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(_ompl_grasp_py_dir "lib/python3/dist-packages")
+else()
+  set(_ompl_grasp_py_dir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
+endif()
+set(OMPL_GRASP_PYTHON_INSTALL_DIR "${_ompl_grasp_py_dir}" CACHE STRING
   "Where the ompl_grasp Python package is installed (relative to CMAKE_INSTALL_PREFIX)")
 set(OMPL_GRASP_PYTHON_FILES ompl_grasp/__init__.py ompl_grasp/sweep.py)
 

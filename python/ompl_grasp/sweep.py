@@ -384,7 +384,8 @@ class SweepDB:
     def rows(self, keys=None):
         """{key: {runs columns..., grasp columns...}} of the stored tasks (all, or those in keys)."""
         cur = self.conn.execute(
-            "SELECT t.scene, t.target, t.planner, t.seed, r.*, g.* FROM sweep_tasks t JOIN runs r ON r.id = t.runid "
+            "SELECT t.scene, t.target, t.planner, t.seed, t.worker_pid, t.worker_host, t.task_seconds, r.*, g.* "
+            "FROM sweep_tasks t JOIN runs r ON r.id = t.runid "
             "JOIN grasps g ON g.runid = t.runid")
         names = [d[0] for d in cur.description]
         out = {}
@@ -537,7 +538,15 @@ def run(config, client=None, on_result=None, out=sys.stdout, err=sys.stderr):
                 startup = _time.perf_counter() - t0
                 t0 = _time.perf_counter()  # throughput: from a ready cluster
                 progress.t0 = t0
-            window = max(64, 16 * max(1, len(client.scheduler_info().get("workers", {}))))
+            workers = client.scheduler_info().get("workers", {})
+            threaded = sorted(a for a, w in workers.items() if w.get("nthreads", 1) > 1)
+            if threaded:
+                # OMPL's seed generator is one per process: plans that overlap in one process draw their RNG seeds
+                # from it in an order that depends on timing
+                err.write("sweep: warning: %d worker(s) run several threads (%s): tasks planning at the same time in "
+                          "one process are not reproducible from their seeds; start workers with --nthreads 1\n"
+                          % (len(threaded), threaded[0]))
+            window = max(64, 16 * max(1, len(workers)))
             it = iter(todo)
             by_key = {}
 
