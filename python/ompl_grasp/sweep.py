@@ -579,7 +579,7 @@ def run(config, client=None, on_result=None, out=sys.stdout, err=sys.stderr):
         ran = len(todo) - len(failed)
         out.write("sweep: ran %d task(s) in %.2f s (%.2f tasks/s%s), %d failed; %d of %d tasks in the database; "
                   "%s (%d grasps)\n" % (ran, seconds, ran / seconds if seconds > 0 else 0.0,
-                                        ", after %.2f s of cluster start-up" % startup if startup else "",
+                                        ", after %.2f s to start or reach the cluster" % startup if startup else "",
                                         len(failed), len(rows), len(tasks), os.path.join(config["out"], "grasps.csv"),
                                         ncsv))
         for key, text in failed[:20]:
@@ -652,6 +652,9 @@ def main(argv=None):
     except SweepError as e:
         sys.stderr.write("error: %s\n" % e)
         return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("\nsweep: interrupted; every stored result is complete, rerun the same command to go on\n")
+        return 130
     return 1 if result["failed"] else 0
 
 

@@ -6,6 +6,8 @@ import re
 import signal
 import sqlite3
 import subprocess
+import sys
+import time
 
 import pytest
 
@@ -72,9 +74,15 @@ def test_local_cluster_matches_serial(tmp_path):
 
 
 def test_killed_worker_loses_no_task(tmp_path):
-    # PRM plans for its whole time limit: the worker is killed while it plans
+    # PRM plans for its whole time limit: the worker is killed while it plans. The cluster runs apart from the
+    # sweep, which connects to its scheduler (--scheduler), as on a real cluster.
+    import logging
+    from distributed import LocalCluster
+
     scenes = scenes_dir(tmp_path, CYLINDER)
-    cfg = config(tmp_path, "kill", scenes, "PRM", "1-8", local_workers=2)
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                           silence_logs=logging.CRITICAL)
+    cfg = config(tmp_path, "kill", scenes, "PRM", "1-8", scheduler=cluster.scheduler_address)
     cfg["time"] = 0.3
     killed = {}
 
@@ -87,7 +95,10 @@ def test_killed_worker_loses_no_task(tmp_path):
         killed.update(pid=pid, keys=list(busy[addr]))
         os.kill(pid, signal.SIGKILL)
 
-    res = sweep.run(cfg, on_result=on_result)
+    try:
+        res = sweep.run(cfg, on_result=on_result)
+    finally:
+        cluster.close()
     assert killed and killed["keys"]
     assert not res["failed"]
     db = sqlite3.connect(str(tmp_path / "kill" / "sweep.db"))
@@ -114,6 +125,40 @@ def test_resume_skips_done_tasks(tmp_path):
     third = sweep.run(config(tmp_path, "r", scenes, "BiGraspRRT", "1-5", serial=True))
     assert third["ran"] == 0 and third["done_before"] == 5
     assert db.execute("SELECT count(*) FROM runs").fetchone() == (5,)
+
+
+def test_killed_client_keeps_whole_results(tmp_path):
+    # the client (the only writer) killed with SIGKILL mid-sweep: every stored task is whole, a rerun finishes
+    scenes = scenes_dir(tmp_path, CYLINDER)
+    out = tmp_path / "k"
+    argv = [sys.executable, "-m", "ompl_grasp.sweep", "--robot", ROBOT, "--scenes", scenes, "--planners", "PRM",
+            "--seeds", "1-12", "--time", "0.2", "--serial", "--out", str(out)]
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        stored = 0
+        while stored < 3 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.05)
+            if (out / "sweep.db").exists():
+                try:
+                    db = sqlite3.connect(str(out / "sweep.db"))
+                    stored = db.execute("SELECT count(*) FROM sweep_tasks").fetchone()[0]
+                    db.close()
+                except sqlite3.OperationalError:  # tables not created yet
+                    pass
+        assert proc.poll() is None, "the sweep ended before it was killed"
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait()
+    db = sqlite3.connect(str(out / "sweep.db"))
+    n = db.execute("SELECT count(*) FROM sweep_tasks").fetchone()[0]
+    assert 3 <= n < 12
+    assert db.execute("SELECT count(*) FROM runs").fetchone() == (n,)
+    assert db.execute("SELECT count(*) FROM grasps").fetchone() == (n,)
+    db.close()
+    cfg = sweep.make_config(sweep.parse_args(argv[3:]))
+    res = sweep.run(cfg)
+    assert res["done_before"] == n and res["ran"] == 12 - n and len(res["rows"]) == 12
 
 
 def test_bad_inputs(tmp_path, capsys):
