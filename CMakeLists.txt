@@ -14,14 +14,19 @@ option(OMPL_GRASP_BUILD_EXAMPLES "Build the examples and command-line tools" ON)
 option(OMPL_GRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # Python module ompl_grasp (python/, pybind11): built against Debian's /usr/bin/python3 unless Python_EXECUTABLE is
-# given (not whatever python3 comes first on PATH); default ON when pybind11 (Debian pybind11-dev) is found.
+# given (not whatever python3 comes first on PATH); default ON when pybind11 (Debian pybind11-dev) is found and the
+# examples' tools are built, OFF in a sanitized build (an ASan module cannot be loaded by an uninstrumented python3).
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the ompl_grasp module is built for")
 endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG QUIET)
+set(_ompl_grasp_python_default OFF)
+if(pybind11_FOUND AND OMPL_GRASP_BUILD_EXAMPLES AND NOT OMPL_GRASP_SANITIZE)
+  set(_ompl_grasp_python_default ON)
+endif()
 option(OMPL_GRASP_BUILD_PYTHON "Build the Python module ompl_grasp (needs pybind11 and the examples' tools)"
-  ${pybind11_FOUND})
+  ${_ompl_grasp_python_default})
 
 set(OMPL_GRASP_SANITIZER_FLAGS -fsanitize=address,undefined)
 if(OMPL_GRASP_SANITIZE)

@@ -50,23 +50,28 @@ def main():
             os.path.join(ROOT, "scenes", "shape_*.yaml"), "--planners", args.planners, "--seeds", args.seeds,
             "--time", args.time]
     print("load average before: %.2f %.2f %.2f" % os.getloadavg())
-    results = {}
-    for name, extra in (("serial", ["--serial"]), ("1 worker", ["--local-workers", "1"]),
-                        ("2 workers", ["--local-workers", "2"])):
-        rates, startups, task_s = [], [], []
-        for _ in range(args.repeats):
+    configs = (("serial", ["--serial"]), ("1 worker", ["--local-workers", "1"]),
+               ("2 workers", ["--local-workers", "2"]))
+    runs = {name: [] for name, _ in configs}
+    for _ in range(args.repeats):  # interleaved: the machine's speed drifts
+        for name, extra in configs:
             with tempfile.TemporaryDirectory() as d:
                 cfg = sweep.make_config(sweep.parse_args(base + extra + ["--out", d]))
                 with open(os.devnull, "w") as null:
                     r = sweep.run(cfg, out=null, err=null)
                 assert not r["failed"], r["failed"]
-                rates.append(r["ran"] / r["seconds"])
-                startups.append(r["startup_seconds"])
-                task_s.append(statistics.mean(v["task_seconds"] for v in r["rows"].values()))
-        results[name] = statistics.median(rates)
-        print("%-9s %4d tasks: %6.1f tasks/s (median of %d; %s), cluster start-up %.2f s, mean task %.2f ms"
-              % (name, r["total"], results[name], args.repeats, ", ".join("%.1f" % x for x in rates),
-                 statistics.median(startups), 1e3 * statistics.median(task_s)))
+                rows = r["rows"].values()
+                runs[name].append({"rate": r["ran"] / r["seconds"], "startup": r["startup_seconds"],
+                                   "wall": statistics.mean(v["task_seconds"] for v in rows),
+                                   "cpu": statistics.mean(v["task_cpu_seconds"] for v in rows), "n": r["total"]})
+    results = {}
+    for name, _ in configs:
+        rs = runs[name]
+        results[name] = statistics.median(x["rate"] for x in rs)
+        print("%-9s %4d tasks: %6.1f tasks/s (median of %d: %s), start-up %.2f s, task wall %.1f ms, CPU %.1f ms"
+              % (name, rs[0]["n"], results[name], len(rs), ", ".join("%.1f" % x["rate"] for x in rs),
+                 statistics.median(x["startup"] for x in rs), 1e3 * statistics.median(x["wall"] for x in rs),
+                 1e3 * statistics.median(x["cpu"] for x in rs)))
         sys.stdout.flush()
     for name in ("1 worker", "2 workers"):
         print("%-9s / serial: %.2f" % (name, results[name] / results["serial"]))

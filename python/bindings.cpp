@@ -314,6 +314,23 @@ PYBIND11_MODULE(_core, m)
         "ValueError for bad input.");
 
     m.def(
+        "check_planner",
+        [](const std::string &robot, const std::string &scene, const std::string &target, const std::string &planner,
+           const std::vector<std::pair<std::string, std::string>> &params, const std::string &scorer) {
+            const tools::PlanOptions o = planOptions(robot, scene, target, std::nullopt, std::nullopt, scorer);
+            py::gil_scoped_release release;
+            GraspProblem problem(tools::makeProblemConfig(o));
+            auto p = tools::makePlanner(planner, problem.spaceInformation());
+            if (tools::isGraspPlanner(planner) && !scorer.empty())
+                tools::setPlannerParams(*p, {{"scorer", scorer}});
+            tools::setPlannerParams(*p, params);
+        },
+        py::arg("robot"), py::arg("scene"), py::arg("target"), py::arg("planner"), py::arg("params"),
+        py::arg("scorer"),
+        "Make the planner with its parameters on the problem (as plan() would); raises ValueError for an unknown "
+        "planner, parameter or value.");
+
+    m.def(
         "plan",
         [](const std::string &robot, const std::string &scene, const std::string &target,
            const std::optional<std::vector<double>> &base, const std::optional<std::vector<double>> &start,

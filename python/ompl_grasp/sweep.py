@@ -151,6 +151,15 @@ def make_tasks(config):
         if info["start"] is None:
             raise SweepError("scene %s: no ompl_grasp.start (the sweep takes the start from the scene's ompl_grasp "
                              "block)" % scene)
+        if scene == config["scenes"][0]:
+            # the planners and their --param values, once, before any task is submitted
+            for planner in config["planners"]:
+                try:
+                    core.check_planner(config["robot"], scene, info["target"], planner,
+                                       config["params"].get(planner, []), config["scorer"])
+                except ValueError as e:
+                    raise SweepError("%s (planner %s, --param %s)" % (
+                        e, planner, " ".join("%s=%s" % kv for kv in config["params"].get(planner, [])) or "none"))
         for planner in config["planners"]:
             for seed in config["seeds"]:
                 tasks.append({"scene": scene, "target": info["target"], "planner": planner, "seed": seed})
@@ -172,7 +181,7 @@ def run_task(task, settings):
     """Plan one (scene, target, planner, seed) and return plain Python data: the runs row and the grasp row.
     Runs on a Dask worker (or in-process with --serial)."""
     core = _core()
-    t0 = _time.perf_counter()
+    t0, c0 = _time.perf_counter(), _time.thread_time()
     # the core call Problem.plan makes, without Problem's up-front check (the client checked the scenes)
     c = core.plan(settings["robot"], os.path.join(settings["cwd"], task["scene"]), task["target"], None, None,
                   settings["scorer"], task["planner"], float(settings["time"]), int(task["seed"]),
@@ -218,7 +227,7 @@ def run_task(task, settings):
         grasp.update({"physics_pass": int(phys["pass"]), "physics_drift": phys["drift_m"],
                       "physics_reason": phys["reason"]})
     return {"key": task_key(task), "run": run, "grasp": grasp, "pid": os.getpid(), "host": socket.gethostname(),
-            "task_seconds": _time.perf_counter() - t0}
+            "task_seconds": _time.perf_counter() - t0, "task_cpu_seconds": _time.thread_time() - c0}
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -263,7 +272,7 @@ class SweepDB:
             CREATE TABLE IF NOT EXISTS sweep_tasks
               (scene TEXT NOT NULL, target TEXT NOT NULL, planner TEXT NOT NULL, seed INTEGER NOT NULL,
                runid INTEGER NOT NULL UNIQUE REFERENCES runs(id) ON DELETE CASCADE, worker_pid INTEGER,
-               worker_host TEXT, task_seconds REAL,
+               worker_host TEXT, task_seconds REAL, task_cpu_seconds REAL,
                PRIMARY KEY (scene, target, planner, seed));
             """)
         for table, cols in (("experiments", [("scene", "VARCHAR(512)"), ("target", "VARCHAR(128)"),
@@ -346,9 +355,9 @@ class SweepDB:
                 cur = self.conn.execute("INSERT INTO runs (%s) VALUES (%s)" % (
                     ", ".join(cols), ", ".join("?" * len(cols))), [eid, pid] + list(run.values()))
                 runid = cur.lastrowid
-                self.conn.execute("INSERT INTO sweep_tasks VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
+                self.conn.execute("INSERT INTO sweep_tasks VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
                                   (scene, target, planner, seed, runid, result["pid"], result["host"],
-                                   result["task_seconds"]))
+                                   result["task_seconds"], result["task_cpu_seconds"]))
                 g = result["grasp"]
                 gcols = ["runid"] + [c for c in GRASP_COLUMNS if c in g]
                 self.conn.execute("INSERT INTO grasps (%s) VALUES (%s)" % (
@@ -384,8 +393,8 @@ class SweepDB:
     def rows(self, keys=None):
         """{key: {runs columns..., grasp columns...}} of the stored tasks (all, or those in keys)."""
         cur = self.conn.execute(
-            "SELECT t.scene, t.target, t.planner, t.seed, t.worker_pid, t.worker_host, t.task_seconds, r.*, g.* "
-            "FROM sweep_tasks t JOIN runs r ON r.id = t.runid "
+            "SELECT t.scene, t.target, t.planner, t.seed, t.worker_pid, t.worker_host, t.task_seconds, "
+            "t.task_cpu_seconds, r.*, g.* FROM sweep_tasks t JOIN runs r ON r.id = t.runid "
             "JOIN grasps g ON g.runid = t.runid")
         names = [d[0] for d in cur.description]
         out = {}

@@ -15,7 +15,7 @@ from ompl_grasp import sweep
 from conftest import ROBOT, SOURCE_DIR, SPHERE, CYLINDER, TABLE
 
 # the columns that may differ between two runs of one task: wall-clock times and where it ran
-VOLATILE = sweep.TIMING_COLUMNS | {"worker_pid", "worker_host", "task_seconds"}
+VOLATILE = sweep.TIMING_COLUMNS | {"worker_pid", "worker_host", "task_seconds", "task_cpu_seconds"}
 
 
 def scenes_dir(tmp_path, *scenes):
@@ -173,6 +173,8 @@ def test_bad_inputs(tmp_path, capsys):
         (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "RRT.range=1"], "not in --planners"),
         (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "range"], "key=value"),
         (["--planners", "BiGraspRRT", "--seeds", "1", "--scorer", "best"], "--scorer"),
+        (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "bogus=1"], "bogus"),
+        (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "grasp_probability=2"], "grasp_probability"),
     ]
     for extra, msg in cases:
         assert sweep.main(base + extra) == 2, extra
