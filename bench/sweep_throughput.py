@@ -51,7 +51,7 @@ def main():
             "--time", args.time]
     print("load average before: %.2f %.2f %.2f" % os.getloadavg())
     configs = (("serial", ["--serial"]), ("1 worker", ["--local-workers", "1"]),
-               ("2 workers", ["--local-workers", "2"]))
+               ("2 workers", ["--local-workers", "2"]), ("2 w, chunk 8", ["--local-workers", "2", "--chunk", "8"]))
     runs = {name: [] for name, _ in configs}
     for _ in range(args.repeats):  # interleaved: the machine's speed drifts
         for name, extra in configs:
@@ -68,13 +68,13 @@ def main():
     for name, _ in configs:
         rs = runs[name]
         results[name] = statistics.median(x["rate"] for x in rs)
-        print("%-9s %4d tasks: %6.1f tasks/s (median of %d: %s), start-up %.2f s, task wall %.1f ms, CPU %.1f ms"
+        print("%-12s %4d tasks: %6.1f tasks/s (median of %d: %s), start-up %.2f s, task wall %.1f ms, CPU %.1f ms"
               % (name, rs[0]["n"], results[name], len(rs), ", ".join("%.1f" % x["rate"] for x in rs),
                  statistics.median(x["startup"] for x in rs), 1e3 * statistics.median(x["wall"] for x in rs),
                  1e3 * statistics.median(x["cpu"] for x in rs)))
         sys.stdout.flush()
-    for name in ("1 worker", "2 workers"):
-        print("%-9s / serial: %.2f" % (name, results[name] / results["serial"]))
+    for name in ("1 worker", "2 workers", "2 w, chunk 8"):
+        print("%-12s / serial: %.2f" % (name, results[name] / results["serial"]))
     per1 = 1.0 / results["1 worker"] - 1.0 / results["serial"]
     print("per-task overhead of the engine (1 worker vs serial, from the rates): %.2f ms" % (1e3 * per1))
     for w in (1, 2):

@@ -170,8 +170,23 @@ def task_key(task):
     return (task["scene"], task["target"], task["planner"], int(task["seed"]))
 
 
-def dask_key(task):
-    return "ompl_grasp-%s-%s-%s-%d" % task_key(task)
+def dask_key(chunk):
+    key = "ompl_grasp-%s-%s-%s-%d" % task_key(chunk[0])
+    return key if len(chunk) == 1 else "%s+%d" % (key, len(chunk) - 1)
+
+
+def run_chunk(chunk, settings):
+    """run_task for each task of a chunk (--chunk K), in order, in one Dask task. A task that raises becomes
+    {"key", "error"} (the others still run); with one task per chunk the exception propagates (Dask retries)."""
+    if len(chunk) == 1:
+        return [run_task(chunk[0], settings)]
+    out = []
+    for t in chunk:
+        try:
+            out.append(run_task(t, settings))
+        except Exception as e:  # reported by the client, left for a rerun
+            out.append({"key": task_key(t), "error": "%s: %s" % (type(e).__name__, e)})
+    return out
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -432,7 +447,7 @@ class Progress:
         self.stream = stream
         self.tty = hasattr(stream, "isatty") and stream.isatty()
         self.t0 = _time.perf_counter()
-        self.last = 0.0
+        self.last = self.t0
         self.step = max(1, total // 10)
 
     def update(self, ok=True):
@@ -444,7 +459,7 @@ class Progress:
         now = _time.perf_counter()
         if self.tty and now - self.last < 0.2 and n < self.total:
             return
-        if not self.tty and n % self.step and n < self.total:
+        if not self.tty and n % self.step and n < self.total and now - self.last < 10.0:
             return
         self.last = now
         rate = n / max(now - self.t0, 1e-9)
@@ -556,28 +571,35 @@ def run(config, client=None, on_result=None, out=sys.stdout, err=sys.stderr):
                           "one process are not reproducible from their seeds; start workers with --nthreads 1\n"
                           % (len(threaded), threaded[0]))
             window = max(64, 16 * max(1, len(workers)))
-            it = iter(todo)
+            k = config["chunk"]
+            chunks = iter([todo[i:i + k] for i in range(0, len(todo), k)])
             by_key = {}
 
-            def submit(t):
-                f = client.submit(run_task, t, settings, key=dask_key(t), retries=config["retries"], pure=False)
-                by_key[f.key] = t
+            def submit(chunk):
+                f = client.submit(run_chunk, chunk, settings, key=dask_key(chunk), retries=config["retries"],
+                                  pure=False)
+                by_key[f.key] = chunk
                 return f
 
-            pending = as_completed([submit(t) for _, t in zip(range(window), it)])
+            pending = as_completed([submit(c) for _, c in zip(range(max(1, window // k)), chunks)])
             for f in pending:
-                t = by_key.pop(f.key)
+                chunk = by_key.pop(f.key)
                 if f.status == "error":
-                    failed.append((task_key(t), "%s: %s" % (type(f.exception()).__name__, f.exception())))
-                    progress.update(False)
+                    for t in chunk:
+                        failed.append((task_key(t), "%s: %s" % (type(f.exception()).__name__, f.exception())))
+                        progress.update(False)
                 else:
-                    result = f.result()
-                    db.add(result)
-                    progress.update(True)
-                    if on_result:
-                        on_result(result, client)
+                    for result in f.result():
+                        if "error" in result:
+                            failed.append((tuple(result["key"]), result["error"]))
+                            progress.update(False)
+                            continue
+                        db.add(result)
+                        progress.update(True)
+                        if on_result:
+                            on_result(result, client)
                 f.release()
-                nxt = next(it, None)
+                nxt = next(chunks, None)
                 if nxt is not None:
                     pending.add(submit(nxt))
         seconds = _time.perf_counter() - t0
@@ -624,6 +646,9 @@ def parse_args(argv=None):
     ap.add_argument("--no-blend", action="store_true", help="stop at every corner of the transfer")
     ap.add_argument("--validate-physics", action="store_true", help="MuJoCo lift-and-shake check of each grasp")
     ap.add_argument("--retries", type=int, default=2, help="Dask retries of a task that raised (default 2)")
+    ap.add_argument("--chunk", type=int, default=1,
+                    help="queries per Dask task (default 1; more amortise the engine's per-task cost on short "
+                         "queries)")
     return ap.parse_args(argv)
 
 
@@ -632,6 +657,8 @@ def make_config(args):
         raise SweepError("--time must be a finite number of seconds > 0, got %r" % args.time)
     if args.local_workers is not None and args.local_workers < 1:
         raise SweepError("--local-workers must be >= 1, got %d" % args.local_workers)
+    if args.chunk < 1:
+        raise SweepError("--chunk must be >= 1, got %d" % args.chunk)
     if args.retries < 0:
         raise SweepError("--retries must be >= 0, got %d" % args.retries)
     if not os.path.isfile(args.robot):
@@ -649,7 +676,7 @@ def make_config(args):
         "local_workers": args.local_workers or os.cpu_count() or 1, "serial": args.serial, "out": args.out,
         "time": args.time, "params": parse_params(args.param, planners), "scorer": args.scorer,
         "certify": args.certify, "blend": not args.no_blend, "validate_physics": args.validate_physics,
-        "retries": args.retries,
+        "retries": args.retries, "chunk": args.chunk,
     }
 
 

@@ -118,13 +118,16 @@ def test_resume_skips_done_tasks(tmp_path):
     assert first["ran"] == 3 and first["done_before"] == 0
     db = sqlite3.connect(str(tmp_path / "r" / "sweep.db"))
     before = db.execute("SELECT * FROM sweep_tasks ORDER BY seed").fetchall()
-    second = sweep.run(config(tmp_path, "r", scenes, "BiGraspRRT", "1-5", serial=True))
+    # the rest on a LocalCluster, two queries per Dask task (--chunk 2)
+    second = sweep.run(config(tmp_path, "r", scenes, "BiGraspRRT", "1-5", local_workers=2, chunk=2))
     assert second["done_before"] == 3 and second["ran"] == 2 and len(second["rows"]) == 5
     after = db.execute("SELECT * FROM sweep_tasks ORDER BY seed").fetchall()
     assert after[:3] == before  # untouched
     third = sweep.run(config(tmp_path, "r", scenes, "BiGraspRRT", "1-5", serial=True))
     assert third["ran"] == 0 and third["done_before"] == 5
     assert db.execute("SELECT count(*) FROM runs").fetchone() == (5,)
+    fresh = sweep.run(config(tmp_path, "fresh", scenes, "BiGraspRRT", "1-5", serial=True))
+    assert stable(fresh["rows"]) == stable(third["rows"])
 
 
 def test_killed_client_keeps_whole_results(tmp_path):
@@ -173,6 +176,7 @@ def test_bad_inputs(tmp_path, capsys):
         (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "RRT.range=1"], "not in --planners"),
         (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "range"], "key=value"),
         (["--planners", "BiGraspRRT", "--seeds", "1", "--scorer", "best"], "--scorer"),
+        (["--planners", "BiGraspRRT", "--seeds", "1", "--chunk", "0"], "--chunk"),
         (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "bogus=1"], "bogus"),
         (["--planners", "BiGraspRRT", "--seeds", "1", "--param", "grasp_probability=2"], "grasp_probability"),
     ]
