@@ -55,3 +55,8 @@ def test_bad_inputs():
         ompl_grasp.abstract("x.obj", kind="cloud")
     with pytest.raises(ValueError, match="seed"):
         ompl_grasp.abstract(np.zeros((20, 3)), seed=0)
+    bracket = os.path.join(SOURCE_DIR, "scenes", "objects", "l_bracket.obj")
+    with pytest.raises(ValueError, match="maxParts"):
+        ompl_grasp.abstract(bracket, max_parts=0)
+    with pytest.raises(ValueError, match="scale"):
+        ompl_grasp.abstract(bracket, scale=(1.0, 1.0))

@@ -112,6 +112,15 @@ def test_bad_start_and_base():
         ompl_grasp.Problem(robot=ROBOT, scene=TABLE, start=[0, 9, 0, 3.0, 0, 0, 0])  # outside the joint limits
     with pytest.raises(ValueError, match="base"):
         ompl_grasp.Problem(robot=ROBOT, scene=TABLE, base=[0.0, 0.0])
+    with pytest.raises(ValueError, match="base"):
+        ompl_grasp.Problem(robot=ROBOT, scene=TABLE, base=[0.0, 0.0, float("nan"), 0.0])
+
+
+def test_log_level():
+    ompl_grasp.set_log_level("none")
+    ompl_grasp.set_log_level("warn")
+    with pytest.raises(ValueError, match="log level"):
+        ompl_grasp.set_log_level("loud")
 
 
 def test_bad_planner_params_time_seed_certify_scorer():
