@@ -64,6 +64,13 @@ def test_failed_plan_has_reason_and_no_grasp():
     assert json.loads(r.to_json())["success"] is False
 
 
+@pytest.mark.skipif(not ompl_grasp.physics_available(), reason="built without MuJoCo")
+def test_validate_physics():
+    r = ompl_grasp.Problem(robot=ROBOT, scene=CYLINDER).plan(time=2.0, seed=1, validate_physics=True)
+    assert r.success and set(r.physics) == {"pass", "lifted", "drift_m", "reason"}
+    assert r.physics["drift_m"] >= 0
+
+
 def test_params_are_applied():
     p = ompl_grasp.Problem(robot=ROBOT, scene=CYLINDER, base=[0.0, 0.0, 0.5, 0.0],
                            start=[0, -1.9, 0, 3.0, 0, 0, 0])

@@ -11,6 +11,7 @@ import time
 
 import pytest
 
+import ompl_grasp
 from ompl_grasp import sweep
 from conftest import ROBOT, SOURCE_DIR, SPHERE, CYLINDER, TABLE
 
@@ -211,3 +212,15 @@ def test_bad_inputs(tmp_path, capsys):
     assert sweep.main(ok + ["--time", "3"]) == 2
     err = capsys.readouterr().err
     assert "sweep.db" in err and "--time" in err
+
+
+@pytest.mark.skipif(not ompl_grasp.physics_available(), reason="built without MuJoCo")
+def test_physics_outcome_in_runs_and_csv(tmp_path):
+    scenes = scenes_dir(tmp_path, CYLINDER)
+    res = sweep.run(config(tmp_path, "phys", scenes, "BiGraspRRT", "1-2", serial=True, validate_physics=True))
+    assert len(res["rows"]) == 2
+    for r in res["rows"].values():
+        assert r["solved"] == 1 and r["physics_pass"] in (0, 1) and r["physics_drift"] >= 0
+    with open(str(tmp_path / "phys" / "grasps.csv")) as f:
+        rows = list(csv.DictReader(f))
+    assert [r["physics_pass"] in ("0", "1") and float(r["physics_drift"]) >= 0 for r in rows] == [True, True]
