@@ -151,6 +151,10 @@ def make_tasks(config):
         if info["start"] is None:
             raise SweepError("scene %s: no ompl_grasp.start (the sweep takes the start from the scene's ompl_grasp "
                              "block)" % scene)
+        try:  # robot, scene and start together (a start in collision in this scene, ...): about 20 ms per scene
+            core.check_problem(config["robot"], scene, info["target"], None, None, config["scorer"])
+        except ValueError as e:
+            raise SweepError(str(e) if scene in str(e) else "scene %s: %s" % (scene, e))
         if scene == config["scenes"][0]:
             # the planners and their --param values, once, before any task is submitted
             for planner in config["planners"]:
@@ -176,15 +180,16 @@ def dask_key(chunk):
 
 
 def run_chunk(chunk, settings):
-    """run_task for each task of a chunk (--chunk K), in order, in one Dask task. A task that raises becomes
-    {"key", "error"} (the others still run); with one task per chunk the exception propagates (Dask retries)."""
-    if len(chunk) == 1:
-        return [run_task(chunk[0], settings)]
+    """run_task for each task of a chunk (--chunk K), in order, in one Dask task. A task that raises ValueError
+    (bad input: retrying cannot help) becomes {"key", "error"}; so does any other exception in a chunk of several
+    (the others still run); in a chunk of one it propagates, and Dask retries the task (--retries)."""
     out = []
     for t in chunk:
         try:
             out.append(run_task(t, settings))
         except Exception as e:  # reported by the client, left for a rerun
+            if len(chunk) == 1 and not isinstance(e, ValueError):
+                raise
             out.append({"key": task_key(t), "error": "%s: %s" % (type(e).__name__, e)})
     return out
 

@@ -199,6 +199,12 @@ def test_bad_inputs(tmp_path, capsys):
                       + argv) == 2
     err = capsys.readouterr().err
     assert str(notarget) in err and "ompl_grasp.target" in err
+    limits = tmp_path / "nt" / "outside.yaml"  # its start outside the joint limits
+    limits.write_text(open(CYLINDER).read().replace("start: [0, -1.9, 0, 3.0, 0, 0, 0]", "start: [0, 9, 0, 3.0, 0, 0, 0]"))
+    assert sweep.main(["--robot", ROBOT, "--scenes", str(limits), "--out", str(tmp_path / "b"), "--serial"]
+                      + argv) == 2
+    err = capsys.readouterr().err
+    assert str(limits) in err and "start" in err, err
     broken = tmp_path / "nt" / "broken.yaml"
     broken.write_text("world: {collision_objects: [\n")
     assert sweep.main(["--robot", ROBOT, "--scenes", str(broken), "--out", str(tmp_path / "b"), "--serial"]
