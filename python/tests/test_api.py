@@ -46,6 +46,16 @@ def test_plan_result_fields():
         r.no_such_key
 
 
+def test_result_pickles():
+    # results travel between processes (Dask, multiprocessing)
+    import pickle
+
+    r = ompl_grasp.Problem(robot=ROBOT, scene=CYLINDER).plan(time=2.0, seed=1)
+    q = pickle.loads(pickle.dumps(r))
+    assert q.to_json() == r.to_json() and np.array_equal(q.trajectory, r.trajectory)
+    assert np.array_equal(q.grasp["contacts"]["position"], r.grasp["contacts"]["position"])
+
+
 def test_same_seed_same_result_in_one_process():
     p = ompl_grasp.Problem(robot=ROBOT, scene=CYLINDER)
     a = p.plan(planner="BiGraspRRT", time=2.0, seed=3)
