@@ -31,6 +31,7 @@
 #include "tools/PlanRunner.h"
 
 namespace py = pybind11;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 namespace ompl_grasp
 {
@@ -117,8 +118,7 @@ namespace ompl_grasp
                 return a;
             }
 
-            std::vector<Eigen::Vector3d> toPoints(const py::array_t<double, py::array::c_style | py::array::forcecast> &a,
-                                                  const char *what)
+            std::vector<Eigen::Vector3d> toPoints(const DoubleArray &a, const char *what)
             {
                 if (a.ndim() != 2 || a.shape(1) != 3)
                     throwError(what, ": expected an array of shape (N, 3), got ndim ", a.ndim(),
@@ -415,8 +415,7 @@ PYBIND11_MODULE(_core, m)
         py::arg("path"), py::arg("seed"), py::arg("max_parts"));
     m.def(
         "abstract_points",
-        [](const py::array_t<double, py::array::c_style | py::array::forcecast> &pts, unsigned int seed,
-           int maxParts) {
+        [](const DoubleArray &pts, unsigned int seed, int maxParts) {
             const AbstractionOptions o = abstractionOptions(seed, maxParts);
             PointCloud c;
             c.points = toPoints(pts, "points");
@@ -430,7 +429,7 @@ PYBIND11_MODULE(_core, m)
         py::arg("points"), py::arg("seed"), py::arg("max_parts"));
     m.def(
         "abstract_mesh",
-        [](const py::array_t<double, py::array::c_style | py::array::forcecast> &vertices,
+        [](const DoubleArray &vertices,
            const py::array_t<long long, py::array::c_style | py::array::forcecast> &triangles, unsigned int seed,
            int maxParts) {
             const AbstractionOptions o = abstractionOptions(seed, maxParts);
@@ -443,8 +442,8 @@ PYBIND11_MODULE(_core, m)
             {
                 for (py::ssize_t j = 0; j < 3; ++j)
                     if (t(i, j) < 0 || t(i, j) >= static_cast<long long>(mesh.vertices.size()))
-                        throwError("triangles[", i, "]: vertex index ", t(i, j), " out of range (", mesh.vertices.size(),
-                                   " vertices)");
+                        throwError("triangles[", i, "]: vertex index ", t(i, j), " out of range (",
+                                   mesh.vertices.size(), " vertices)");
                 mesh.triangles.emplace_back(static_cast<int>(t(i, 0)), static_cast<int>(t(i, 1)),
                                             static_cast<int>(t(i, 2)));
             }

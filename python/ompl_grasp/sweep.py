@@ -21,6 +21,7 @@ Exit code 0 when every task is in the database, 1 when some task raised (its err
 import argparse
 import csv
 import glob
+import hashlib
 import json
 import math
 import os
@@ -174,8 +175,12 @@ def task_key(task):
     return (task["scene"], task["target"], task["planner"], int(task["seed"]))
 
 
-def dask_key(chunk):
-    key = "ompl_grasp-%s-%s-%s-%d" % task_key(chunk[0])
+def dask_key(chunk, settings):
+    """The Dask key of a chunk: its first task, the chunk size and a digest of the settings (two sweeps with other
+    settings on one scheduler never share a result)."""
+    digest = hashlib.sha1(json.dumps({k: v for k, v in settings.items() if k != "cwd"}, sort_keys=True)
+                          .encode()).hexdigest()[:10]
+    key = "ompl_grasp-%s-%s-%s-%s-%d" % ((digest,) + task_key(chunk[0]))
     return key if len(chunk) == 1 else "%s+%d" % (key, len(chunk) - 1)
 
 
@@ -581,8 +586,8 @@ def run(config, client=None, on_result=None, out=sys.stdout, err=sys.stderr):
             by_key = {}
 
             def submit(chunk):
-                f = client.submit(run_chunk, chunk, settings, key=dask_key(chunk), retries=config["retries"],
-                                  pure=False)
+                f = client.submit(run_chunk, chunk, settings, key=dask_key(chunk, settings),
+                                  retries=config["retries"], pure=False)
                 by_key[f.key] = chunk
                 return f
 

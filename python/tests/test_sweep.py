@@ -200,7 +200,8 @@ def test_bad_inputs(tmp_path, capsys):
     err = capsys.readouterr().err
     assert str(notarget) in err and "ompl_grasp.target" in err
     limits = tmp_path / "nt" / "outside.yaml"  # its start outside the joint limits
-    limits.write_text(open(CYLINDER).read().replace("start: [0, -1.9, 0, 3.0, 0, 0, 0]", "start: [0, 9, 0, 3.0, 0, 0, 0]"))
+    limits.write_text(open(CYLINDER).read().replace("start: [0, -1.9, 0, 3.0, 0, 0, 0]",
+                                                    "start: [0, 9, 0, 3.0, 0, 0, 0]"))
     assert sweep.main(["--robot", ROBOT, "--scenes", str(limits), "--out", str(tmp_path / "b"), "--serial"]
                       + argv) == 2
     err = capsys.readouterr().err
