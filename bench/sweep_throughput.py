@@ -89,7 +89,7 @@ def main():
         n = 500
         t0 = time.perf_counter()
         for i in range(n):
-            res["key"] = (task["scene"], task["target"], task["planner"], 10000 + i)
+            res["key"] = task[:3] + (10000 + i,)
             db.add(res)
         print("database write per result (one transaction): %.3f ms" % (1e3 * (time.perf_counter() - t0) / n))
         db.close()

@@ -6,6 +6,7 @@
    One translation unit on purpose (build time). Every call that plans or fits releases the GIL, so Python
    threads run them in parallel. ompl_grasp::Error (bad input) becomes ValueError with the library's message. */
 #include <cmath>
+#include <cstdint>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -347,6 +348,9 @@ PYBIND11_MODULE(_core, m)
             tools::ExecutionOptions ex;
             ex.certify = tools::parseCertifyMode(certify);
             ex.blendCorners = blend;
+            // the CLI's shortcutting seed is its --seed (= ompl::RNG::getSeed() in its process); here getSeed()
+            // would be this process's first seed
+            ex.shortcutSeed = static_cast<std::uint32_t>(seed);
             tools::PlanRecord record;
             {
                 py::gil_scoped_release release;

@@ -380,7 +380,8 @@ namespace ompl_grasp
                 TrajectoryLimits shortcutLimits;
                 shortcutLimits.maxVelocity = model.armVelocity();
                 shortcutLimits.maxAcceleration = wamDefaultAcceleration();
-                ompl::RNG shortcutRng(ompl::RNG::getSeed());  // same seed, same path
+                // same seed, same path
+                ompl::RNG shortcutRng(options.shortcutSeed != 0 ? options.shortcutSeed : ompl::RNG::getSeed());
                 // rest-to-rest objective also with blending: DurationShortcutOptions::blended measured no better
                 prefix = shortcutForDuration(si, prefix, shortcutLimits, shortcutRng);
             }

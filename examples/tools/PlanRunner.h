@@ -4,6 +4,7 @@
 #ifndef OMPL_GRASP_EXAMPLES_TOOLS_PLAN_RUNNER_H
 #define OMPL_GRASP_EXAMPLES_TOOLS_PLAN_RUNNER_H
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -122,6 +123,11 @@ namespace ompl_grasp
             bool blendCorners = true;
             /** \brief rad, largest per-joint step between the checked states of a blend; finite, > 0. */
             double blendResolution = 0.01;
+            /** \brief Seed of the shortcutting's RNG (the same seed gives the same path). 0: ompl::RNG::getSeed(),
+                which is the tool's --seed in ompl_grasp_plan but the process's first seed (or a time-based one) in a
+                process that plans several times with different seeds: such callers (the Python module) pass the
+                run's seed. */
+            std::uint32_t shortcutSeed = 0;
         };
 
         /** \brief The executable motion of a solution. */

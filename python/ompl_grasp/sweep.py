@@ -132,7 +132,7 @@ def find_scenes(pattern):
 
 
 def make_tasks(config):
-    """The sweep's tasks, in (scene, planner, seed) order: dicts with the key fields and everything a worker needs."""
+    """The sweep's tasks, in (scene, planner, seed) order: (scene, target, planner, seed) tuples."""
     core = _core()
     known = core.planner_names()
     for p in config["planners"]:
@@ -167,12 +167,13 @@ def make_tasks(config):
                         e, planner, " ".join("%s=%s" % kv for kv in config["params"].get(planner, [])) or "none"))
         for planner in config["planners"]:
             for seed in config["seeds"]:
-                tasks.append({"scene": scene, "target": info["target"], "planner": planner, "seed": seed})
+                tasks.append((scene, info["target"], planner, seed))
     return tasks
 
 
 def task_key(task):
-    return (task["scene"], task["target"], task["planner"], int(task["seed"]))
+    """A task is its key: the tuple (scene, target, planner, seed) (small: sweeps may hold millions)."""
+    return tuple(task)
 
 
 def dask_key(chunk, settings):
@@ -206,11 +207,12 @@ def run_task(task, settings):
     """Plan one (scene, target, planner, seed) and return plain Python data: the runs row and the grasp row.
     Runs on a Dask worker (or in-process with --serial)."""
     core = _core()
+    scene, target, planner, seed = task
     t0, c0 = _time.perf_counter(), _time.thread_time()
     # the core call Problem.plan makes, without Problem's up-front check (the client checked the scenes)
-    c = core.plan(settings["robot"], os.path.join(settings["cwd"], task["scene"]), task["target"], None, None,
-                  settings["scorer"], task["planner"], float(settings["time"]), int(task["seed"]),
-                  [tuple(kv) for kv in settings["params"].get(task["planner"], [])], settings["certify"],
+    c = core.plan(settings["robot"], os.path.join(settings["cwd"], scene), target, None, None,
+                  settings["scorer"], planner, float(settings["time"]), int(seed),
+                  [tuple(kv) for kv in settings["params"].get(planner, [])], settings["certify"],
                   bool(settings["blend"]), bool(settings["validate_physics"]))
     d = json.loads(c["json"])
     ok = bool(d["success"])
@@ -232,7 +234,7 @@ def run_task(task, settings):
     if settings["validate_physics"]:
         run["physics_pass"] = int(phys["pass"]) if phys else None
         run["physics_drift"] = phys["drift_m"] if phys else None
-    grasp = {"scene": task["scene"], "target": task["target"], "planner": task["planner"], "seed": task["seed"],
+    grasp = {"scene": scene, "target": target, "planner": planner, "seed": seed,
              "success": int(ok), "reason": d["reason"], "plan_time": d["plan_time"], "scorer": d["scorer"]}
     if ok:
         pos, quat = d["X_WG"]["position"], d["X_WG"]["quaternion_xyzw"]

@@ -49,7 +49,10 @@ def test_local_cluster_matches_serial(tmp_path):
     assert serial["total"] == dask["total"] == 20
     assert not serial["failed"] and not dask["failed"]
     assert len(serial["rows"]) == len(dask["rows"]) == 20
-    assert stable(serial["rows"]) == stable(dask["rows"])
+    a, b = stable(serial["rows"]), stable(dask["rows"])
+    assert set(a) == set(b)
+    diff = {k[2:]: {c: (a[k][c], b[k][c]) for c in a[k] if a[k][c] != b[k][c]} for k in a if a[k] != b[k]}
+    assert not diff, diff
     assert sum(r["solved"] for r in dask["rows"].values()) >= 18
     # the database in ompl_benchmark_statistics' schema, one experiment per scene, one config per planner
     db = sqlite3.connect(str(tmp_path / "dask" / "sweep.db"))
