@@ -18,6 +18,21 @@ option(OMPL_GRASP_SANITIZE_PROGRAMS "With OMPL_GRASP_SANITIZE: instrument the te
 # ON: test_goals and test_ompl_plugins are built from the sources of the sanitized CI subset only
 option(OMPL_GRASP_TEST_SUBSET "Build only the test sources of the sanitize_subset label" OFF)
 
+# Python module ompl_grasp (python/, pybind11): built against Debian's /usr/bin/python3 unless Python_EXECUTABLE is
+# given (not whatever python3 comes first on PATH); default ON when pybind11 (Debian pybind11-dev) is found and the
+# examples' tools are built, OFF in a sanitized build (an ASan module cannot be loaded by an uninstrumented python3).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the ompl_grasp module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+set(_ompl_grasp_python_default OFF)
+if(pybind11_FOUND AND OMPL_GRASP_BUILD_EXAMPLES AND NOT OMPL_GRASP_SANITIZE)
+  set(_ompl_grasp_python_default ON)
+endif()
+option(OMPL_GRASP_BUILD_PYTHON "Build the Python module ompl_grasp (needs pybind11 and the examples' tools)"
+  ${_ompl_grasp_python_default})
+
 set(OMPL_GRASP_SANITIZER_FLAGS -fsanitize=address,undefined)
 set(OMPL_GRASP_SANITIZER_COMPILE_FLAGS ${OMPL_GRASP_SANITIZER_FLAGS} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 # GCC's sanitizers make -Wmaybe-uninitialized report false positives (its manual says so; here inside
@@ -157,6 +172,15 @@ set(OMPL_GRASP_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(OMPL_GRASP_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(OMPL_GRASP_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "OMPL_GRASP_BUILD_PYTHON=ON needs pybind11 (Debian pybind11-dev)")
+  endif()
+  if(NOT OMPL_GRASP_BUILD_EXAMPLES)
+    message(FATAL_ERROR "OMPL_GRASP_BUILD_PYTHON=ON needs OMPL_GRASP_BUILD_EXAMPLES=ON (it wraps the tools library)")
+  endif()
+  add_subdirectory(python)
 endif()
 if(OMPL_GRASP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
