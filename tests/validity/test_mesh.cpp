@@ -485,7 +485,7 @@ TEST(SceneMeshes, ErrorsNameTheFileAndTheField)
         {doc("meshes: [{mesh_file: x.obj, scale: [1, 0, 1]}], mesh_poses: [" + pose + "]"),
          "meshes\\[0\\].scale: every component must be > 0"},
         {doc("meshes: [{mesh_file: x.obj, " + tri + "}], mesh_poses: [" + pose + "]"),
-         "meshes\\[0\\]: give either mesh_file or vertices and triangles"},
+         "meshes\\[0\\]: give one of mesh_file, points_file, or vertices and triangles"},
         {doc("meshes: [{" + tri + ", triangles: [[0, 1, 2]], scale: [1, 1, 1]}], mesh_poses: [" + pose + "]"),
          "meshes\\[0\\].scale: only allowed with mesh_file"},
         {doc("meshes: [{" + tri + ", triangle: [[0, 1, 2]]}], mesh_poses: [" + pose + "]"),
