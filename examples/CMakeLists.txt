@@ -39,9 +39,9 @@ target_compile_options(ompl_grasp_abstract PRIVATE -Wall -Wextra)
 set_target_properties(ompl_grasp_abstract PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS ompl_grasp_plan ompl_grasp_benchmark ompl_grasp_abstract RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Short examples: one per primitive shape, and adding GraspGoalRegion to an existing SimpleSetup.
+# Short examples: one per primitive shape, a mesh object, and adding GraspGoalRegion to an existing SimpleSetup.
 foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone shape_truncated_cone
-                embed_in_existing_app)
+                mesh_object embed_in_existing_app)
   add_executable(example_${example} ${example}.cpp)
   target_link_libraries(example_${example} PRIVATE ompl_grasp::ompl_grasp)
   target_compile_options(example_${example} PRIVATE -Wall -Wextra)

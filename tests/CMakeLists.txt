@@ -87,7 +87,7 @@ if(TARGET ompl_grasp_tools)
             ${CMAKE_CURRENT_BINARY_DIR}/examples_abstract_cli)
   set_tests_properties(examples_plan_cli examples_benchmark_log examples_abstract_cli PROPERTIES TIMEOUT 600)
   foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone
-                  shape_truncated_cone embed_in_existing_app)
+                  shape_truncated_cone mesh_object embed_in_existing_app)
     add_test(NAME example_${example} COMMAND example_${example} ${PROJECT_SOURCE_DIR})
     set_tests_properties(example_${example} PROPERTIES TIMEOUT 120)
   endforeach()
