@@ -15,7 +15,9 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAIRS = [("mesh_targets/scanned_can", "mesh_targets/scanned_can_exact"),
          ("mesh_targets/juice_box_points", "mesh_targets/juice_box_exact"),
-         ("mesh_targets/mug", None), ("mesh_targets/bottle", None), ("mesh_targets/soap", None)]
+         ("mesh_targets/mug", None), ("mesh_targets/bottle", None), ("mesh_targets/soap", None),
+         ("mesh_targets/box_mug", None), ("mesh_targets/box_scanned_can", None), ("mesh_targets/shelf_bottle", None),
+         ("mesh_targets/shelf_scanned_can", None)]
 
 
 def plan(build, scene, seed, time_limit, out):

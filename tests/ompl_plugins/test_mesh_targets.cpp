@@ -96,7 +96,8 @@ TEST_P(BundledMeshTarget, PlansWithContactsOnTheRealSurface)
 }
 
 INSTANTIATE_TEST_SUITE_P(MeshTargets, BundledMeshTarget,
-                         ::testing::Values("mug", "bottle", "soap", "scanned_can", "juice_box_points"));
+                         ::testing::Values("mug", "bottle", "soap", "scanned_can", "juice_box_points", "box_mug",
+                                           "shelf_bottle"));
 
 TEST(MeshTargets, DistanceBoundIsBelowTheTrueDistance)
 {
