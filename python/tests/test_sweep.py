@@ -44,35 +44,35 @@ def stable(rows):
 
 def test_local_cluster_matches_serial(tmp_path):
     scenes = scenes_dir(tmp_path, SPHERE, CYLINDER)
-    serial = sweep.run(config(tmp_path, "serial", scenes, "BiGraspRRT,RRTConnect", "1-5", serial=True))
-    dask = sweep.run(config(tmp_path, "dask", scenes, "BiGraspRRT,RRTConnect", "1-5", local_workers=2))
-    assert serial["total"] == dask["total"] == 20
+    serial = sweep.run(config(tmp_path, "serial", scenes, "BiGraspRRT,RRTConnect", "1-20", serial=True))
+    dask = sweep.run(config(tmp_path, "dask", scenes, "BiGraspRRT,RRTConnect", "1-20", local_workers=2))
+    assert serial["total"] == dask["total"] == 80
     assert not serial["failed"] and not dask["failed"]
-    assert len(serial["rows"]) == len(dask["rows"]) == 20
+    assert len(serial["rows"]) == len(dask["rows"]) == 80
     a, b = stable(serial["rows"]), stable(dask["rows"])
     assert set(a) == set(b)
     diff = {k[2:]: {c: (a[k][c], b[k][c]) for c in a[k] if a[k][c] != b[k][c]} for k in a if a[k] != b[k]}
     assert not diff, diff
-    assert sum(r["solved"] for r in dask["rows"].values()) >= 18
+    assert sum(r["solved"] for r in dask["rows"].values()) >= 72
     # the database in ompl_benchmark_statistics' schema, one experiment per scene, one config per planner
     db = sqlite3.connect(str(tmp_path / "dask" / "sweep.db"))
     assert sorted(n for (n,) in db.execute("SELECT name FROM plannerConfigs")) == [
         "geometric_BiGraspRRT", "geometric_RRTConnect"]
     assert db.execute("SELECT count(*) FROM experiments").fetchone() == (2,)
-    assert db.execute("SELECT count(*) FROM runs").fetchone() == (20,)
+    assert db.execute("SELECT count(*) FROM runs").fetchone() == (80,)
     cols = {r[1] for r in db.execute("PRAGMA table_info(runs)")}
     assert {"time", "solved", "time_rrt", "grasp_quality", "execution_duration", "grasp_attempts"} <= cols
     # two worker processes did the work
     assert len({pid for (pid,) in db.execute("SELECT worker_pid FROM sweep_tasks")}) == 2
     with open(str(tmp_path / "dask" / "grasps.csv")) as f:
         rows = list(csv.DictReader(f))
-    assert len(rows) == 20 and all(r["scene"] for r in rows)
+    assert len(rows) == 80 and all(r["scene"] for r in rows)
     solved = [r for r in rows if r["success"] == "1"]
     assert solved and all(float(r["grasp_quality"]) > 0 and int(r["contact_count"]) >= 2 for r in solved)
     # the existing plots work on it: ompl_benchmark_statistics' PDF and scripts/bench-report.sh's table and PNG
     report = subprocess.run(["bash", os.path.join(SOURCE_DIR, "scripts", "bench-report.sh"),
                              str(tmp_path / "dask" / "sweep.db")], check=True, capture_output=True, text=True).stdout
-    assert re.search(r"^BiGraspRRT +10 ", report, re.M) and re.search(r"^RRTConnect +10 ", report, re.M), report
+    assert re.search(r"^BiGraspRRT +40 ", report, re.M) and re.search(r"^RRTConnect +40 ", report, re.M), report
     assert (tmp_path / "dask" / "sweep.pdf").stat().st_size > 10000
     assert (tmp_path / "dask" / "sweep.png").stat().st_size > 10000
 
