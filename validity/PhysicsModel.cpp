@@ -582,16 +582,22 @@ namespace ompl_grasp
                                 objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
             }
             // the target: a free body in the frame of its first primitive (or mesh), mass split by volume; a mesh is
-            // a mesh geom (MuJoCo collides with its convex hull: a non-convex target is simulated as its hull)
+            // a mesh geom of its convex hull (a non-convex target is simulated as its hull)
             {
                 const Eigen::Isometry3d X_WO = targetFrame(obj);
                 double total = 0.0;
                 for (const auto &prim : obj.primitives)
                     total += shapeVolume(prim.shape);
+                // each mesh as its convex hull: what MuJoCo collides with anyway, and a closed, consistently wound
+                // surface whatever the file was (MuJoCo refuses inconsistent winding); mass from the hull's volume
+                std::vector<TriangleMesh> hulls;
                 std::vector<double> meshVolume;
-                for (const SceneMesh &m : obj.meshes)
+                for (std::size_t k = 0; k < obj.meshes.size(); ++k)
                 {
-                    meshVolume.push_back(std::max(std::abs(meshSignedVolume(*m.mesh)), 1e-9));
+                    hulls.push_back(convexHullMesh(obj.meshes[k].mesh->vertices, "validateGraspPhysics: target '" +
+                                                                                     target + "' mesh " +
+                                                                                     std::to_string(k)));
+                    meshVolume.push_back(std::max(meshSignedVolume(hulls.back()), 1e-9));
                     total += meshVolume.back();
                 }
                 world << "    <body name=\"object:" << xmlEscape(target) << "\" " << poseAttrs(X_WO) << ">\n";
@@ -609,7 +615,7 @@ namespace ompl_grasp
                 {
                     const double m = options.objectMass * meshVolume[k] / total;
                     world << "      "
-                          << w.meshGeom("object:" + target + ":mesh" + std::to_string(k), *obj.meshes[k].mesh,
+                          << w.meshGeom("object:" + target + ":mesh" + std::to_string(k), hulls[k],
                                         X_WO.inverse() * obj.meshes[k].X_WM,
                                         objectGeom + " mass=\"" + num(m) + "\" rgba=\"0.2 0.6 0.9 1\"");
                 }

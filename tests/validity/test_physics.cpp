@@ -299,6 +299,39 @@ TEST(PhysicsValidation, ConvexMeshAndPlaneObstaclesBecomeGeomsNonConvexMeshIsRef
     EXPECT_ERROR_MATCHES(in.run(), "is not convex");
 }
 
+TEST(PhysicsValidation, MeshTargetIsSimulatedAsItsHull)
+{
+    // the cylinder target replaced by a mesh of it with every other triangle wound inward and a stray inner
+    // vertex: MuJoCo gets its convex hull (closed, outward), so the messy winding is no error
+    Inputs in;
+    SceneObject &target = in.scene.objects[0];
+    ASSERT_EQ(target.id, "Target");
+    const ShapeSpec cyl = target.primitives[0].shape;
+    auto mesh = std::make_shared<TriangleMesh>();
+    const int n = 24;
+    for (int k = 0; k < n; ++k)
+        for (double z : {-cyl.dimensions[0] / 2, cyl.dimensions[0] / 2})
+            mesh->vertices.emplace_back(cyl.dimensions[1] * std::cos(2 * M_PI * k / n),
+                                        cyl.dimensions[1] * std::sin(2 * M_PI * k / n), z);
+    mesh->vertices.emplace_back(0, 0, 0);  // unused inside the hull
+    for (int k = 0; k < n; ++k)
+    {
+        const int a = 2 * k, b = 2 * ((k + 1) % n);
+        mesh->triangles.emplace_back(a, b, b + 1);
+        mesh->triangles.emplace_back(a, a + 1, b + 1);  // the other winding
+    }
+    target.meshes.push_back({mesh, target.primitives[0].X_WS, "", Eigen::Vector3d::Ones()});
+    target.primitives.clear();
+    const std::string xml = physicsModelXml(*in.model, in.scene.objects, "Target");
+    EXPECT_NE(xml.find("object:Target:mesh0\" type=\"mesh\""), std::string::npos);
+    EXPECT_NO_THROW(in.run());  // the hand closes in the air: a clean result, no MuJoCo error
+    // a flat mesh has no hull: the error names the target
+    for (Eigen::Vector3d &v : mesh->vertices)
+        v.z() = 0.0;
+    EXPECT_ERROR_MATCHES(physicsModelXml(*in.model, in.scene.objects, "Target"),
+                         "validateGraspPhysics: target 'Target' mesh 0: the points span no volume");
+}
+
 TEST(PhysicsValidation, BadArmAndHandInputThrows)
 {
     const Inputs in;
