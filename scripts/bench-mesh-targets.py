@@ -3,7 +3,7 @@
 twin, runs interleaved (A, B, A, B, ...) so that the machine's drift hits both alike. Prints success within the time
 limit and the median plan time of each, and the mesh/primitive ratio. A program, not a test.
 
-Usage: scripts/bench-mesh-targets.py [--runs N] [--time S] [--build DIR]
+Usage: scripts/bench-mesh-targets.py [--runs N] [--time S] [--build DIR] [--only SCENE,...]
 """
 import argparse
 import json
@@ -35,13 +35,17 @@ def main():
     ap.add_argument("--runs", type=int, default=50)
     ap.add_argument("--time", type=float, default=1.0)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--only", help="comma-separated mesh scenes (e.g. mesh_targets/mug) to run, default all")
     a = ap.parse_args()
     if a.runs < 1 or a.time <= 0:
         ap.error("--runs must be >= 1 and --time > 0")
     out = os.path.join(tempfile.mkdtemp(prefix="ompl_grasp_mesh_bench_"), "r.json")
     print("| target | runs | success | median plan (ms) | primitive twin | success | median plan (ms) | ratio |")
     print("|---|---|---|---|---|---|---|---|")
+    only = set(a.only.split(",")) if a.only else None
     for mesh, exact in PAIRS:
+        if only is not None and mesh not in only:
+            continue
         res = {mesh: [], exact: []}
         for seed in range(1, a.runs + 1):
             for scene in (mesh, exact):
