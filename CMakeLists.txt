@@ -77,6 +77,7 @@ set(OMPL_GRASP_SOURCES
   validity/CollisionScene.cpp
   validity/ArmValidityChecker.cpp
   validity/CertifiedMotionValidator.cpp
+  validity/CertifiedMotionBounds.cpp
   validity/AttachedObject.cpp
   validity/grasp_quality.cpp
   validity/grasp_quality_lp.cpp
