@@ -674,6 +674,19 @@ TEST(PointCloudHull, ConvexHullMeshIsClosedAndOutward)
     const TriangleMesh hull = convexHullMesh(points, "cloud");
     EXPECT_EQ(hull.vertices.size(), 8u);  // only the corners are hull vertices
     EXPECT_NEAR(meshSignedVolume(hull), 0.2 * 0.1 * 0.3, 1e-12);  // outward winding: positive volume
+    // a random cloud: every point inside or on every (outward) triangle plane of its hull
+    std::vector<Eigen::Vector3d> cloud;
+    for (int i = 0; i < 500; ++i)
+        cloud.emplace_back(rng.gaussian(0.0, 0.03), rng.gaussian(0.0, 0.02), rng.gaussian(0.0, 0.05));
+    const TriangleMesh h = convexHullMesh(cloud, "cloud");
+    for (const Eigen::Vector3i &t : h.triangles)
+    {
+        const Eigen::Vector3d &a = h.vertices[t[0]], &b = h.vertices[t[1]], &c = h.vertices[t[2]];
+        const Eigen::Vector3d n = (b - a).cross(c - a);
+        ASSERT_GT(n.norm(), 0.0);
+        for (const Eigen::Vector3d &p : cloud)
+            ASSERT_LE(n.normalized().dot(p - a), 1e-9);
+    }
     std::vector<Eigen::Vector3d> flat = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.5, 0}};
     EXPECT_ERROR_MATCHES(convexHullMesh(flat, "flat.xyz"), "^flat\\.xyz: the points span no volume");
     EXPECT_ERROR_MATCHES(convexHullMesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "three"),
