@@ -90,6 +90,8 @@ set(OMPL_GRASP_SOURCES
   goals/ApproachRules.cpp
   goals/GraspTarget.cpp
   goals/GraspGoalRegion.cpp
+  goals/GraspGoalSlide.cpp
+  goals/GraspGoalQueries.cpp
   goals/PostGraspMotion.cpp
   goals/ObjectAbstraction.cpp
   goals/PrimitiveFit.cpp
