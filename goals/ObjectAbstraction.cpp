@@ -136,55 +136,64 @@ namespace ompl_grasp
             return static_cast<double>(deep) > options.concavityFraction * static_cast<double>(sample.size());
         }
 
-        /** The cutting plane (normal n, n . p < offset on the first side) normal to a principal axis that
-            minimises the summed hull volumes of the two sides; false if no cut leaves enough points on both.
-            Every axis and cut position is ranked by the summed volumes of the two sides' boxes in the principal
-            frame (prefix extents: linear after one sort per axis); the best three are decided by the summed
+        /** The cutting plane (normal n, n . p < offset on the first side) normal to an axis of the principal frame
+            or of the best box fit's frame (the box aligns with an L's outer faces where the principal axes run
+            diagonally) that minimises the summed hull volumes of the two sides; false if no cut leaves enough
+            points on both. Every axis and cut position is ranked by the summed volumes of the two sides' boxes in
+            that frame (prefix extents: linear after one sort per axis); the best three are decided by the summed
             volumes of the two sides' convex hulls (qhull on a subset). */
         bool bestCut(const Node &node, const AbstractionOptions &options, Eigen::Vector3d &normal, double &offset)
         {
             struct Cut
             {
                 double boxVolume;
-                int axis;
-                double position;  // along the axis, relative to the mean
+                Eigen::Vector3d axis;  // unit, world of the node's points
+                double position;       // along the axis, relative to the mean
             };
             std::vector<Cut> cuts;
             const std::size_t n = node.points.size();
             const std::size_t minSide = std::max<std::size_t>(kMinAbstractionPoints, n / 50);
+            std::vector<Eigen::Matrix3d> frames{node.frame.R};
+            const auto boxFit = static_cast<std::size_t>(ShapeType::Box);
+            if (node.fits.size() > boxFit)
+                frames.push_back(node.fits[boxFit].X_OP.linear());
             std::vector<Eigen::Vector3d> local(n);
-            for (std::size_t i = 0; i < n; ++i)
-                local[i] = node.frame.R.transpose() * (node.points[i] - node.frame.mean);
             std::vector<Eigen::Vector3d> sorted(n), prefixLo(n), prefixHi(n), suffixLo(n), suffixHi(n);
-            for (int k = 0; k < 3; ++k)
+            for (const Eigen::Matrix3d &R : frames)
             {
-                sorted = local;
-                std::sort(sorted.begin(), sorted.end(),
-                          [k](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return a[k] < b[k]; });
                 for (std::size_t i = 0; i < n; ++i)
+                    local[i] = R.transpose() * (node.points[i] - node.frame.mean);
+                for (int k = 0; k < 3; ++k)
                 {
-                    prefixLo[i] = i == 0 ? sorted[i] : prefixLo[i - 1].cwiseMin(sorted[i]);
-                    prefixHi[i] = i == 0 ? sorted[i] : prefixHi[i - 1].cwiseMax(sorted[i]);
-                    const std::size_t j = n - 1 - i;
-                    suffixLo[j] = i == 0 ? sorted[j] : suffixLo[j + 1].cwiseMin(sorted[j]);
-                    suffixHi[j] = i == 0 ? sorted[j] : suffixHi[j + 1].cwiseMax(sorted[j]);
-                }
-                const double lo = node.frame.lo[k], hi = node.frame.hi[k];
-                for (int j = 0; j < options.cutPositions; ++j)
-                {
-                    const double f =
-                        options.cutPositions == 1 ? 0.5 : 0.1 + 0.8 * j / static_cast<double>(options.cutPositions - 1);
-                    const double s = lo + f * (hi - lo);
-                    // first index on the far side
-                    const auto split = static_cast<std::size_t>(
-                        std::lower_bound(sorted.begin(), sorted.end(), s,
-                                         [k](const Eigen::Vector3d &a, double v) { return a[k] < v; }) -
-                        sorted.begin());
-                    if (split < minSide || n - split < minSide)
-                        continue;
-                    const double va = (prefixHi[split - 1] - prefixLo[split - 1]).prod();
-                    const double vb = (suffixHi[split] - suffixLo[split]).prod();
-                    cuts.push_back({va + vb, k, s});
+                    sorted = local;
+                    std::sort(sorted.begin(), sorted.end(),
+                              [k](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return a[k] < b[k]; });
+                    for (std::size_t i = 0; i < n; ++i)
+                    {
+                        prefixLo[i] = i == 0 ? sorted[i] : prefixLo[i - 1].cwiseMin(sorted[i]);
+                        prefixHi[i] = i == 0 ? sorted[i] : prefixHi[i - 1].cwiseMax(sorted[i]);
+                        const std::size_t j = n - 1 - i;
+                        suffixLo[j] = i == 0 ? sorted[j] : suffixLo[j + 1].cwiseMin(sorted[j]);
+                        suffixHi[j] = i == 0 ? sorted[j] : suffixHi[j + 1].cwiseMax(sorted[j]);
+                    }
+                    const double lo = sorted.front()[k], hi = sorted.back()[k];
+                    for (int j = 0; j < options.cutPositions; ++j)
+                    {
+                        const double f = options.cutPositions == 1
+                                             ? 0.5
+                                             : 0.1 + 0.8 * j / static_cast<double>(options.cutPositions - 1);
+                        const double s = lo + f * (hi - lo);
+                        // first index on the far side
+                        const auto split = static_cast<std::size_t>(
+                            std::lower_bound(sorted.begin(), sorted.end(), s,
+                                             [k](const Eigen::Vector3d &a, double v) { return a[k] < v; }) -
+                            sorted.begin());
+                        if (split < minSide || n - split < minSide)
+                            continue;
+                        const double va = (prefixHi[split - 1] - prefixLo[split - 1]).prod();
+                        const double vb = (suffixHi[split] - suffixLo[split]).prod();
+                        cuts.push_back({va + vb, R.col(k), s});
+                    }
                 }
             }
             if (cuts.empty())
@@ -197,7 +206,7 @@ namespace ompl_grasp
             std::vector<Eigen::Vector3d> a, b;
             for (std::size_t c = 0; c < keep; ++c)
             {
-                const Eigen::Vector3d axis = node.frame.R.col(cuts[c].axis);
+                const Eigen::Vector3d &axis = cuts[c].axis;
                 a.clear();
                 b.clear();
                 for (const auto &p : sample)

@@ -115,10 +115,14 @@ TEST(MeshPlanning, MeshTargetIsAbstractedPlaneTargetIsRefused)
     GraspProblem::Config cfg = ompl_grasp_test::sceneConfig("mesh_obstacle_table");
     cfg.target = "Bracket";
     {
-        // the non-convex L (0.25 m; today abstracted as its hull, approached as a box too wide for the hand)
+        // the non-convex L: its two plates, each a box part with its own approach rules (across the 5 cm plate)
         GraspProblem problem(cfg);
         EXPECT_TRUE(problem.goalRegion()->graspTarget()->isMesh());
-        EXPECT_GE(problem.goalRegion()->approachPartCount(), 1u) << problem.goalRegion()->graspTarget()->describe();
+        EXPECT_EQ(problem.goalRegion()->approachPartCount(), 2u) << problem.goalRegion()->graspTarget()->describe();
+        problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+        ompl::RNG::setSeed(1);
+        EXPECT_EQ(problem.simpleSetup().solve(iterationBudget(kBudget)), ompl::base::PlannerStatus::EXACT_SOLUTION)
+            << problem.goalRegion()->failureReason();
     }
     SceneObject floor;
     floor.id = "Floor";

@@ -81,7 +81,7 @@ namespace ompl_grasp
             rms of the best single fit of the whole. */
         double splitGain = 0.7;
 
-        /** \brief Cut positions tried per principal axis when splitting (>= 1, <= 100), evenly spread over
+        /** \brief Cut positions tried per axis (principal axes and the box fit's axes) when splitting (>= 1, <= 100), evenly spread over
             10 %..90 % of the extent (ranked by the summed box volumes of the two sides, the best three decided by
             their summed hull volumes). */
         int cutPositions = 40;
@@ -158,7 +158,7 @@ namespace ompl_grasp
         refined by Levenberg-Marquardt on the exact distances of Primitive (pose and dimensions), and scored by the
         size-normalised, complexity-weighted error plus a volume term (AbstractionOptions::complexityWeight). The
         best category is taken when within tolerance (maxRms, maxP95); otherwise a non-convex object is split by a
-        plane normal to a principal axis that makes the two halves' hulls small, recursively (Goldfeder-style, the
+        plane normal to a principal axis (or an axis of its box fit) that makes the two halves' hulls small, recursively (Goldfeder-style, the
         worst part first, up to maxParts, a split kept only when it lowers the error by splitGain), and what still
         fits nothing becomes its convex hull.
 
