@@ -68,6 +68,8 @@ pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 
 set(OMPL_GRASP_SOURCES
   state_spaces/RobotModel.cpp
+  state_spaces/HandDescription.cpp
+  state_spaces/ShapeSpec.cpp
   state_spaces/IkSolver.cpp
   state_spaces/ArmStateSpace.cpp
   validity/Shape.cpp
@@ -84,6 +86,8 @@ set(OMPL_GRASP_SOURCES
   validity/grasp_quality_simplex.cpp
   validity/grasp_quality_epsilon.cpp
   validity/BarrettHand.cpp
+  validity/HandModel.cpp
+  validity/ParallelJawHand.cpp
   validity/GraspScorer.cpp
   validity/GraspValidityChecker.cpp
   goals/Primitive.cpp

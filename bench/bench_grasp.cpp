@@ -53,7 +53,7 @@ static void BM_HandClose(benchmark::State &st)
     const std::string shape = kShapes[st.range(0)];
     GraspProblem &p = problemFor(shape);
     const Grasp &g = graspFor(shape);
-    const BarrettHand &hand = p.goalRegion()->graspChecker().hand();
+    const HandModel &hand = p.goalRegion()->graspChecker().hand();
     HandCloseData data(*p.collisionScene());
     HandCloseResult res;
     HandCloseOptions opt;

@@ -40,25 +40,20 @@ namespace ompl_grasp
         /* \a o with the approach rules' hand measured from the robot (when not given) and the stand-off resolved. */
         GraspGoalOptions withHandGeometry(GraspGoalOptions o, const CollisionScenePtr &scene, int target)
         {
+            // contact counts left at the BH8-280's defaults follow the hand: a parallel jaw holds with 2 pads
+            const HandDescription &hd = scene->robot()->hand();
+            const GraspGoalOptions defaults;
+            if (o.grasp.minContacts == defaults.grasp.minContacts && hd.minContacts > 0)
+                o.grasp.minContacts = hd.minContacts;
+            if (o.preferredMinContacts == defaults.preferredMinContacts && hd.preferredContacts > 0)
+                o.preferredMinContacts = hd.preferredContacts;
+            if (o.scorer == defaults.scorer && !hd.scorer.empty())
+                o.scorer = hd.scorer;
             if (!o.approach.hand)
-                o.approach.hand = BarrettHand(scene, target).openGeometry();
+                o.approach.hand = createHandModel(scene, target)->openGeometry();
             o.approach = o.approach.resolved();
             return o;
         }
-
-        /* Centre (z = 0) of the circle through the x-y projections of three points; zero when they are collinear. */
-        Eigen::Vector3d circumcentreXY(const std::array<Eigen::Vector3d, 3> &p)
-        {
-            const Eigen::Vector2d a = p[0].head<2>(), b = p[1].head<2>(), c = p[2].head<2>();
-            const Eigen::Vector2d ab = b - a, ac = c - a;
-            const double d = 2.0 * (ab.x() * ac.y() - ab.y() * ac.x());
-            if (std::abs(d) < 1e-12)
-                return Eigen::Vector3d::Zero();
-            const double ab2 = ab.squaredNorm(), ac2 = ac.squaredNorm();
-            const Eigen::Vector2d u((ac.y() * ab2 - ab.y() * ac2) / d, (ab.x() * ac2 - ac.x() * ab2) / d);
-            return Eigen::Vector3d(a.x() + u.x(), a.y() + u.y(), 0.0);
-        }
-
     }  // namespace
 
     GraspGoalRegion::ThreadData::ThreadData(const CollisionScene &scene, const CollisionScene &liftScene,
@@ -145,7 +140,7 @@ namespace ompl_grasp
             firstRule += static_cast<int>(pr.rules.rules().size());
             for (const ApproachRuleInfo &info : pr.rules.rules())
                 ruleOffsets_G_.push_back(options_.centreCirclePreshape && info.anyRoll && info.spread > 0.0
-                                             ? circumcentreXY(checker_->hand().knuckles_G(info.spread))
+                                             ? checker_->hand().preshapeCentre_G(info.spread)
                                              : Eigen::Vector3d::Zero());
             parts_.push_back(std::move(pr));
         }

@@ -27,15 +27,26 @@ namespace ompl_grasp
         if (!scene_.object(target).planes.empty())
             throwError(config_.scene, ": target '", target, "' is a plane: plane targets are not supported");
 
+        // the scene may place this robot (by its URDF name) differently from its default (the WAM's) placement
+        RobotModelOptions probe;
+        probe.handFile = config_.handFile;
+        const std::string robotName = RobotModel::fromUrdfFile(config_.robot, probe)->name();
+        const auto placed = scene_.robots.find(robotName);
+        const RobotPlacement *placement = placed != scene_.robots.end() ? &placed->second : nullptr;
         RobotModelOptions ro;
         if (config_.basePose)
             ro.X_WB = config_.basePose->toIsometry();
+        else if (placement && placement->basePose)
+            ro.X_WB = placement->basePose->toIsometry();
         else if (scene_.basePose)
             ro.X_WB = scene_.basePose->toIsometry();
         if (config_.handYaw)
             ro.handYaw = *config_.handYaw;
+        else if (placement && placement->handYaw)
+            ro.handYaw = *placement->handYaw;
         else if (scene_.handYaw)
             ro.handYaw = *scene_.handYaw;
+        ro.handFile = config_.handFile;
         model_ = RobotModel::fromUrdfFile(config_.robot, ro);
         collision_ = std::make_shared<CollisionScene>(model_, scene_.objects);
 
@@ -55,7 +66,20 @@ namespace ompl_grasp
 
         if (config_.start && config_.start->size() != static_cast<std::size_t>(kArmDof))
             throwError("GraspProblem: Config::start: expected ", kArmDof, " values, got ", config_.start->size());
-        const std::vector<double> *start = config_.start ? &*config_.start : (scene_.start ? &*scene_.start : nullptr);
+        // start: Config > the scene's entry for this robot > (a robot the scene places: its ready configuration) >
+        // the scene's start > the robot's ready configuration
+        const std::vector<double> &ready = model_->hand().ready;
+        const std::vector<double> *start = nullptr;
+        if (config_.start)
+            start = &*config_.start;
+        else if (placement && placement->start)
+            start = &*placement->start;
+        else if (placement && !ready.empty())
+            start = &ready;
+        else if (scene_.start)
+            start = &*scene_.start;
+        else if (!ready.empty())
+            start = &ready;
         if (start)
         {
             ArmVector q;

@@ -104,7 +104,17 @@ namespace ompl_grasp
             throwError(path, ": cannot open URDF file");
         std::stringstream ss;
         ss << in.rdbuf();
-        return fromUrdfString(ss.str(), options, path);
+        RobotModelOptions o = options;
+        if (!o.hand && o.handFile.empty())
+        {
+            std::string beside = path;
+            if (beside.size() > 5 && beside.compare(beside.size() - 5, 5, ".urdf") == 0)
+                beside.resize(beside.size() - 5);
+            beside += ".hand.yaml";
+            if (std::ifstream(beside).good())
+                o.handFile = beside;
+        }
+        return fromUrdfString(ss.str(), o, path);
     }
 
     std::shared_ptr<const RobotModel> RobotModel::fromUrdfString(const std::string &xml,
@@ -134,6 +144,12 @@ namespace ompl_grasp
         model->name_ = urdfModel->getName();
         model->source_ = sourceName;
         model->options_ = options;
+        const bool builtInHand = !options.hand && options.handFile.empty();
+        model->hand_ = options.hand ? *options.hand
+                                    : (options.handFile.empty() ? defaultBarrettHand() : loadHandDescription(options.handFile));
+        if (builtInHand)
+            model->hand_.mountJoint = options.handMountJoint;
+        const std::string &mountJoint = model->hand_.mountJoint;
 
         // Depth-first traversal: parents before children.
         std::map<std::string, int> jointByName;
@@ -177,9 +193,12 @@ namespace ompl_grasp
                     case urdf::Joint::CONTINUOUS:
                         rj.type = JointType::Continuous;
                         break;
+                    case urdf::Joint::PRISMATIC:
+                        rj.type = JointType::Prismatic;
+                        break;
                     default:
                         throwError(sourceName, ": joint '", j->name,
-                                   "': unsupported joint type (only fixed, revolute and continuous)");
+                                   "': unsupported joint type (only fixed, revolute, continuous and prismatic)");
                 }
                 if (rj.type != JointType::Fixed)
                 {
@@ -189,10 +208,11 @@ namespace ompl_grasp
                         throwError(sourceName, ": joint '", j->name, "': axis must be a non-zero finite vector");
                     rj.axis /= n;
                     rj.axisKind = axisKindOf(rj.axis);
-                    if (rj.type == JointType::Revolute)
+                    if (rj.type == JointType::Revolute || rj.type == JointType::Prismatic)
                     {
                         if (!j->limits)
-                            throwError(sourceName, ": joint '", j->name, "': revolute joint without <limit>");
+                            throwError(sourceName, ": joint '", j->name, "': ",
+                                       rj.type == JointType::Revolute ? "revolute" : "prismatic", " joint without <limit>");
                         rj.lower = j->limits->lower;
                         rj.upper = j->limits->upper;
                         rj.velocity = j->limits->velocity;
@@ -213,7 +233,7 @@ namespace ompl_grasp
                         rj.mimicOffset = j->mimic->offset;
                     }
                 }
-                if (j->name == options.handMountJoint)
+                if (!mountJoint.empty() && j->name == mountJoint)
                 {
                     if (rj.type != JointType::Fixed)
                         throwError(sourceName, ": hand mount joint '", j->name, "' must be fixed");
@@ -238,10 +258,15 @@ namespace ompl_grasp
             }
 
         // Arm chain: movable joints on the path root -> grasp frame.
-        model->graspFrame_ = model->linkIndex(options.graspFrame);
+        // a grasp frame set in the options wins; at its default the hand description's (if it names one) is used
+        const bool optionFrame = options.graspFrame != RobotModelOptions().graspFrame || model->hand_.graspFrame.empty();
+        const std::string &graspFrame = optionFrame ? options.graspFrame : model->hand_.graspFrame;
+        model->graspFrame_ = model->linkIndex(graspFrame);
         if (model->graspFrame_ < 0)
-            throwError(sourceName, ": URDF has no link '", options.graspFrame,
-                       "' (the grasp frame; set RobotModelOptions::graspFrame)");
+            throwError(sourceName, ": URDF has no link '", graspFrame, "' (the grasp frame; ",
+                       optionFrame ? std::string("set RobotModelOptions::graspFrame")
+                                                       : "field 'grasp_frame' of " + model->hand_.source,
+                       ")");
         std::vector<int> path;
         for (int l = model->graspFrame_; model->links_[l].parentJoint >= 0;)
         {
@@ -252,13 +277,16 @@ namespace ompl_grasp
         }
         if (static_cast<int>(path.size()) != kArmDof)
             throwError(sourceName, ": expected ", kArmDof, " movable joints on the chain from '", root->name,
-                       "' to '", options.graspFrame, "', got ", path.size());
+                       "' to '", graspFrame, "', got ", path.size(),
+                       kArmDof == 7 && path.size() == 6 ? " (6-joint arms are not supported yet)" : "");
         model->armJoints_.assign(path.rbegin(), path.rend());
         for (int i = 0; i < kArmDof; ++i)
         {
             RobotJoint &j = model->joints_[model->armJoints_[i]];
             if (mimicLeader.count(model->armJoints_[i]))
                 throwError(sourceName, ": arm joint '", j.name, "' must not be a mimic joint");
+            if (j.type == JointType::Prismatic)
+                throwError(sourceName, ": arm joint '", j.name, "' is prismatic: arm joints must be revolute or continuous");
             j.isArm = true;
             j.index = i;
             model->armJointNames_.push_back(j.name);
@@ -289,7 +317,10 @@ namespace ompl_grasp
         }
 
         // Hand links: descendants of the hand mount joint (or, without one, links with the prefix).
-        auto mount = jointByName.find(options.handMountJoint);
+        auto mount = mountJoint.empty() ? jointByName.end() : jointByName.find(mountJoint);
+        if (!builtInHand && !mountJoint.empty() && mount == jointByName.end())
+            throwError(model->hand_.source, ": field 'mount_joint': the URDF (", sourceName, ") has no joint '", mountJoint,
+                       "'");
         for (std::size_t l = 0; l < model->links_.size(); ++l)
         {
             RobotLink &link = model->links_[l];
@@ -306,10 +337,122 @@ namespace ompl_grasp
                     k = model->joints_[j].parentLink;
                 }
             }
+            else if (!builtInHand)
+            {
+                // no mount joint: the palm link and its descendants
+                for (int k = static_cast<int>(l);; k = model->joints_[model->links_[k].parentJoint].parentLink)
+                {
+                    if (model->links_[k].name == model->hand_.palmLink)
+                    {
+                        link.isHand = true;
+                        break;
+                    }
+                    if (model->links_[k].parentJoint < 0)
+                        break;
+                }
+            }
             else if (!options.handLinkPrefix.empty())
                 link.isHand = link.name.rfind(options.handLinkPrefix, 0) == 0;
         }
+        model->resolveHand(jointByName, !builtInHand);
         return model;
+    }
+
+    void RobotModel::resolveHand(const std::map<std::string, int> &jointByName, bool fromFile)
+    {
+        HandDescription &h = hand_;
+        // the built-in description names the BH8-280's joints: a robot without them simply has no known hand
+        auto fail = [&](const std::string &field, const std::string &what) {
+            throwError(h.source, ": field '", field, "': ", what, " (URDF ", source_, ")");
+        };
+        auto joint = [&](const std::string &name, const std::string &field) {
+            auto it = jointByName.find(name);
+            if (it == jointByName.end())
+                fail(field, "the URDF has no joint '" + name + "'");
+            const RobotJoint &j = joints_[it->second];
+            if (j.type == JointType::Fixed)
+                fail(field, "joint '" + name + "' is fixed: a hand joint must move");
+            if (j.isArm)
+                fail(field, "joint '" + name + "' belongs to the arm chain");
+            return it->second;
+        };
+        if (!fromFile && linkIndex(h.palmLink) < 0)
+        {
+            hand_ = HandDescription();  // no hand the built-in description knows: resolved on demand (HandModel)
+            hand_.fingers.clear();
+            hand_.palmLinkId = -1;
+            return;
+        }
+        h.palmLinkId = linkIndex(h.palmLink);
+        if (h.palmLinkId < 0)
+            fail("palm_link", "the URDF has no link '" + h.palmLink + "'");
+        if (!links_[h.palmLinkId].isHand)
+            links_[h.palmLinkId].isHand = true;
+        std::vector<int> fingerLinks;
+        for (std::size_t i = 0; i < h.fingers.size(); ++i)
+        {
+            FingerDescription &f = h.fingers[i];
+            const std::string field = "fingers[" + std::to_string(i) + "].joints";
+            f.jointIds.clear();
+            f.linkIds.clear();
+            for (std::size_t k = 0; k < f.joints.size(); ++k)
+            {
+                const int j = joint(f.joints[k], field);
+                if (k > 0 && joints_[j].parentLink != joints_[f.jointIds.back()].childLink)
+                    fail(field, "not a chain: joint '" + f.joints[k] + "' is not attached to the link of '" +
+                                    f.joints[k - 1] + "'");
+                f.jointIds.push_back(j);
+                f.linkIds.push_back(joints_[j].childLink);
+                if (!links_[joints_[j].childLink].isHand)
+                    fail(field, "joint '" + f.joints[k] + "' does not move a link of the hand (below palm_link '" +
+                                    h.palmLink + "')");
+            }
+            // links fixed to the finger's links move with them
+            for (std::size_t k = 0; k < f.linkIds.size(); ++k)
+                for (std::size_t jj = 0; jj < joints_.size(); ++jj)
+                    if (joints_[jj].type == JointType::Fixed && joints_[jj].parentLink == f.linkIds[k])
+                        f.linkIds.push_back(joints_[jj].childLink);
+            fingerLinks.insert(fingerLinks.end(), f.linkIds.begin(), f.linkIds.end());
+        }
+        for (std::size_t i = 0; i < h.fingers.size(); ++i)
+            for (std::size_t k = i + 1; k < h.fingers.size(); ++k)
+                for (int a : h.fingers[i].jointIds)
+                    for (int b : h.fingers[k].jointIds)
+                        if (a == b)
+                            fail("fingers", "joint '" + joints_[a].name + "' is in two fingers");
+        h.preshapeJointIds.clear();
+        for (std::size_t k = 0; k < h.preshapeJoints.size(); ++k)
+            h.preshapeJointIds.push_back(joint(h.preshapeJoints[k], "preshape.joints[" + std::to_string(k) + "]"));
+        h.contactLinkIds.clear();
+        if (h.contactLinks.empty())
+        {
+            h.contactLinkIds.push_back(h.palmLinkId);
+            h.contactLinkIds.insert(h.contactLinkIds.end(), fingerLinks.begin(), fingerLinks.end());
+        }
+        else
+            for (std::size_t k = 0; k < h.contactLinks.size(); ++k)
+            {
+                const int l = linkIndex(h.contactLinks[k]);
+                if (l < 0)
+                    fail("contact_links[" + std::to_string(k) + "]", "the URDF has no link '" + h.contactLinks[k] + "'");
+                if (!links_[l].isHand)
+                    fail("contact_links[" + std::to_string(k) + "]", "link '" + h.contactLinks[k] + "' is not part of the hand");
+                h.contactLinkIds.push_back(l);
+            }
+        if (!h.acceleration.empty() && static_cast<int>(h.acceleration.size()) != kArmDof)
+            fail("acceleration", "expected " + std::to_string(kArmDof) + " arm joint limits, got " +
+                                     std::to_string(h.acceleration.size()));
+        if (!h.ready.empty())
+        {
+            if (static_cast<int>(h.ready.size()) != kArmDof)
+                fail("ready", "expected " + std::to_string(kArmDof) + " arm joint values, got " +
+                                  std::to_string(h.ready.size()));
+            ArmVector q;
+            for (int i = 0; i < kArmDof; ++i)
+                q[i] = h.ready[static_cast<std::size_t>(i)];
+            if (!withinArmLimits(q))
+                fail("ready", "outside the arm's joint limits");
+        }
     }
 
     int RobotModel::linkIndex(const std::string &name) const
@@ -359,6 +502,9 @@ namespace ompl_grasp
             const RobotJoint &rj = joints_[j];
             q[rj.index] = std::min(std::max(0.0, rj.lower), rj.upper);
         }
+        for (const FingerDescription &f : hand_.fingers)
+            for (int j : f.jointIds)
+                q[joints_[j].index] = f.closeDirection > 0 ? joints_[j].lower : joints_[j].upper;
         applyMimic(q);
         return q;
     }
@@ -420,6 +566,11 @@ namespace ompl_grasp
                 if (j.type == JointType::Fixed)
                     continue;
                 const double q = j.isArm ? qArm[j.index] : (*qHand)[j.index];
+                if (j.type == JointType::Prismatic)
+                {
+                    X_WC.translation() += X_WC.linear() * (q * j.axis);
+                    continue;
+                }
                 rotateAbout(j.axis, j.axisKind, q, R);
                 X_WC.linear() = X_WC.linear() * R;
             }
@@ -431,6 +582,11 @@ namespace ompl_grasp
         Eigen::Isometry3d X = joint.X_PJ;
         if (joint.type == JointType::Fixed)
             return X;
+        if (joint.type == JointType::Prismatic)
+        {
+            X.translation() += X.linear() * (q * joint.axis);
+            return X;
+        }
         Eigen::Matrix3d R;
         rotateAbout(joint.axis, joint.axisKind, q, R);
         X.linear() = X.linear() * R;

@@ -12,6 +12,7 @@ endfunction()
 
 ompl_grasp_add_test(test_state_spaces
   state_spaces/test_robot_model.cpp
+  state_spaces/test_hand_description.cpp
   state_spaces/test_ik.cpp)
 ompl_grasp_add_test(test_validity
   validity/test_collision.cpp
@@ -43,7 +44,8 @@ else()
     ompl_plugins/test_planners.cpp
     ompl_plugins/test_problem_start.cpp
     ompl_plugins/test_mesh_planning.cpp
-    ompl_plugins/test_mesh_targets.cpp)
+    ompl_plugins/test_mesh_targets.cpp
+    ompl_plugins/test_robots.cpp)
 endif()
 
 # scripts/run-benchmarks.sh rejects bad run counts before building anything
@@ -60,6 +62,7 @@ endif()
 find_program(CHECK_URDF check_urdf)
 if(CHECK_URDF)
   add_test(NAME check_urdf_wam7_bh280 COMMAND ${CHECK_URDF} ${PROJECT_SOURCE_DIR}/robots/wam7_bh280.urdf)
+  add_test(NAME check_urdf_panda COMMAND ${CHECK_URDF} ${PROJECT_SOURCE_DIR}/robots/panda.urdf)
 endif()
 
 # the self-contained HTML plan report (+ headless Chromium render check)

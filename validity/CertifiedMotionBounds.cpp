@@ -75,7 +75,12 @@ namespace ompl_grasp
                 const int d = b.dofs[i];
                 const double wj = ws.w[d];
                 double term = 0.0;
-                if (wj > 0.0)
+                if (wj > 0.0 && m.dofPrismatic[d])
+                {
+                    term = wj * b.R[i];  // R = 1: every point moves by |dq|
+                    v += ws.dq[d] * n.axisA[d];
+                }
+                else if (wj > 0.0)
                 {
                     const Eigen::Vector3d lever = (c - n.axisO[d]).cross(n.axisA[d]);  // -(a x (c - o)), |.| = D
                     term = wj * std::min(b.R[i], lever.norm() + b.radius);

@@ -112,6 +112,7 @@ namespace ompl_grasp
         bool movingHand = false;
         Eigen::VectorXd hand;     ///< the hand vector of the rigid hand (fixed model)
         std::vector<int> dofJoint;  ///< dof -> joint index (arm 0..6, then hand joints in hand-vector order)
+        std::vector<char> dofPrismatic;  ///< per dof: 1 for a prismatic joint (moves points by |dq|, no rotation)
         std::vector<Body> bodies;
         std::vector<Pair> pairs;
         std::vector<detail::Support> objectSupport;  ///< per object geometry of the scene

@@ -178,9 +178,10 @@ namespace ompl_grasp
             return ++g;
         }
 
-        /** Fills body.dofs / body.R by walking from body.poseLink to the root: R for joint j is the length of the
-            chain of fixed offsets from j's child frame down to the body frame plus the body's bounding radius (the
-            joint's origin lies on its axis, so this bounds the distance from the axis for every joint value). */
+        /** Fills body.dofs / body.R by walking from body.poseLink to the root: R for revolute joint j is the length of
+            the chain of fixed offsets (and prismatic travels) from j's child frame down to the body frame plus the
+            body's bounding radius (the joint's origin lies on its axis, so this bounds the distance from the axis for
+            every joint value); R = 1 for a prismatic joint. */
         void chainBounds(const RobotModel &model, bool moving, const std::vector<int> &dofOfJoint,
                          CertifiedMotionValidator::Model::Body &body)
         {
@@ -191,12 +192,15 @@ namespace ompl_grasp
             {
                 const RobotJoint &j = model.joints()[model.links()[l].parentJoint];
                 const bool movable = moving ? j.type != JointType::Fixed : j.isArm;
+                const bool prismatic = j.type == JointType::Prismatic;
                 if (movable)
                 {
+                    // a prismatic joint moves every point of the body by exactly |dq| (m per m)
                     body.dofs.push_back(dofOfJoint[model.links()[l].parentJoint]);
-                    body.R.push_back(acc);
+                    body.R.push_back(prismatic ? 1.0 : acc);
                 }
-                acc += j.X_PJ.translation().norm();
+                // a prismatic joint's travel lengthens the lever of the joints above it
+                acc += j.X_PJ.translation().norm() + (prismatic ? std::max(std::abs(j.lower), std::abs(j.upper)) : 0.0);
                 l = j.parentLink;
             }
             std::reverse(body.dofs.begin(), body.dofs.end());
@@ -364,6 +368,9 @@ namespace ompl_grasp
             m->movingHand = moving;
             m->hand = qHand_;
             m->dofJoint = dofJoint;
+            m->dofPrismatic.clear();
+            for (int j : dofJoint)
+                m->dofPrismatic.push_back(model.joints()[j].type == JointType::Prismatic ? 1 : 0);
             m->attachment = attached_;
             // Hand sets: the main hand, then (fixed model only) the variants.
             std::vector<const Eigen::VectorXd *> hands{&qHand_};

@@ -46,7 +46,7 @@ namespace ompl_grasp
                                                double torqueScale, GraspValidityOptions options)
       : scene_(std::move(scene))
       , target_(target)
-      , hand_(scene_, targetIndex(scene_, target))
+      , hand_(createHandModel(scene_, targetIndex(scene_, target)))
       , scorer_(std::move(scorer))
       , center_(center_W)
       , torqueScale_(torqueScale)
@@ -55,6 +55,18 @@ namespace ompl_grasp
     {
         if (!scorer_)
             throwError("GraspValidityChecker: null scorer");
+        // options left at their defaults (the BH8-280's) take the hand description's pad friction and finger forces
+        const HandDescription &hd = scene_->robot()->hand();
+        if (options_.hand.mu == HandCloseOptions().mu)
+            options_.hand.mu = hd.mu;
+        if (options_.minContacts == GraspValidityOptions().minContacts && hd.minContacts > 0)
+            options_.minContacts = hd.minContacts;
+        const SqueezeBalanceOptions defaults;
+        if (options_.squeeze.fingerForce == defaults.fingerForce && options_.squeeze.forceRatio == defaults.forceRatio)
+        {
+            options_.squeeze.fingerForce = hd.minFingerForce;
+            options_.squeeze.forceRatio = hd.maxFingerForce / hd.minFingerForce;
+        }
         if (!center_.allFinite())
             throwError("GraspValidityChecker: object centre must be finite");
         if (!(torqueScale_ > 0.0) || !std::isfinite(torqueScale_))
@@ -93,7 +105,7 @@ namespace ompl_grasp
         thread_local std::vector<char> active;
         active.resize(contacts.size());
         for (std::size_t i = 0; i < contacts.size(); ++i)
-            active[i] = hand_.fingerOfLink(contacts[i].link) >= 0 ? 1 : 0;
+            active[i] = hand_->fingerOfLink(contacts[i].link) >= 0 ? 1 : 0;
         SqueezeBalanceOptions so = options_.squeeze;
         so.center = center_;
         so.frictionSafetyFactor = options_.frictionSafetyFactor;
@@ -117,7 +129,7 @@ namespace ompl_grasp
         }
         HandCloseData &data = data_.local();
         const auto t0 = std::chrono::steady_clock::now();
-        const bool closed = hand_.close(qArm, spread, options_.hand, data, data.result);
+        const bool closed = hand_->close(qArm, spread, options_.hand, data, data.result);
         out.closeSeconds = detail::secondsSince(t0);
         out.contacts = data.result.contacts;
         out.qHand = data.result.qHand;
@@ -146,7 +158,7 @@ namespace ompl_grasp
             Eigen::MatrixXd J;
             if (options_.useHandJacobian || options_.requireInternalForceControl)
             {
-                J = hand_.contactJacobian(out.contacts, fo.model, data);
+                J = hand_->contactJacobian(out.contacts, fo.model, data);
                 fo.handJacobian = &J;
             }
             else

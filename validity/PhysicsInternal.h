@@ -25,6 +25,31 @@ namespace ompl_grasp
         // with the stall torque. zeta = kv / (2 sqrt(kp I)) ~ 0.5 with the finger armature I = 0.01 kg m^2.
         constexpr double kHandKp = 100.0;  // N m / rad
         constexpr double kHandKv = 1.0;    // N m s / rad
+        // Prismatic fingers (parallel jaws): the same kv / kp ratio, stiff enough that 1 mm of servo error is 5 N.
+        constexpr double kSlideKp = 5000.0;  // N / m
+        constexpr double kSlideKv = 50.0;    // N s / m
+
+        /** Servo gain of hand joint \a j (kHandKp or kSlideKp). */
+        inline double handKp(const RobotJoint &j)
+        {
+            return j.type == JointType::Prismatic ? kSlideKp : kHandKp;
+        }
+        inline double handKv(const RobotJoint &j)
+        {
+            return j.type == JointType::Prismatic ? kSlideKv : kHandKv;
+        }
+        /** Force (N) or torque (N m) limit of a driven finger joint: the hand description's maximum finger force for
+            a prismatic joint, \a fingerTorque for a revolute one. */
+        inline double fingerLimit(const RobotModel &model, const RobotJoint &j, double fingerTorque)
+        {
+            return j.type == JointType::Prismatic ? model.hand().maxFingerForce : fingerTorque;
+        }
+        /** Closing speed of a driven finger joint: the hand description's close_speed (m/s) for a prismatic joint,
+            \a closeSpeed (rad/s) for a revolute one. */
+        inline double fingerSpeed(const RobotModel &model, const RobotJoint &j, double closeSpeed)
+        {
+            return j.type == JointType::Prismatic ? model.hand().closeSpeed : closeSpeed;
+        }
 
         /** Roles of the hand-vector entries in the simulated close. */
         enum class HandRole
@@ -41,7 +66,8 @@ namespace ompl_grasp
             std::vector<int> distalOf;    // for proximal entries: the distal's hand index, else -1
         };
 
-        /** A mimic joint whose leader is the joint right before it in the chain is a coupled distal. */
+        /** Barrett: a mimic joint whose leader is the joint right before it in the chain is a coupled distal. Other
+            hand families: every finger's first joint is driven (Proximal), the rest held. */
         HandLayout handLayout(const RobotModel &model);
 
         /** MJCF names of the robot's joints and links ("joint:<name>", "link:<name>"). */

@@ -423,6 +423,12 @@ namespace ompl_grasp
             h.role.assign(n, HandRole::Held);
             h.proximalOf.assign(n, -1);
             h.distalOf.assign(n, -1);
+            if (model.hand().family != HandFamily::Barrett)
+            {
+                for (const FingerDescription &f : model.hand().fingers)
+                    h.role[model.joints()[f.jointIds[0]].index] = HandRole::Proximal;
+                return h;
+            }
             for (int k = 0; k < n; ++k)
             {
                 const RobotJoint &j = model.joints()[model.handJoints()[k]];
@@ -649,12 +655,13 @@ namespace ompl_grasp
                     const RobotJoint &j = joints[l.parentJoint];
                     if (j.type != JointType::Fixed)
                     {
-                        world << ind << "  <joint name=\"" << xmlEscape(jointName(j)) << "\" type=\"hinge\" axis=\""
+                        world << ind << "  <joint name=\"" << xmlEscape(jointName(j)) << "\" type=\""
+                              << (j.type == JointType::Prismatic ? "slide" : "hinge") << "\" axis=\""
                               << vec3(j.axis.normalized()) << "\"";
                         if (j.isArm)
                             world << " limited=\"false\" armature=\"" << num(kArmArmature) << "\"";
                         else
-                            world << (j.type == JointType::Revolute
+                            world << (j.type == JointType::Revolute || j.type == JointType::Prismatic
                                           ? " limited=\"true\" range=\"" + num(j.lower) + " " + num(j.upper) + "\""
                                           : std::string(" limited=\"false\""))
                                   << " armature=\"" << num(kFingerArmature) << "\" damping=\"" << num(kFingerDamping)
@@ -681,15 +688,15 @@ namespace ompl_grasp
             for (int k = 0; k < model.handDof(); ++k)
             {
                 const RobotJoint &j = joints[model.handJoints()[k]];
-                double limit = options.fingerTorque;
+                double limit = fingerLimit(model, j, options.fingerTorque);
                 if (layout.role[k] == HandRole::Distal)
                     limit = 0.5 * options.fingerTorque;
                 else if (layout.role[k] == HandRole::Held)
                     limit = options.spreadTorque;
                 // PD servo: force = kp ctrl - kp q - kv v, with ctrl = q_ref + (kv / kp) v_ref
                 act << "    <general name=\"act:" << xmlEscape(j.name) << "\" joint=\"" << xmlEscape(jointName(j))
-                    << "\" gaintype=\"fixed\" gainprm=\"" << num(kHandKp) << "\" biastype=\"affine\" biasprm=\"0 "
-                    << num(-kHandKp) << " " << num(-kHandKv) << "\" forcelimited=\"true\" forcerange=\"" << num(-limit)
+                    << "\" gaintype=\"fixed\" gainprm=\"" << num(handKp(j)) << "\" biastype=\"affine\" biasprm=\"0 "
+                    << num(-handKp(j)) << " " << num(-handKv(j)) << "\" forcelimited=\"true\" forcerange=\"" << num(-limit)
                     << " " << num(limit) << "\"/>\n";
             }
 

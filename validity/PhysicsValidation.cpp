@@ -256,19 +256,20 @@ namespace ompl_grasp
         {
             const RobotJoint &j = model.joints()[model.handJoints()[k]];
             closeDir[k] = closedHand[k] >= preshape[k] ? 1.0 : -1.0;
-            const bool limited = j.type == JointType::Revolute;
+            const bool limited = j.type == JointType::Revolute || j.type == JointType::Prismatic;
             closeLimit[k] = limited ? (closeDir[k] > 0 ? j.upper : j.lower) : preshape[k] + closeDir[k] * M_PI;
         }
         for (int k = 0; k < nh; ++k)
             if (layout.role[k] == HandRole::Proximal)
             {
+                const RobotJoint &j = model.joints()[model.handJoints()[k]];
                 double t = std::abs(closeLimit[k] - preshape[k]);
                 const int dk = layout.distalOf[k];
                 if (dk >= 0)
                     t += std::abs(closeLimit[dk] - preshape[dk]);
-                travel = std::max(travel, t);
+                travel = std::max(travel, t / fingerSpeed(model, j, options.closeSpeed));  // s
             }
-        const double T2 = T1 + travel / options.closeSpeed + options.holdTime;
+        const double T2 = T1 + travel + options.holdTime;
         std::vector<double> runStart;
         double T3 = T2;
         for (const auto &run : runs)
@@ -413,7 +414,10 @@ namespace ompl_grasp
         for (int h = 0; h < nh; ++h)
             distalRef[h] = preshape[h];
         // PD servo reference (position, velocity) -> ctrl of the affine actuator
-        auto setServo = [&](int h, double ref, double vref) { d->ctrl[handAct[h]] = ref + kHandKv / kHandKp * vref; };
+        auto setServo = [&](int h, double ref, double vref) {
+            const RobotJoint &j = model.joints()[model.handJoints()[h]];
+            d->ctrl[handAct[h]] = ref + handKv(j) / handKp(j) * vref;
+        };
         bool referenceSet = false, liftedOff = false, retouched = false, robotHit = false;
         bool unstable = false, lost = false, overflow = false;
         Eigen::Isometry3d X_GOref = Eigen::Isometry3d::Identity();
@@ -556,13 +560,20 @@ namespace ompl_grasp
                 const double lim = closeLimit[h];
                 const double q = d->qpos[handQ[h]], qd = d->qvel[handV[h]];
                 const int dh = layout.distalOf[h];
-                const bool saturated = std::abs(d->actuator_force[handAct[h]]) >= 0.95 * options.fingerTorque;
-                if (!brokenAway[h] && ((saturated && std::abs(qd) < kStallSpeed) || std::abs(q - lim) < 0.01))
+                const RobotJoint &pj = model.joints()[model.handJoints()[h]];
+                const bool prismatic = pj.type == JointType::Prismatic;
+                const double speed = fingerSpeed(model, pj, options.closeSpeed);
+                const bool saturated =
+                    std::abs(d->actuator_force[handAct[h]]) >= 0.95 * fingerLimit(model, pj, options.fingerTorque);
+                // stall: slower than kStallSpeed rad/s (prismatic: 2.5 % of the closing speed, m/s); at the limit:
+                // within 0.01 rad (1 mm)
+                const double stall = prismatic ? 0.025 * speed : kStallSpeed, atLimit = prismatic ? 1e-3 : 0.01;
+                if (!brokenAway[h] && ((saturated && std::abs(qd) < stall) || std::abs(q - lim) < atLimit))
                 {
                     brokenAway[h] = 1;  // TorqueSwitch: the distal goes on alone
                     // the worm drive keeps the stall preload: hold the servo error (force ~ fingerTorque)
-                    lockRef[h] = q + d->actuator_force[handAct[h]] / kHandKp;
-                    if (options.lockProximalOnBreakaway)
+                    lockRef[h] = q + d->actuator_force[handAct[h]] / handKp(pj);
+                    if (options.lockProximalOnBreakaway && !prismatic)
                     {
                         m->actuator_forcerange[2 * handAct[h]] = -options.spreadTorque;
                         m->actuator_forcerange[2 * handAct[h] + 1] = options.spreadTorque;
@@ -577,8 +588,8 @@ namespace ompl_grasp
                     setServo(h, lockRef[h], 0.0);
                 else
                 {
-                    double ref = preshape[h] + closeDir[h] * options.closeSpeed * tc;
-                    double vref = closeDir[h] * options.closeSpeed;
+                    double ref = preshape[h] + closeDir[h] * speed * tc;
+                    double vref = closeDir[h] * speed;
                     if ((ref - lim) * closeDir[h] >= 0.0)
                     {
                         ref = lim;

@@ -501,7 +501,31 @@ namespace ompl_grasp
             {
                 const std::string path = "ompl_grasp";
                 requireMap(block, path);
-                checkKeys(block, path, {"base_pose", "hand_yaw", "target", "start"});
+                checkKeys(block, path, {"base_pose", "hand_yaw", "target", "start", "robots"});
+                if (block["robots"].IsDefined())
+                {
+                    requireMap(block["robots"], path + ".robots");
+                    for (const auto &kv : block["robots"])
+                    {
+                        const std::string name = kv.first.as<std::string>();
+                        const std::string rp = path + ".robots." + name;
+                        const YAML::Node &r = kv.second;
+                        requireMap(r, rp);
+                        checkKeys(r, rp, {"base_pose", "hand_yaw", "start"});
+                        RobotPlacement placement;
+                        if (r["base_pose"].IsDefined())
+                        {
+                            const std::vector<double> v =
+                                readFiniteNumbers(r["base_pose"], rp + ".base_pose", 4, "[x, y, z, yaw]");
+                            placement.basePose = BasePose{v[0], v[1], v[2], v[3]};
+                        }
+                        if (r["hand_yaw"].IsDefined())
+                            placement.handYaw = readFinite(r["hand_yaw"], rp + ".hand_yaw");
+                        if (r["start"].IsDefined())
+                            placement.start = readFiniteNumbers(r["start"], rp + ".start", kArmDof, "(one per arm joint)");
+                        scene.robots[name] = placement;
+                    }
+                }
                 if (block["base_pose"].IsDefined())
                 {
                     const std::vector<double> v =
@@ -691,7 +715,7 @@ namespace ompl_grasp
         }
         out << YAML::EndSeq << YAML::EndMap;
 
-        if (scene.basePose || scene.handYaw || scene.target || scene.start)
+        if (scene.basePose || scene.handYaw || scene.target || scene.start || !scene.robots.empty())
         {
             out << YAML::Key << "ompl_grasp" << YAML::Value << YAML::BeginMap;
             if (scene.basePose)
@@ -708,6 +732,29 @@ namespace ompl_grasp
             {
                 out << YAML::Key << "start" << YAML::Value;
                 emitNumbers(out, *scene.start);
+            }
+            if (!scene.robots.empty())
+            {
+                out << YAML::Key << "robots" << YAML::Value << YAML::BeginMap;
+                for (const auto &kv : scene.robots)
+                {
+                    out << YAML::Key << kv.first << YAML::Value << YAML::BeginMap;
+                    if (kv.second.basePose)
+                    {
+                        const BasePose &b = *kv.second.basePose;
+                        out << YAML::Key << "base_pose" << YAML::Value;
+                        emitNumbers(out, std::array<double, 4>{b.x, b.y, b.z, b.yaw});
+                    }
+                    if (kv.second.handYaw)
+                        out << YAML::Key << "hand_yaw" << YAML::Value << formatNumber(*kv.second.handYaw);
+                    if (kv.second.start)
+                    {
+                        out << YAML::Key << "start" << YAML::Value;
+                        emitNumbers(out, *kv.second.start);
+                    }
+                    out << YAML::EndMap;
+                }
+                out << YAML::EndMap;
             }
             out << YAML::EndMap;
         }

@@ -119,24 +119,40 @@ namespace ompl_grasp
                 return out;
             }
 
-            /** Duration (s) of the BarrettHand close from \a from to \a to: per finger, the motor drives the
-                proximal joint at \a speed and the distal at a third of it until the proximal stops (breakaway),
-                then the distal at \a speed; the slowest finger sets the time. Falls back to the largest joint
-                travel / speed when the finger joints are not found by name. */
+            /** The arm's acceleration limits: the robot description's `acceleration`, else the WAM's defaults. */
+            ArmVector armAcceleration(const RobotModel &model)
+            {
+                const std::vector<double> &a = model.hand().acceleration;
+                if (a.empty())
+                    return wamDefaultAcceleration();
+                ArmVector out;
+                for (int i = 0; i < kArmDof; ++i)
+                    out[i] = a[static_cast<std::size_t>(i)];
+                return out;
+            }
+
+            /** Duration (s) of the hand's close from \a from to \a to: per finger, the motor drives the first
+                joint at \a speed and the others at their coupling ratio until the first stops (breakaway), then
+                them at \a speed; the slowest finger sets the time. */
             double closeDuration(const RobotModel &model, const Eigen::VectorXd &from, const Eigen::VectorXd &to,
                                  double speed)
             {
                 double motor = 0.0;
-                for (int f = 1; f <= 3; ++f)
+                for (const FingerDescription &f : model.hand().fingers)
                 {
-                    const int p = model.handJointIndex("bh_j" + std::to_string(f) + "2");
-                    const int d = model.handJointIndex("bh_j" + std::to_string(f) + "3");
-                    if (p < 0 || d < 0)
-                        return (to - from).cwiseAbs().maxCoeff() / speed;
-                    const double dp = std::abs(to[p] - from[p]);
-                    const double dd = std::abs(to[d] - from[d]);
-                    motor = std::max(motor, dp + std::max(0.0, dd - dp / 3.0));
+                    const int p = model.joints()[f.jointIds[0]].index;
+                    const double dp = std::abs(to[p] - from[p]) / f.coupling[0];
+                    double t = dp;
+                    for (std::size_t k = 1; k < f.jointIds.size(); ++k)
+                    {
+                        const double ratio = f.coupling[k] / f.coupling[0];
+                        const int d = model.joints()[f.jointIds[k]].index;
+                        t = std::max(t, dp + std::max(0.0, std::abs(to[d] - from[d]) - dp * ratio));
+                    }
+                    motor = std::max(motor, t);
                 }
+                if (model.hand().fingers.empty())
+                    motor = (to - from).cwiseAbs().maxCoeff();
                 return motor / speed;
             }
 
@@ -299,6 +315,7 @@ namespace ompl_grasp
         {
             GraspProblem::Config cfg;
             cfg.robot = options.robot;
+            cfg.handFile = options.handFile;
             cfg.scene = options.scene;
             cfg.target = options.target;
             cfg.basePose = options.basePose;
@@ -379,7 +396,7 @@ namespace ompl_grasp
                 // then shortcut for execution time at the joint limits (fewer corners, fast joints)
                 TrajectoryLimits shortcutLimits;
                 shortcutLimits.maxVelocity = model.armVelocity();
-                shortcutLimits.maxAcceleration = wamDefaultAcceleration();
+                shortcutLimits.maxAcceleration = armAcceleration(model);
                 // same seed, same path
                 ompl::RNG shortcutRng(options.shortcutSeed != 0 ? options.shortcutSeed : ompl::RNG::getSeed());
                 // rest-to-rest objective also with blending: DurationShortcutOptions::blended measured no better
@@ -425,11 +442,14 @@ namespace ompl_grasp
 
             TrajectoryLimits limits;
             limits.maxVelocity = model.armVelocity();
-            limits.maxAcceleration = wamDefaultAcceleration();
+            limits.maxAcceleration = armAcceleration(model);
             const Eigen::VectorXd &travelHand = problem.validityChecker()->handConfiguration();
             const double closeTravel = (grasp.handJoints - grasp.preshape).cwiseAbs().maxCoeff();
-            const double closeTime = closeDuration(model, grasp.preshape, grasp.handJoints, options.handSpeed);
-            const double closeSpeed = closeTime > 0.0 && closeTravel > 0.0 ? closeTravel / closeTime : options.handSpeed;
+            // the default speed is the BH8-280's; another hand closes at its description's close_speed
+            const double handSpeed =
+                options.handSpeed == kBarrettHandCloseSpeed ? model.hand().closeSpeed : options.handSpeed;
+            const double closeTime = closeDuration(model, grasp.preshape, grasp.handJoints, handSpeed);
+            const double closeSpeed = closeTime > 0.0 && closeTravel > 0.0 ? closeTravel / closeTime : handSpeed;
             const double spreadTime = (grasp.preshape - travelHand).cwiseAbs().maxCoeff() / options.spreadSpeed;
             // corner blends of the transfer leave the validated polyline: each is checked with the hand(s) it may
             // carry (overlap: the travel hand and the preshape; the exact moving hand is checked afterwards by

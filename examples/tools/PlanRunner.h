@@ -48,6 +48,7 @@ namespace ompl_grasp
         struct PlanOptions
         {
             std::string robot;                          ///< URDF path
+            std::string handFile;                       ///< hand description ("" = beside the URDF or built-in)
             std::string scene;                          ///< scene YAML path
             std::string target;                         ///< object id; empty: the scene's target
             std::optional<BasePose> basePose;           ///< m, rad; default: the scene's

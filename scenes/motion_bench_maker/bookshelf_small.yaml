@@ -74,3 +74,6 @@ ompl_grasp:
   hand_yaw: 0.0
   target: Can3
   start: [0, -1.9, 0, 3.0, 0, 0, 0]  # folded, strictly inside the joint limits
+  robots:
+    # robots/panda.urdf: 0.5 m in front of Can3, shoulder 0.1 m above it
+    panda: {base_pose: [0.0, 0, 0.85, 0]}

@@ -75,3 +75,6 @@ ompl_grasp:
   hand_yaw: 0.0
   target: Can1
   start: [0, -1.9, 0, 3.0, 0, 0, 0]  # folded, strictly inside the joint limits
+  robots:
+    # robots/panda.urdf: 0.5 m behind Can1 on a 0.75 m pedestal, reaching over side_front
+    panda: {base_pose: [0.3, 0, 0.75, 0]}

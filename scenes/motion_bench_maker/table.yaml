@@ -118,3 +118,6 @@ ompl_grasp:
   hand_yaw: 0.0
   target: Can1
   start: [0, -1.9, 0, 3.0, 0, 0, 0]  # folded, strictly inside the joint limits
+  robots:
+    # robots/panda.urdf: beside the table on a 0.6 m pedestal, 0.5 m from Can1; start: its ready configuration
+    panda: {base_pose: [0.35, 0, 0.6, 0]}

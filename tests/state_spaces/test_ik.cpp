@@ -10,9 +10,19 @@
 
 using namespace ompl_grasp;
 
+namespace
+{
+    RobotModelOptions baseAt(const Eigen::Isometry3d &X_WB)
+    {
+        RobotModelOptions o;
+        o.X_WB = X_WB;
+        return o;
+    }
+}  // namespace
+
 TEST(IkSolver, RoundTripOnRandomReachablePoses)
 {
-    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), {basePose(0.2, -0.1, 0.4, 0.3)});
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), baseAt(basePose(0.2, -0.1, 0.4, 0.3)));
     RobotData data(*model);
     ompl::RNG rng(42);
     const int trials = 500;
@@ -281,7 +291,7 @@ namespace
 
 TEST(AnalyticArmIk, EverySolutionOfTheWamReproducesThePoseAndTheConfigurationIsAmongThem)
 {
-    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), {basePose(0.2, -0.1, 0.4, 0.3)});
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), baseAt(basePose(0.2, -0.1, 0.4, 0.3)));
     const AnalyticArmIk ik = computeAnalyticArmIk(*model);
     ASSERT_TRUE(ik.valid);
     EXPECT_EQ(ik.frame, model->graspFrame());
@@ -316,7 +326,7 @@ TEST(AnalyticArmIk, EverySolutionOfTheWamReproducesThePoseAndTheConfigurationIsA
 
 TEST(AnalyticArmIk, SolveIkWithItReachesEveryRandomPoseExactly)
 {
-    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), {basePose(0.2, -0.1, 0.4, 0.3)});
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), baseAt(basePose(0.2, -0.1, 0.4, 0.3)));
     const AnalyticArmIk ik = computeAnalyticArmIk(*model);
     const ArmReach reach = computeArmReach(*model);
     RobotData data(*model);

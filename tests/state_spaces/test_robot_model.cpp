@@ -113,7 +113,9 @@ TEST(RobotModel, BasePoseAndHandYaw)
 
 TEST(RobotModel, JacobianMatchesFiniteDifferences)
 {
-    auto model = RobotModel::fromUrdfFile(robotUrdf(), {basePose(0.1, 0.2, 0.3, 0.4)});
+    RobotModelOptions options;
+    options.X_WB = basePose(0.1, 0.2, 0.3, 0.4);
+    auto model = RobotModel::fromUrdfFile(robotUrdf(), options);
     RobotData data(*model);
     ompl::RNG rng(11);
     Jacobian6 J;

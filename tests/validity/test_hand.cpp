@@ -8,6 +8,7 @@
 #include "ompl_grasp/goals/Primitive.h"
 #include "ompl_grasp/validity/BarrettHand.h"
 #include "ompl_grasp/validity/GraspValidityChecker.h"
+#include "ompl_grasp/validity/HandModel.h"
 #include "../test_common.h"
 
 using namespace ompl_grasp;
@@ -344,4 +345,107 @@ TEST(BarrettHand, TargetDistanceBoundChangesNothing)
     }
     EXPECT_GT(closed, 70);        // most poses start free (98 of 140)
     EXPECT_GT(withContacts, 70);  // and end with contacts
+}
+
+namespace
+{
+    /** The Panda at its ready configuration with an object placed in its grasp frame G. */
+    struct PandaFixture : HandFixture
+    {
+        PandaFixture()
+        {
+            model = RobotModel::fromUrdfFile(ompl_grasp_test::sourcePath("robots/panda.urdf"));
+            for (int i = 0; i < kArmDof; ++i)
+                q[i] = model->hand().ready[static_cast<std::size_t>(i)];
+            RobotData data(*model);
+            forwardKinematics(*model, data, q, model->openHand());
+            X_WG = data.X_WL[model->graspFrame()];
+        }
+    };
+}  // namespace
+
+TEST(ParallelJawHand, MeasuresTheOpenJaw)
+{
+    PandaFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("box", {ShapeType::Box, {0.04, 0.04, 0.04}},
+                                                   Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.3)))});
+    const HandModelPtr hand = createHandModel(scene, 0);
+    EXPECT_EQ(hand->family(), HandFamily::ParallelJaw);
+    EXPECT_EQ(hand->motorCount(), 1);
+    const HandGeometry g = hand->openGeometry();
+    EXPECT_NEAR(g.aperture, 0.08, 1e-9);            // 0.04 m per finger, pads meeting at the centre when closed
+    EXPECT_NEAR(g.fingertipReach, 0.0584 + 0.054 - 0.1034, 1e-9);
+    EXPECT_NEAR(g.pairHalfWidth, 0.01, 1e-9);       // pads 0.02 m wide along G y
+    EXPECT_EQ(g.circleAperture, 0.0);
+    EXPECT_NO_THROW(g.validate());
+}
+
+TEST(ParallelJawHand, ClosesOnABoxWithTwoPadContactsInForceClosure)
+{
+    PandaFixture f;
+    const double width = 0.05;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("box", {ShapeType::Box, {width, 0.04, 0.06}},
+                                                   Eigen::Isometry3d(Eigen::Translation3d(0.004, 0, 0)))});
+    const HandModelPtr hand = createHandModel(scene, 0);
+    HandCloseData data(*scene);
+    HandCloseResult res;
+    HandCloseOptions opt;
+    ASSERT_TRUE(hand->close(f.q, 0.0, opt, data, res)) << res.reason;
+    EXPECT_FALSE(res.obstacleHit);
+    ASSERT_EQ(res.contacts.size(), 2u);
+    // each finger stopped at its face of the (off-centre) box: openings width/2 +- 0.004
+    EXPECT_NEAR(res.qHand[0] + res.qHand[1], width, 3e-4);
+    EXPECT_NEAR(std::abs(res.qHand[0] - res.qHand[1]), 0.008, 3e-4);
+    for (const Contact &c : res.contacts)
+    {
+        const Eigen::Vector3d p_G = f.X_WG.inverse() * c.position;
+        EXPECT_NEAR(std::abs(p_G.x() - 0.004), width / 2, 2e-3);
+        EXPECT_GT(std::abs((f.X_WG.linear().transpose() * c.normal).x()), 0.99);
+        EXPECT_GE(hand->fingerOfLink(c.link), 0);
+    }
+    ForceClosureOptions fo;
+    fo.center = f.X_WG * Eigen::Vector3d(0.004, 0, 0);
+    fo.torqueScale = 0.05;
+    const Eigen::MatrixXd J = hand->contactJacobian(res.contacts, fo.model, data);
+    ASSERT_EQ(J.cols(), 1);
+    // closing the jaw moves each pad into the object along its normal
+    for (std::size_t i = 0; i < res.contacts.size(); ++i)
+        EXPECT_NEAR(J(4 * static_cast<int>(i), 0), 1.0, 1e-6);
+    const ForceClosureResult fc = checkForceClosure(res.contacts, fo);
+    EXPECT_EQ(fc.rankG, 6);  // soft fingers: the pads' torsional friction spans the torque about the jaw axis
+    EXPECT_TRUE(fc.frictionalFormClosure);
+    // the epsilon metric (GraspIt: point contacts) cannot see the pads' torsional friction; the LP2 margin can
+    GraspValidityChecker checker(scene, "box", createGraspScorer("lp"), fo.center, fo.torqueScale);
+    GraspEvaluation ev;
+    EXPECT_TRUE(checker.evaluate(f.q, 0.0, ev)) << ev.reason;
+}
+
+TEST(ParallelJawHand, TooWideAnObjectPenetratesTheOpenJaw)
+{
+    PandaFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("box", {ShapeType::Box, {0.09, 0.04, 0.04}}, Eigen::Isometry3d::Identity())});
+    const HandModelPtr hand = createHandModel(scene, 0);
+    HandCloseData data(*scene);
+    HandCloseResult res;
+    EXPECT_FALSE(hand->close(f.q, 0.0, HandCloseOptions(), data, res));
+    EXPECT_TRUE(res.penetrating);
+    EXPECT_NE(res.reason.find("finger"), std::string::npos) << res.reason;
+}
+
+TEST(ParallelJawHand, EmptyJawClosesFullyWithoutContacts)
+{
+    PandaFixture f;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("box", {ShapeType::Box, {0.03, 0.03, 0.03}},
+                                                   Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.4)))});
+    const HandModelPtr hand = createHandModel(scene, 0);
+    HandCloseData data(*scene);
+    HandCloseResult res;
+    ASSERT_TRUE(hand->close(f.q, 0.0, HandCloseOptions(), data, res));
+    EXPECT_TRUE(res.contacts.empty());
+    EXPECT_NEAR(res.qHand[0], 0.0, 1e-12);
+    EXPECT_NEAR(res.qHand[1], 0.0, 1e-12);
 }

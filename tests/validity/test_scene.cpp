@@ -558,7 +558,7 @@ TEST(SceneErrors, BadProblemBlock)
         {"{base_pose: [0, 0, 0, -.inf]}", {"b.yaml: ompl_grasp.base_pose[3]: must be finite, got -inf"}},
         {"{hand_yaw: left}", {"b.yaml: ompl_grasp.hand_yaw: expected a number, got 'left'"}},
         {"{hand_yaw: .nan}", {"b.yaml: ompl_grasp.hand_yaw: must be finite"}},
-        {"{targte: A}", {"b.yaml: ompl_grasp: unknown key 'targte' (allowed: base_pose, hand_yaw, target, start)"}},
+        {"{targte: A}", {"b.yaml: ompl_grasp: unknown key 'targte' (allowed: base_pose, hand_yaw, target, start, robots)"}},
         {"[1, 2]", {"b.yaml: ompl_grasp: expected a map, got a sequence"}},
     };
     for (const auto &[block, parts] : cases)

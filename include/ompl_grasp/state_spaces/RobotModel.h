@@ -2,14 +2,17 @@
 #ifndef OMPL_GRASP_STATE_SPACES_ROBOT_MODEL_H
 #define OMPL_GRASP_STATE_SPACES_ROBOT_MODEL_H
 
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "ompl_grasp/validity/Shape.h"
+#include "ompl_grasp/state_spaces/HandDescription.h"
+#include "ompl_grasp/state_spaces/ShapeSpec.h"
 
 namespace ompl_grasp
 {
@@ -29,10 +32,16 @@ namespace ompl_grasp
         double handYaw = 0.0;
         /** \brief The tool frame the planner and IK control (a link name). */
         std::string graspFrame = "grasp_frame";
-        /** \brief Fixed joint whose origin receives handYaw; empty: no hand mount yaw. */
+        /** \brief Fixed joint whose origin receives handYaw with the built-in hand description (a hand file names
+            its own `mount_joint`); empty: no hand mount yaw. */
         std::string handMountJoint = "bh_mount_joint";
-        /** \brief Links whose names start with this prefix belong to the hand. */
+        /** \brief Without a mount joint, links whose names start with this prefix belong to the hand. */
         std::string handLinkPrefix = "bh_";
+        /** \brief Hand description file (docs/ROBOT.md). Empty: fromUrdfFile() reads `<urdf without .urdf>.hand.yaml`
+            beside the URDF when it exists; otherwise (and for fromUrdfString()) the built-in BH8-280 description. */
+        std::string handFile;
+        /** \brief A hand description given in code; takes precedence over handFile. */
+        std::optional<HandDescription> hand;
     };
 
     /** \brief Robot base pose in the world from (x, y, z, yaw): metres and rad about world z. */
@@ -57,7 +66,8 @@ namespace ompl_grasp
     {
         Fixed,
         Revolute,
-        Continuous
+        Continuous,
+        Prismatic  ///< hand joints only (e.g. parallel-jaw fingers); value in m along the axis
     };
 
     struct RobotJoint
@@ -68,7 +78,7 @@ namespace ompl_grasp
         int childLink = -1;
         Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< origin: child joint frame in the parent link
         Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();          ///< unit axis in the joint frame
-        double lower = 0.0, upper = 0.0;                          ///< rad
+        double lower = 0.0, upper = 0.0;                          ///< rad (prismatic: m)
         double velocity = 0.0;                                    ///< rad/s
         double effort = 0.0;
         /** \brief Where the value lives: arm joints 0..6 in the arm vector; hand joints index the hand
@@ -127,6 +137,12 @@ namespace ompl_grasp
         /** \brief Link index by name; throws Error naming the known links if unknown. */
         int requireLink(const std::string &name) const;
 
+        /** \brief The hand description, resolved against this model (ids filled in). */
+        const HandDescription &hand() const
+        {
+            return hand_;
+        }
+
         /** \brief Joint indices (into joints()) of the arm joints, in arm-vector order. */
         const std::vector<int> &armJoints() const
         {
@@ -173,8 +189,8 @@ namespace ompl_grasp
 
         /** \brief Sets every mimic joint of \a qHand from its leader (value = m * leader + offset). */
         void applyMimic(Eigen::VectorXd &qHand) const;
-        /** \brief Hand vector with every joint at max(lower, 0) clamped into its limits and mimic applied:
-            the "open" hand. */
+        /** \brief The "open" hand: finger joints at the limit they close away from (HandDescription closeDirection),
+            other hand joints at max(lower, 0) clamped into their limits, mimic applied. */
         Eigen::VectorXd openHand() const;
         /** \brief True when q is inside the arm limits (inclusive) and finite. */
         bool withinArmLimits(const ArmVector &q) const;
@@ -185,6 +201,8 @@ namespace ompl_grasp
     private:
         RobotModel() = default;
         void finalize();
+        /** \brief Resolves and checks hand_'s names against the links and joints (errors name the hand file). */
+        void resolveHand(const std::map<std::string, int> &jointByName, bool fromFile);
 
         std::string name_;
         std::string source_;
@@ -196,6 +214,7 @@ namespace ompl_grasp
         std::vector<std::string> armJointNames_;
         ArmVector armLower_, armUpper_, armVelocity_;
         FrameIndex graspFrame_ = -1;
+        HandDescription hand_;
     };
 
     using RobotModelPtr = std::shared_ptr<const RobotModel>;

@@ -8,7 +8,7 @@
 #include <ompl/util/ClassForward.h>
 
 #include "ompl_grasp/detail/PerThread.h"
-#include "ompl_grasp/validity/BarrettHand.h"
+#include "ompl_grasp/validity/HandModel.h"
 #include "ompl_grasp/validity/GraspScorer.h"
 
 namespace ompl_grasp
@@ -104,9 +104,10 @@ namespace ompl_grasp
             force closure and quality as in Vahrenkamp et al. 2010. Thread-safe. */
         bool squeezeHolds(const std::vector<Contact> &contacts) const;
 
-        const BarrettHand &hand() const
+        /** \brief The closing model of the robot's hand (createHandModel()). */
+        const HandModel &hand() const
         {
-            return hand_;
+            return *hand_;
         }
         const GraspScorerPtr &scorer() const
         {
@@ -132,7 +133,7 @@ namespace ompl_grasp
     private:
         CollisionScenePtr scene_;
         std::string target_;
-        BarrettHand hand_;
+        HandModelPtr hand_;
         GraspScorerPtr scorer_;
         Eigen::Vector3d center_;
         double torqueScale_;

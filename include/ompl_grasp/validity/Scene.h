@@ -3,6 +3,7 @@
 #define OMPL_GRASP_VALIDITY_SCENE_H
 
 #include <memory>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -78,6 +79,14 @@ namespace ompl_grasp
         X_WB is \a basePose (absent means the caller must choose one). Values are as loaded; the loader has
         already checked that \a target names an object and that \a start has 7 finite values (it does not
         know the robot, so joint limits are not checked here). */
+    /** \brief Where one robot (by its URDF `<robot name>`) stands in a scene: `ompl_grasp: robots: NAME: {...}`. */
+    struct RobotPlacement
+    {
+        std::optional<BasePose> basePose;
+        std::optional<double> handYaw;
+        std::optional<std::vector<double>> start;  ///< 7 values (rad)
+    };
+
     struct Scene
     {
         std::string source = "<string>";            ///< file path, or the name given to parseScene()
@@ -86,6 +95,9 @@ namespace ompl_grasp
         std::optional<double> handYaw;               ///< hand mount yaw about the flange z axis (rad)
         std::optional<std::string> target;           ///< id of the object to grasp
         std::optional<std::vector<double>> start;    ///< start arm configuration (7 values, rad)
+        /** \brief Per-robot placements (`ompl_grasp: robots:`), by URDF robot name; they take precedence over
+            basePose / handYaw / start for that robot (GraspProblem). */
+        std::map<std::string, RobotPlacement> robots;
 
         /** \brief The object named \a id, or nullptr if there is none. */
         const SceneObject *findObject(const std::string &id) const;

@@ -1,0 +1,185 @@
+/* Robots other than the WAM (issue 15): the bundled Panda + Franka Hand, and an arm with a revolute-jaw gripper that
+   the library has never seen, built here from a URDF and a hand file alone. */
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <ompl/util/Console.h>
+
+#include "ompl_grasp/Error.h"
+#include "ompl_grasp/ompl_plugins/BiGraspRRT.h"
+#include "ompl_grasp/ompl_plugins/GraspProblem.h"
+#include "ompl_grasp/validity/CollisionScene.h"
+#include "ompl_grasp/validity/HandModel.h"
+#include "../bundled_scenes.h"
+
+using namespace ompl_grasp;
+using ompl_grasp_test::iterationBudget;
+
+namespace
+{
+    // termination-condition evaluations (the goal search counts one per grasp attempt): 4x test_planners.cpp's, the
+    // Panda's numerical IK and narrow jaw take more attempts per grasp than the WAM
+    constexpr long kBudget = 20000;
+
+    /** Plans with BiGraspRRT and checks the result: an exact solution whose states and motions are valid, a valid
+        grasp with at least the hand's minimum contacts, all of them on hand links. */
+    GraspResult planAndCheck(const GraspProblem::Config &cfg, int seed)
+    {
+        ompl::RNG::setSeed(seed);
+        GraspProblem problem(cfg);
+        auto planner = std::make_shared<BiGraspRRT>(problem.spaceInformation());
+        problem.simpleSetup().setPlanner(planner);
+        EXPECT_EQ(problem.simpleSetup().solve(iterationBudget(kBudget)), ompl::base::PlannerStatus::EXACT_SOLUTION)
+            << cfg.scene << " seed " << seed;
+        if (!problem.simpleSetup().haveExactSolutionPath())
+            return {};
+        auto &path = problem.simpleSetup().getSolutionPath();
+        const auto si = problem.spaceInformation();
+        for (std::size_t i = 0; i < path.getStateCount(); ++i)
+            EXPECT_TRUE(si->isValid(path.getState(i))) << "state " << i;
+        for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i)
+            EXPECT_TRUE(si->checkMotion(path.getState(i), path.getState(i + 1))) << "motion " << i;
+        const GraspResult r = problem.graspResult();
+        EXPECT_TRUE(r.valid) << r.reason;
+        const HandModel &hand = problem.goalRegion()->graspChecker().hand();
+        EXPECT_GE(static_cast<int>(r.contacts.size()), problem.robotModel()->hand().minContacts);
+        for (const Contact &c : r.contacts)
+            EXPECT_TRUE(hand.isHandLink(c.link));
+        return r;
+    }
+
+    /** A 7-joint arm with a two-finger revolute gripper, written here: nothing in the library knows its names. */
+    std::string testArmUrdf()
+    {
+        std::ostringstream u;
+        auto cyl = [&](double len, double r, const char *xyz, const char *rpy = "0 0 0") {
+            u << "<collision><origin xyz=\"" << xyz << "\" rpy=\"" << rpy << "\"/><geometry><cylinder length=\"" << len
+              << "\" radius=\"" << r << "\"/></geometry></collision>";
+        };
+        auto box = [&](const char *size, const char *xyz) {
+            u << "<collision><origin xyz=\"" << xyz << "\"/><geometry><box size=\"" << size << "\"/></geometry></collision>";
+        };
+        auto joint = [&](const char *name, const char *type, const char *parent, const char *child, const char *xyz,
+                         const char *axis, double lo, double hi) {
+            u << "<joint name=\"" << name << "\" type=\"" << type << "\"><parent link=\"" << parent
+              << "\"/><child link=\"" << child << "\"/><origin xyz=\"" << xyz << "\" rpy=\"0 0 0\"/><axis xyz=\"" << axis
+              << "\"/><limit lower=\"" << lo << "\" upper=\"" << hi << "\" velocity=\"1.5\" effort=\"50\"/></joint>\n";
+        };
+        u << "<?xml version=\"1.0\"?>\n<robot name=\"test_arm\">\n";
+        u << "<link name=\"base\">";
+        cyl(0.2, 0.08, "0 0 0.1");
+        u << "</link>\n";
+        joint("j1", "revolute", "base", "l1", "0 0 0.2", "0 0 1", -2.9, 2.9);
+        u << "<link name=\"l1\">";
+        cyl(0.12, 0.07, "0 0 0.06");
+        u << "</link>\n";
+        joint("j2", "revolute", "l1", "l2", "0 0 0.15", "0 1 0", -2.0, 2.0);
+        u << "<link name=\"l2\">";
+        cyl(0.28, 0.05, "0 0 0.17");
+        u << "</link>\n";
+        joint("j3", "revolute", "l2", "l3", "0 0 0.32", "0 0 1", -2.9, 2.9);
+        u << "<link name=\"l3\"/>\n";
+        joint("j4", "revolute", "l3", "l4", "0.03 0 0.05", "0 1 0", -0.1, 2.8);
+        u << "<link name=\"l4\">";
+        cyl(0.25, 0.04, "-0.03 0 0.16");
+        u << "</link>\n";
+        joint("j5", "revolute", "l4", "l5", "-0.03 0 0.3", "0 0 1", -2.9, 2.9);
+        u << "<link name=\"l5\"/>\n";
+        joint("j6", "revolute", "l5", "l6", "0 0 0", "0 1 0", -1.9, 1.9);
+        u << "<link name=\"l6\">";
+        cyl(0.06, 0.04, "0 0 0.03");
+        u << "</link>\n";
+        joint("j7", "revolute", "l6", "l7", "0 0 0.07", "0 0 1", -2.9, 2.9);
+        u << "<link name=\"l7\"/>\n";
+        u << "<joint name=\"gripper_mount\" type=\"fixed\"><parent link=\"l7\"/><child link=\"palm\"/>"
+             "<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/></joint>\n";
+        u << "<link name=\"palm\">";
+        box("0.13 0.05 0.04", "0 0 0.02");
+        u << "</link>\n";
+        // fingers pivot about the palm's y axis, 0.05 m either side of its centre; they close by turning inward
+        joint("finger_a_joint", "revolute", "palm", "finger_a", "-0.05 0 0.04", "0 1 0", 0.0, 0.6);
+        u << "<link name=\"finger_a\">";
+        box("0.015 0.02 0.08", "0 0 0.04");
+        u << "</link>\n";
+        joint("finger_b_joint", "revolute", "palm", "finger_b", "0.05 0 0.04", "0 -1 0", 0.0, 0.6);
+        u << "<link name=\"finger_b\">";
+        box("0.015 0.02 0.08", "0 0 0.04");
+        u << "</link>\n";
+        u << "<joint name=\"tcp_joint\" type=\"fixed\"><parent link=\"palm\"/><child link=\"tcp\"/>"
+             "<origin xyz=\"0 0 0.095\" rpy=\"0 0 0\"/></joint>\n<link name=\"tcp\"/>\n</robot>\n";
+        return u.str();
+    }
+
+    const char *kTestGripper = R"(family: parallel_jaw
+palm_link: palm
+grasp_frame: tcp
+mount_joint: gripper_mount
+fingers:
+  - {name: a, joints: [finger_a_joint], close_direction: 1}
+  - {name: b, joints: [finger_b_joint], close_direction: 1}
+finger_force: {min: 10, max: 40}
+ready: [0, 0.3, 0, 1.8, 0, 1.0, 0]
+)";
+}  // namespace
+
+namespace
+{
+    /** One scene per test: OMPL takes a seed only before its first random number in the process. */
+    void pandaPlansOn(const char *scene, int seed)
+    {
+        ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+        GraspProblem::Config cfg = ompl_grasp_test::sceneConfig(scene);
+        cfg.robot = ompl_grasp_test::sourcePath("robots/panda.urdf");
+        const GraspResult r = planAndCheck(cfg, seed);
+        EXPECT_EQ(r.scorer, "lp") << scene;  // the parallel jaw's default scorer
+    }
+}  // namespace
+
+TEST(OtherRobots, PandaPlansOnTheTable)
+{
+    pandaPlansOn("motion_bench_maker/table", 3);
+}
+
+TEST(OtherRobots, PandaPlansInTheBox)
+{
+    pandaPlansOn("motion_bench_maker/box", 3);
+}
+
+TEST(OtherRobots, PandaPlansOnTheBookshelf)
+{
+    pandaPlansOn("motion_bench_maker/bookshelf_small", 3);
+}
+
+TEST(OtherRobots, AnArmTheLibraryHasNeverSeenPlansFromItsUrdfAndHandFileAlone)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ompl_grasp_test_arm";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "test_arm.urdf") << testArmUrdf();
+    std::ofstream(dir / "test_arm.hand.yaml") << kTestGripper;  // found beside the URDF
+    GraspProblem::Config cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/table");
+    cfg.robot = (dir / "test_arm.urdf").string();
+    cfg.basePose = BasePose{0.3, 0, 0.55, 0};
+    cfg.start = std::vector<double>{0, 0.3, 0, 1.8, 0, 1.0, 0};  // its ready configuration (the scene's start is the WAM's)
+    GraspProblem probe(cfg);
+    EXPECT_EQ(probe.robotModel()->hand().family, HandFamily::ParallelJaw);
+    EXPECT_EQ(probe.robotModel()->graspFrame(), probe.robotModel()->linkIndex("tcp"));
+    const HandGeometry g = probe.goalRegion()->graspChecker().hand().openGeometry();
+    EXPECT_NEAR(g.aperture, 0.1 - 0.015, 1e-9);
+    planAndCheck(cfg, 5);
+}
+
+TEST(OtherRobots, AGraspFrameMissingFromTheUrdfIsReported)
+{
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ompl_grasp_test_arm_nogf";
+    std::filesystem::create_directories(dir);
+    std::string urdf = testArmUrdf();
+    urdf.replace(urdf.find("<link name=\"tcp\"/>"), 18, "<link name=\"tool\"/>");
+    urdf.replace(urdf.find("<child link=\"tcp\"/>"), 19, "<child link=\"tool\"/>");
+    std::ofstream(dir / "arm.urdf") << urdf;
+    std::ofstream(dir / "arm.hand.yaml") << kTestGripper;
+    EXPECT_ERROR_MATCHES(RobotModel::fromUrdfFile((dir / "arm.urdf").string()),
+                         "arm.urdf: URDF has no link 'tcp' \\(the grasp frame; field 'grasp_frame' of .*arm.hand.yaml\\)");
+}
