@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/ompl_plugins/TimeOptimal.h"
 
 namespace ompl_grasp
 {
@@ -608,6 +609,11 @@ namespace ompl_grasp
             throwError("CornerBlending.maxShrinks: expected 0 .. 20, got ", maxShrinks);
         if (enabled && !isValid)
             throwError("CornerBlending.isValid: empty validity callback (required when blending is enabled)");
+        if (timeOptimal && !enabled)
+            throwError("CornerBlending.timeOptimal: requires enabled (a path with a stop at every corner is already "
+                       "time-optimal rest to rest)");
+        if (gridSize < 2)
+            throwError("CornerBlending.gridSize: expected >= 2 grid points, got ", gridSize);
     }
 
     ArmVector wamConservativeVelocity()
@@ -803,7 +809,27 @@ namespace ompl_grasp
         const std::vector<ArmVector> vertices =
             straightSegments(path, std::max(limits_.pathTolerance, kRoundingTolerance));
         int blended = 0, stopped = 0;
-        if (blending.enabled && vertices.size() >= 3)
+        bool retimed = false;
+        if (blending.enabled && vertices.size() >= 3 && blending.timeOptimal)
+        {
+            // the blended path's curve, retimed (TimeOptimal.h); the faster of the two timings is kept
+            std::vector<TrajectoryPiece> own;
+            double end = 0.0;
+            appendBlended(vertices, hand_, limits_, blending, end, own, blended, stopped);
+            TimeOptimalOptions topp;
+            topp.gridSize = blending.gridSize;
+            TimeOptimalResult optimal = computeTimeOptimal(PathGeometry::fromTrajectoryPieces(own), limits_, topp);
+            retimed = optimal.duration < end;
+            for (TrajectoryPiece &p : retimed ? optimal.pieces : own)
+            {
+                p.t0 += time_;
+                p.t1 += time_;
+                p.hand0 = p.hand1 = hand_;
+                pieces_.push_back(std::move(p));
+            }
+            time_ += retimed ? optimal.duration : end;
+        }
+        else if (blending.enabled && vertices.size() >= 3)
             appendBlended(vertices, hand_, limits_, blending, time_, pieces_, blended, stopped);
         else
             for (std::size_t i = 0; i + 1 < vertices.size(); ++i)
@@ -820,6 +846,7 @@ namespace ompl_grasp
         record.lowerBound = lowerBound;
         record.blendedCorners = blended;
         record.stoppedCorners = stopped;
+        record.timeOptimal = retimed;
         phases_.push_back(record);
         armMotionDuration_ += time_ - start;
         lowerBound_ += lowerBound;

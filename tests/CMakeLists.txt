@@ -39,6 +39,7 @@ else()
     goals/test_object_abstraction.cpp)
   ompl_grasp_add_test(test_ompl_plugins
     ompl_plugins/test_time_parameterization.cpp
+    ompl_plugins/test_time_optimal.cpp
     ompl_plugins/test_path_shortcut.cpp
     ompl_plugins/test_planners.cpp
     ompl_plugins/test_problem_start.cpp

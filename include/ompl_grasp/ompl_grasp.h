@@ -13,6 +13,7 @@
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 #include "ompl_grasp/ompl_plugins/GraspRRT.h"
 #include "ompl_grasp/ompl_plugins/PathShortcut.h"
+#include "ompl_grasp/ompl_plugins/TimeOptimal.h"
 #include "ompl_grasp/ompl_plugins/TimeParameterization.h"
 #include "ompl_grasp/ompl_plugins/TrajectoryCertification.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"

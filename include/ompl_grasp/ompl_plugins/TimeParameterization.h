@@ -86,6 +86,9 @@ namespace ompl_grasp
         int blendedCorners = 0;
         /** \brief For arm paths built with CornerBlending::enabled: real corners executed as a full stop. */
         int stoppedCorners = 0;
+        /** \brief For arm paths: retimed time-optimally (CornerBlending::timeOptimal, and the retiming was the
+            faster one). */
+        bool timeOptimal = false;
     };
 
     /** \brief One piece of the exact, continuous trajectory over [t0, t1]: the arm moves at constant joint
@@ -194,9 +197,18 @@ namespace ompl_grasp
         /** \brief Blend shrinks (segment slow-downs by 1.5x) tried at a rejected corner before it becomes a
             stop; 0 .. 20. */
         int maxShrinks = 2;
+        /** \brief Retime the final blended path (the blends as accepted, shrunk or stopped by isValid; the
+            straight segments between them) time-optimally under the limits (computeTimeOptimal(), TOPP-RA,
+            TimeOptimal.h) instead of the blended timing: the same curve, passed faster where the limits allow
+            (within TimeOptimalOptions::curveTolerance, 1e-6 rad, on the blends). The faster of the two is kept
+            (the grid's discretisation could in principle make the retiming a hair slower). Requires enabled. */
+        bool timeOptimal = false;
+        /** \brief Grid points of that retiming (TimeOptimalOptions::gridSize), >= 2. */
+        int gridSize = 1000;
 
         /** \brief Throws ompl_grasp::Error naming the field ("CornerBlending.resolution") if enabled and
-            isValid is empty, resolution is not finite and > 0, or maxShrinks is outside 0 .. 20. */
+            isValid is empty, resolution is not finite and > 0, maxShrinks is outside 0 .. 20, timeOptimal is set
+            without enabled, or gridSize < 2. */
         void validate() const;
     };
 
