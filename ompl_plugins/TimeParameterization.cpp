@@ -445,10 +445,12 @@ namespace ompl_grasp
 
         /* The blended execution of the polyline \a vertices (real corners only): every corner blended, then,
            while a blend is rejected, that corner shrunk (if faster than stopping) or stopped. Appends the pieces
-           from t; counts blended and stopped corners. */
+           from t; counts blended and stopped corners. preferShrink: shrink while maxShrinks allows, even where the
+           blended timing would stop sooner (for a curve that is retimed afterwards: its slowed segments then run
+           at full speed again), and no fallback to stops everywhere. */
         void appendBlended(const std::vector<ArmVector> &vertices, const Eigen::VectorXd &hand,
                            const TrajectoryLimits &limits, const CornerBlending &blending, double &t,
-                           std::vector<TrajectoryPiece> &pieces, int &blended, int &stopped)
+                           std::vector<TrajectoryPiece> &pieces, int &blended, int &stopped, bool preferShrink = false)
         {
             BlendPlan plan(vertices, limits);
             plan.schedule();
@@ -472,7 +474,7 @@ namespace ompl_grasp
                     BlendPlan shrinkPlan = plan;
                     shrinkPlan.shrink(rejected);
                     shrinkPlan.schedule();
-                    if (shrinkPlan.duration() < stopPlan.duration())
+                    if (preferShrink || shrinkPlan.duration() < stopPlan.duration())
                     {
                         plan = std::move(shrinkPlan);
                         shrunk = true;
@@ -482,12 +484,15 @@ namespace ompl_grasp
                     plan = std::move(stopPlan);
             }
             // greedy choices can in rare cases end slower than stopping everywhere: never slower than that
-            BlendPlan allStops(vertices, limits);
-            for (std::size_t k = 1; k <= corners; ++k)
-                allStops.setStop(k);
-            allStops.schedule();
-            if (allStops.duration() < plan.duration())
-                plan = std::move(allStops);
+            if (!preferShrink)
+            {
+                BlendPlan allStops(vertices, limits);
+                for (std::size_t k = 1; k <= corners; ++k)
+                    allStops.setStop(k);
+                allStops.schedule();
+                if (allStops.duration() < plan.duration())
+                    plan = std::move(allStops);
+            }
             blended = stopped = 0;
             for (std::size_t k = 1; k <= corners; ++k)
                 ++(plan.stopped(k) ? stopped : blended);
@@ -812,22 +817,45 @@ namespace ompl_grasp
         bool retimed = false;
         if (blending.enabled && vertices.size() >= 3 && blending.timeOptimal)
         {
-            // the blended path's curve, retimed (TimeOptimal.h); the faster of the two timings is kept
-            std::vector<TrajectoryPiece> own;
+            // the blended path's curve retimed (TimeOptimal.h), and where corners stopped the curve with them
+            // shrunk as far as maxShrinks allows, retimed: the fastest of these and the blended timing is kept
+            std::vector<TrajectoryPiece> best;
             double end = 0.0;
-            appendBlended(vertices, hand_, limits_, blending, end, own, blended, stopped);
+            appendBlended(vertices, hand_, limits_, blending, end, best, blended, stopped);
             TimeOptimalOptions topp;
             topp.gridSize = blending.gridSize;
-            TimeOptimalResult optimal = computeTimeOptimal(PathGeometry::fromTrajectoryPieces(own), limits_, topp);
-            retimed = optimal.duration < end;
-            for (TrajectoryPiece &p : retimed ? optimal.pieces : own)
+            TimeOptimalResult optimal = computeTimeOptimal(PathGeometry::fromTrajectoryPieces(best), limits_, topp);
+            if (optimal.duration < end)
+            {
+                best = std::move(optimal.pieces);
+                end = optimal.duration;
+                retimed = true;
+            }
+            if (stopped > 0 && blending.maxShrinks > 0)
+            {
+                std::vector<TrajectoryPiece> shrunk;
+                double shrunkEnd = 0.0;
+                int shrunkBlended = 0, shrunkStopped = 0;
+                appendBlended(vertices, hand_, limits_, blending, shrunkEnd, shrunk, shrunkBlended, shrunkStopped, true);
+                TimeOptimalResult alternative =
+                    computeTimeOptimal(PathGeometry::fromTrajectoryPieces(shrunk), limits_, topp);
+                if (alternative.duration < end)
+                {
+                    best = std::move(alternative.pieces);
+                    end = alternative.duration;
+                    retimed = true;
+                    blended = shrunkBlended;
+                    stopped = shrunkStopped;
+                }
+            }
+            for (TrajectoryPiece &p : best)
             {
                 p.t0 += time_;
                 p.t1 += time_;
                 p.hand0 = p.hand1 = hand_;
                 pieces_.push_back(std::move(p));
             }
-            time_ += retimed ? optimal.duration : end;
+            time_ += end;
         }
         else if (blending.enabled && vertices.size() >= 3)
             appendBlended(vertices, hand_, limits_, blending, time_, pieces_, blended, stopped);

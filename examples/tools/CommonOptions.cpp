@@ -34,6 +34,11 @@ namespace ompl_grasp
             app.add_flag("--no-blend", values.noBlend,
                          "stop at every corner of the transfer (default: parabolic corner blends, each checked for "
                          "collisions; a rejected one becomes a stop)");
+            app.add_option("--timing", values.timing,
+                           "rest | blend | optimal: how the transfer is timed (rest: a stop at every corner, = --no-blend; "
+                           "blend, the default: parabolic corner blends; optimal: the blended curve retimed "
+                           "time-optimally, TOPP-RA)")
+                ->check(CLI::IsMember({"rest", "blend", "optimal"}));
             app.add_flag("--verbose", values.verbose, "show OMPL's informational messages");
         }
 
@@ -68,7 +73,12 @@ namespace ompl_grasp
                 values.plan.basePose = BasePose{values.base[0], values.base[1], values.base[2], values.base[3]};
             if (!values.start.empty())
                 values.plan.start = values.start;
-            values.execution.blendCorners = !values.noBlend;
+            if (values.noBlend && !values.timing.empty() && values.timing != "rest")
+                throwError("--no-blend conflicts with --timing ", values.timing, " (--no-blend is --timing rest)");
+            if (!values.timing.empty() && values.timing != "rest" && values.timing != "blend" && values.timing != "optimal")
+                throwError("--timing: expected rest, blend or optimal, got '", values.timing, "'");
+            values.execution.blendCorners = !values.noBlend && values.timing != "rest";
+            values.execution.timeOptimal = values.execution.blendCorners && values.timing == "optimal";
             values.execution.certify = parseCertifyMode(values.certify);
         }
     }  // namespace tools

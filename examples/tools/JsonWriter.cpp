@@ -110,6 +110,7 @@ namespace ompl_grasp
             j["retreat"] = retreat;
             j["raise"] = raise;
             j["certify_mode"] = r.certifyMode;
+            j["transfer_timing"] = r.transferTiming;
             j["certified"] = r.certified;
             j["certify_time"] = r.certifyTime;
             j["certify_note"] = r.certifyNote;
@@ -128,7 +129,8 @@ namespace ompl_grasp
                                       {"start", p.start},
                                       {"end", p.end},
                                       {"arm_motion", p.armMotion},
-                                      {"lower_bound", p.lowerBound}});
+                                      {"lower_bound", p.lowerBound},
+                                      {"time_optimal", p.timeOptimal}});
             j["phases"] = phases;
             j["trajectory_dt"] = haveTrajectory ? Json(r.trajectory.dt) : Json();
             j["trajectory_samples"] = r.trajectory.points.size();

@@ -81,6 +81,7 @@ namespace ompl_grasp
             bool approachVerified = false;     ///< the path ends pre-grasp -> grasp (straight approach verified)
             bool liftOk = false;               ///< post-grasp motion planned, free with the target attached
             std::string certifyMode = "off";   ///< --certify
+            std::string transferTiming = "blend";  ///< --timing: rest, blend or optimal
             bool certified = false;            ///< the returned trajectory is certified collision-free
             double certifyTime = 0.0;          ///< s, certification (all attempts)
             std::string certifyNote;           ///< why not certified, or that a certified re-plan was needed

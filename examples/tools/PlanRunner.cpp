@@ -281,6 +281,11 @@ namespace ompl_grasp
             throwError("--certify: expected off, final or all, got '", text, "'");
         }
 
+        const char *transferTimingName(bool blendCorners, bool timeOptimal)
+        {
+            return !blendCorners ? "rest" : timeOptimal ? "optimal" : "blend";
+        }
+
         const char *certifyModeName(CertifyMode mode)
         {
             switch (mode)
@@ -439,6 +444,7 @@ namespace ompl_grasp
             auto blending = [&](bool overlap) {
                 CornerBlending b;
                 b.enabled = options.blendCorners;
+                b.timeOptimal = options.blendCorners && options.timeOptimal;
                 b.resolution = options.blendResolution;
                 b.isValid = [&, overlap](const ArmVector &q) {
                     return model.withinArmLimits(q) && !inCollision(scene, blendData, q, travelHand) &&
@@ -706,6 +712,7 @@ namespace ompl_grasp
                 r.robotLinkNames.push_back(l.name);
 
             r.certifyMode = certifyModeName(execution.certify);
+            r.transferTiming = transferTimingName(execution.blendCorners, execution.timeOptimal);
             // every motion the planner checks proven free: the certified validator replaces the discrete one
             auto certifyAll = [&problem] {
                 const auto si = problem.spaceInformation();
@@ -874,8 +881,12 @@ namespace ompl_grasp
                << fixed(r.executionLowerBound > 0.0 ? r.armMotionDuration / r.executionLowerBound : 1.0, 3) << ")";
             if (const TrajectoryPhase *transfer = r.trajectory.findPhase("transfer"))
                 if (transfer->blendedCorners + transfer->stoppedCorners > 0)
+                {
                     os << "; transfer corners: " << transfer->blendedCorners << " blended, " << transfer->stoppedCorners
                        << " stopped";
+                    if (r.transferTiming == "optimal")
+                        os << (transfer->timeOptimal ? ", retimed time-optimally" : ", blended timing kept (as fast)");
+                }
             os << "\n";
             os << "post-processing " << fixed(r.postTime, 4) << " s; plan + post-processing + execution "
                << fixed(r.planTime + r.postTime + r.executionDuration, 3) << " s\n";

@@ -93,6 +93,10 @@ namespace ompl_grasp
         CertifyMode parseCertifyMode(const std::string &text);
         const char *certifyModeName(CertifyMode mode);
 
+        /** \brief How the transfer is timed, as the tools' --timing names it: "rest" (a stop at every corner),
+            "blend" (parabolic corner blends) or "optimal" (blends, retimed time-optimally). */
+        const char *transferTimingName(bool blendCorners, bool timeOptimal);
+
         /** \brief Options of the executable trajectory. */
         struct ExecutionOptions
         {
@@ -121,6 +125,9 @@ namespace ompl_grasp
                 moving hand is then checked as for overlapPreshape); a rejected blend shrinks or becomes a stop.
                 The approach and the lift stay straight. false: every corner is a full stop (--no-blend). */
             bool blendCorners = true;
+            /** \brief With blendCorners: retime the final blended transfer time-optimally (CornerBlending::timeOptimal,
+                TOPP-RA on the same curve; the faster of the two timings is kept) (--timing optimal). */
+            bool timeOptimal = false;
             /** \brief rad, largest per-joint step between the checked states of a blend; finite, > 0. */
             double blendResolution = 0.01;
             /** \brief Seed of the shortcutting's RNG (the same seed gives the same path). 0: ompl::RNG::getSeed(),

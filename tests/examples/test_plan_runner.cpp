@@ -363,6 +363,34 @@ TEST_F(Execution_, TransferCornersBlendedSafelyOrSwitchedOff)
     for (const TrajectoryPiece &p : plain.trajectory.pieces)
         EXPECT_FALSE(p.blend);
 
+    // retimed time-optimally (TOPP-RA on the same blended curve): never slower, the same corners, within the
+    // limits, collision-free where it leaves the polyline (same path: the shortcut RNG is seeded the same)
+    ExecutionOptions optimal;
+    optimal.timeOptimal = true;
+    const Execution fast = computeExecution(problem, grasp, optimal);
+    ASSERT_TRUE(fast.ok) << fast.reason;
+    ASSERT_EQ(fast.path, blended.path);
+    const TrajectoryPhase *ft = fast.trajectory.findPhase("transfer");
+    EXPECT_EQ(ft->blendedCorners, bt->blendedCorners);
+    EXPECT_EQ(ft->stoppedCorners, bt->stoppedCorners);
+    EXPECT_LE(ft->end - ft->start, (bt->end - bt->start) * (1 + 1e-12));
+    for (const TrajectoryPoint &p : fast.trajectory.points)
+        for (int j = 0; j < kArmDof; ++j)
+            ASSERT_LE(std::abs(p.qd[j]), v[j] * (1.0 + 1e-9)) << "t = " << p.t << " joint " << j;
+    EXPECT_EQ(fast.trajectory.sample(ft->end), transfer.back());
+    for (double time = 0.0; time <= ft->end; time += 0.002)
+    {
+        CollisionReport report;
+        const Trajectory &f = fast.trajectory;
+        ASSERT_TRUE(problem.robotModel()->withinArmLimits(f.sample(time))) << "t = " << time;
+        bool curved = false;
+        for (const TrajectoryPiece &p : f.pieces)
+            curved = curved || (p.blend && p.t0 <= time && time <= p.t1);
+        if (curved)
+            ASSERT_FALSE(inCollision(*problem.collisionScene(), cd, f.sample(time), f.sampleHand(time), &report))
+                << "t = " << time << ": " << report.describe(*problem.collisionScene());
+    }
+
     ExecutionOptions bad;
     for (double value : {0.0, -0.01, std::nan("")})
     {
@@ -666,6 +694,25 @@ TEST_F(CommonOptionsTest, BadCommandLinesAreRejected)
     EXPECT_TRUE(noBlend.noBlend);
     applyCommonOptions(noBlend);
     EXPECT_FALSE(noBlend.execution.blendCorners);
+    EXPECT_FALSE(noBlend.execution.timeOptimal);
+    // --timing rest | blend | optimal; --no-blend is rest and conflicts with the others
+    const char *timings[3] = {"rest", "blend", "optimal"};
+    for (int k = 0; k < 3; ++k)
+    {
+        CommonOptions t;
+        ASSERT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--timing", timings[k]}, t), -1);
+        applyCommonOptions(t);
+        EXPECT_EQ(t.execution.blendCorners, k > 0) << timings[k];
+        EXPECT_EQ(t.execution.timeOptimal, k == 2) << timings[k];
+        EXPECT_STREQ(transferTimingName(t.execution.blendCorners, t.execution.timeOptimal), timings[k]);
+    }
+    CommonOptions badTiming;
+    EXPECT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--timing", "fast"}, badTiming), 2);
+    CommonOptions conflict;
+    ASSERT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--no-blend", "--timing", "optimal"},
+                          conflict),
+              -1);
+    EXPECT_ERROR_MATCHES(applyCommonOptions(conflict), "--no-blend conflicts with --timing optimal");
     if (physicsAvailable())
         EXPECT_NO_THROW(applyCommonOptions(physics));
     else

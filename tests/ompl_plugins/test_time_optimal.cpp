@@ -470,3 +470,41 @@ TEST(TimeOptimal, BuilderRetimesTheFinalBlendedCurve)
         for (int j = 0; j < kArmDof; ++j)
             EXPECT_LE(std::abs(p.qd[j]), TrajectoryLimits().maxVelocity[j] * (1 + 1e-9));
 }
+
+/* A corner whose blend passes the validity check only when shrunk twice (it may deviate from the polyline by a
+   third of the full blend's deviation): the blended timing stops there rather than slowing both segments 2.25x;
+   retimed, the shrunk blend costs only a local slow-down, so the time-optimal transfer takes it. */
+TEST(TimeOptimal, ShrunkBlendRetimedInsteadOfAStop)
+{
+    const ArmVector a = ArmVector::Zero(), b = arm(1.2, 0.6, 0, 0, 0, 0, 0), c = arm(0.4, 1.4, 0.5, 0, 0, 0, 0);
+    auto distanceToPolyline = [&](const ArmVector &q) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const auto &seg : {std::make_pair(a, b), std::make_pair(b, c)})
+        {
+            const ArmVector d = seg.second - seg.first;
+            const double s = std::min(1.0, std::max(0.0, (q - seg.first).dot(d) / d.squaredNorm()));
+            best = std::min(best, (q - seg.first - s * d).norm());
+        }
+        return best;
+    };
+    // the full blend's deviation, from an unchecked blended build
+    const Trajectory free = build({a, b, c}, acceptAll());
+    double deviation = 0.0;
+    for (double t = 0.0; t <= free.duration; t += 1e-3)
+        deviation = std::max(deviation, distanceToPolyline(free.sample(t)));
+    ASSERT_GT(deviation, 0.01);
+    CornerBlending blending = acceptAll();
+    blending.isValid = [&](const ArmVector &q) { return distanceToPolyline(q) <= deviation / 3.0; };
+    const Trajectory plain = build({a, b, c}, blending);
+    blending.timeOptimal = true;
+    const Trajectory fast = build({a, b, c}, blending);
+    std::cout << "[ TOPP-RA  ] corner blend valid after 2 shrinks: blended " << plain.duration << " s ("
+              << plain.phases[0].stoppedCorners << " stopped), time-optimal " << fast.duration << " s ("
+              << fast.phases[0].stoppedCorners << " stopped), free blend " << free.duration << " s\n";
+    EXPECT_EQ(fast.phases[0].blendedCorners, 1);
+    EXPECT_TRUE(fast.phases[0].timeOptimal);
+    EXPECT_LT(fast.duration, plain.duration);
+    // the retimed curve stays within the accepted deviation
+    for (double t = 0.0; t <= fast.duration; t += 1e-3)
+        ASSERT_LE(distanceToPolyline(fast.sample(t)), deviation / 3.0 + 1e-6) << "t " << t;
+}

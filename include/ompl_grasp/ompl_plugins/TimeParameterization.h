@@ -200,8 +200,12 @@ namespace ompl_grasp
         /** \brief Retime the final blended path (the blends as accepted, shrunk or stopped by isValid; the
             straight segments between them) time-optimally under the limits (computeTimeOptimal(), TOPP-RA,
             TimeOptimal.h) instead of the blended timing: the same curve, passed faster where the limits allow
-            (within TimeOptimalOptions::curveTolerance, 1e-6 rad, on the blends). The faster of the two is kept
-            (the grid's discretisation could in principle make the retiming a hair slower). Requires enabled. */
+            (within TimeOptimalOptions::curveTolerance, 1e-6 rad, on the blends). The blended timing is already
+            optimal for its curve where no segment was slowed; the retiming gains where blends overlapped or were
+            shrunk (their slowed segments run at full speed again). When a corner stopped, the curve with every
+            rejected blend shrunk as far as maxShrinks allows (rather than stopped where the blended timing finds
+            a stop faster) is retimed too. The fastest of these and the blended timing is kept (the grid's
+            discretisation can make a retiming a hair slower). Requires enabled. */
         bool timeOptimal = false;
         /** \brief Grid points of that retiming (TimeOptimalOptions::gridSize), >= 2. */
         int gridSize = 1000;
