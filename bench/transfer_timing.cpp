@@ -1,11 +1,13 @@
 /* ompl_grasp: the transfer's timing compared (a program, not a test; issue 16, "Time-optimal execution").
 
-   For every (scene, run) BiGraspRRT plans once; the solution's execution is then built three times on the same
-   path (tools::computeExecution with the same shortcut seed): the transfer with a stop at every corner (rest),
-   with parabolic corner blends (blend) and with the blended curve retimed time-optimally (optimal, TOPP-RA).
-   For each, the transfer's duration is compared with the brute-force dynamic-programming reference of the tests
-   (tests/ompl_plugins/dp_reference.h, a relaxation: a lower bound up to its midpoint rule) on that transfer's
-   own curve and the same limits, and plan + post-processing + execution is recorded against the seed's 5 s.
+   For every (scene, run) BiGraspRRT plans once, and tools::computeExecution builds the execution three times:
+   the transfer with a stop at every corner (rest), with parabolic corner blends (blend) and with the blended
+   curve retimed time-optimally (optimal, TOPP-RA); plan + post-processing + execution of each is recorded
+   against the seed's 5 s. Their shortcut paths can differ (OMPL's PathSimplifier draws from the global RNG), so
+   the durations are compared on one polyline, the blend execution's transfer: it is timed the three ways with
+   TrajectoryBuilder (blends checked as computeExecution checks them), and each transfer is compared with the
+   brute-force dynamic-programming reference of the tests (tests/ompl_plugins/dp_reference.h, a relaxation: a
+   lower bound up to its midpoint rule) on its own curve and the same limits.
 
    Usage: transfer_timing [--runs N] [--seed S] [--scenes a,b,...] [--time S]
    Scene names as in dense_check (table, box, bookshelf_small, shape_*, confined_*; default: all). OMPL's RNG is
@@ -25,6 +27,7 @@
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/ompl_plugins/TimeOptimal.h"
+#include "ompl_grasp/validity/CollisionScene.h"
 #include "tools/PlanRunner.h"
 
 #include "../tests/ompl_plugins/dp_reference.h"
@@ -134,7 +137,7 @@ int main(int argc, char **argv)
 
     std::cout << "| scene | runs | transfer rest / blend / optimal (median, s) | optimal / blend median, min | "
                  "transfer / DP reference max: rest, blend, optimal | plan + execution max: rest, blend, optimal "
-                 "(s) | < 5 s (optimal) | corners stopped: blend, optimal |\n|---|---|---|---|---|---|---|---|\n";
+                 "(s) | < 5 s: rest, blend, optimal | corners stopped: blend, optimal |\n|---|---|---|---|---|---|---|---|\n";
     try
     {
         for (const std::string &sceneName : scenes)
@@ -160,33 +163,55 @@ int main(int argc, char **argv)
                 if (!ss.haveExactSolutionPath() || !grasp.valid)
                     continue;
                 ++solved;
+                TrajectoryLimits limits;  // those of computeExecution()
+                limits.maxVelocity = problem.robotModel()->armVelocity();
+                limits.maxAcceleration = wamDefaultAcceleration();
+                const RobotModel &model = *problem.robotModel();
+                const CollisionScene &scene = *problem.collisionScene();
+                const Eigen::VectorXd &travelHand = problem.validityChecker()->handConfiguration();
+                CollisionData data(scene);
+                std::vector<ArmVector> polyline;  // the transfer of the blend execution (start ... pre-grasp)
                 double blendTransfer = 0.0;
                 for (Timing &t : timings)
                 {
+                    // the whole execution as the tools build it (its path can differ between the three: the
+                    // PathSimplifier draws from OMPL's global RNG), for plan + post-processing + execution
                     ExecutionOptions e;
                     e.certify = CertifyMode::Off;
                     e.blendCorners = t.blend;
                     e.timeOptimal = t.optimal;
-                    e.shortcutSeed = seed * 1000u + static_cast<unsigned>(r) + 1u;  // the same path for the three
                     const Execution ex = computeExecution(problem, grasp, e);
-                    const TrajectoryPhase *transfer = ex.ok ? ex.trajectory.findPhase("transfer") : nullptr;
-                    if (!transfer)
+                    if (!ex.ok)
                         throwError(sceneName, " run ", r, ": no execution (", ex.reason, ")");
-                    const double T = transfer->end - transfer->start;
-                    t.transfer.push_back(T);
-                    t.stoppedCorners += transfer->stoppedCorners;
-                    t.corners += transfer->blendedCorners + transfer->stoppedCorners;
                     const double total = planTime + ex.seconds + ex.trajectory.duration;
                     t.total.push_back(total);
                     t.under5 += total < 5.0;
-                    const std::vector<TrajectoryPiece> pieces = transferPieces(ex.trajectory, *transfer);
+                    if (t.blend && !t.optimal)
+                        polyline.assign(ex.path.begin(), ex.path.end() - 1);
+                }
+                for (Timing &t : timings)
+                {
+                    // paired: the three timings of the same transfer polyline, blends checked as computeExecution
+                    // checks them (arm limits, collisions with the travel hand)
+                    CornerBlending blending;
+                    blending.enabled = t.blend;
+                    blending.timeOptimal = t.optimal;
+                    if (t.blend)
+                        blending.isValid = [&](const ArmVector &q) {
+                            return model.withinArmLimits(q) && !inCollision(scene, data, q, travelHand);
+                        };
+                    TrajectoryBuilder builder(limits);
+                    builder.addArmPath(polyline, travelHand, "transfer", blending);
+                    const Trajectory traj = builder.build();
+                    const TrajectoryPhase &transfer = traj.phases.front();
+                    const double T = transfer.end - transfer.start;
+                    t.transfer.push_back(T);
+                    t.stoppedCorners += transfer.stoppedCorners;
+                    t.corners += transfer.blendedCorners + transfer.stoppedCorners;
                     if (T > 0.0)
                     {
-                        TrajectoryLimits limits;  // those of computeExecution()
-                        limits.maxVelocity = problem.robotModel()->armVelocity();
-                        limits.maxAcceleration = wamDefaultAcceleration();
                         const double dp = ompl_grasp_test::dynamicProgrammingOptimum(
-                            PathGeometry::fromTrajectoryPieces(pieces), limits, 200, 2000);
+                            PathGeometry::fromTrajectoryPieces(traj.pieces), limits, 200, 2000);
                         t.dpRatio.push_back(T / dp);
                     }
                     if (t.blend && !t.optimal)
@@ -202,7 +227,8 @@ int main(int argc, char **argv)
                       << maximum(timings[0].dpRatio) << ", " << maximum(timings[1].dpRatio) << ", "
                       << maximum(timings[2].dpRatio) << " | " << std::setprecision(2) << maximum(timings[0].total)
                       << ", " << maximum(timings[1].total) << ", " << maximum(timings[2].total) << " | "
-                      << timings[2].under5 << "/" << solved << " | " << timings[1].stoppedCorners << "/"
+                      << timings[0].under5 << ", " << timings[1].under5 << ", " << timings[2].under5 << " of "
+                      << solved << " | " << timings[1].stoppedCorners << "/"
                       << timings[1].corners << ", " << timings[2].stoppedCorners << "/" << timings[2].corners
                       << " |" << std::endl;
         }

@@ -387,8 +387,10 @@ TEST_F(Execution_, TransferCornersBlendedSafelyOrSwitchedOff)
         for (const TrajectoryPiece &p : f.pieces)
             curved = curved || (p.blend && p.t0 <= time && time <= p.t1);
         if (curved)
+        {
             ASSERT_FALSE(inCollision(*problem.collisionScene(), cd, f.sample(time), f.sampleHand(time), &report))
                 << "t = " << time << ": " << report.describe(*problem.collisionScene());
+        }
     }
 
     ExecutionOptions bad;

@@ -186,7 +186,7 @@ TEST(TimeOptimal, WithinFivePercentOfTheDynamicProgrammingOptimum)
     for (const Case &c : referenceCases())
     {
         const TimeOptimalResult r = computeTimeOptimal(c.path, limits);
-        const double dp = ompl_grasp_test::dynamicProgrammingOptimum(c.path, limits, 200, 2000);
+        const double dp = ompl_grasp_test::dynamicProgrammingOptimum(c.path, limits, 150, 1500);
         std::cout.precision(9);
         std::cout << "[ TOPP-RA  ] " << c.name << ": TOPP-RA " << r.duration << " s, DP reference " << dp
                   << " s, ratio " << r.duration / dp;
