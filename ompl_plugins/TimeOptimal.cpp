@@ -88,25 +88,27 @@ namespace ompl_grasp
         double largestControllable(const Constraint *c, int n, double cap)
         {
             double hi = cap;
+            int lower[4 * kArmDof + 2], upper[4 * kArmDof + 2];
+            int nl = 0, nu = 0;
             for (int k = 0; k < n; ++k)
             {
-                if (c[k].alpha == 0.0)
+                if (c[k].alpha < 0.0)
+                    lower[nl++] = k;
+                else if (c[k].alpha > 0.0)
+                    upper[nu++] = k;
+                else if (c[k].beta > 0.0)
+                    hi = std::min(hi, c[k].gamma / c[k].beta);
+            }
+            for (int a = 0; a < nl; ++a)
+            {
+                const Constraint &l = c[lower[a]];
+                for (int b = 0; b < nu; ++b)
                 {
-                    if (c[k].beta > 0.0)
-                        hi = std::min(hi, c[k].gamma / c[k].beta);
-                    continue;
-                }
-                if (!(c[k].alpha < 0.0))
-                    continue;
-                for (int m = 0; m < n; ++m)
-                {
-                    if (!(c[m].alpha > 0.0))
-                        continue;
-                    // alpha_m * (k) + (-alpha_k) * (m): the u terms cancel
-                    const double coef = c[m].alpha * c[k].beta - c[k].alpha * c[m].beta;
-                    const double rhs = c[m].alpha * c[k].gamma - c[k].alpha * c[m].gamma;
+                    const Constraint &u = c[upper[b]];
+                    // alpha_u * (l) + (-alpha_l) * (u): the u terms cancel
+                    const double coef = u.alpha * l.beta - l.alpha * u.beta;
                     if (coef > 0.0)
-                        hi = std::min(hi, rhs / coef);
+                        hi = std::min(hi, (u.alpha * l.gamma - l.alpha * u.gamma) / coef);
                 }
             }
             return std::max(hi, 0.0);
@@ -382,7 +384,7 @@ namespace ompl_grasp
 
         // pieces: exact on straight intervals (merged while u stays the same), Hermite pairs on curved ones
         double t = 0.0;
-        result.pieces.reserve(N);
+        result.pieces.reserve(2 * N);
         for (std::size_t i = 0; i < N; ++i)
         {
             const Interval &iv = grid[i];

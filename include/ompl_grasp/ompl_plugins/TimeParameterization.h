@@ -239,7 +239,9 @@ namespace ompl_grasp
         With CornerBlending (addArmPath's last argument) the corners of a path are passed in parabolic blends
         instead (see CornerBlending): the duration drops to about the velocity-limited lower bound plus half a
         start and an end blend, at the price of leaving the polyline near the corners by up to
-        |dv| tb / 8 rad; rejected blends fall back to stops.
+        |dv| tb / 8 rad; rejected blends fall back to stops. CornerBlending::timeOptimal retimes the blended curve
+        time-optimally (TOPP-RA, TimeOptimal.h); the blended timing is already optimal on its curve except where
+        blends overlapped, shrank or stopped.
 
         Hand motions hold the arm and move every hand joint linearly from \a from to \a to in the time the
         largest joint travel takes at \a handSpeed (the BarrettHand's one motor drives all fingers at
