@@ -100,6 +100,7 @@ set(OMPL_GRASP_SOURCES
   ompl_plugins/BiGraspRRT.cpp
   ompl_plugins/GraspRRT.cpp
   ompl_plugins/TimeParameterization.cpp
+  ompl_plugins/Trajectory.cpp
   ompl_plugins/TimeOptimal.cpp
   ompl_plugins/PathShortcut.cpp
   ompl_plugins/TrajectoryCertification.cpp
