@@ -135,7 +135,8 @@ namespace ompl_grasp
         double pieceWeight(const PathGeometry::Piece &p, const TrajectoryLimits &limits)
         {
             constexpr int kSamples = 8;
-            const double curvatureTerm = std::sqrt(p.curvature.cwiseAbs().cwiseQuotient(limits.maxAcceleration).maxCoeff());
+            const double curvatureTerm =
+                std::sqrt(p.curvature.cwiseAbs().cwiseQuotient(limits.maxAcceleration).maxCoeff());
             double w = 0.0;
             for (int k = 0; k < kSamples; ++k)
             {
@@ -317,7 +318,8 @@ namespace ompl_grasp
                 Interval iv;
                 iv.piece = p;
                 iv.sigma = piece.length * static_cast<double>(k) / static_cast<double>(n);
-                const double end = k + 1 == n ? piece.length : piece.length * static_cast<double>(k + 1) / static_cast<double>(n);
+                const double end =
+                    k + 1 == n ? piece.length : piece.length * static_cast<double>(k + 1) / static_cast<double>(n);
                 iv.delta = end - iv.sigma;
                 iv.dqA = piece.tangent + piece.curvature * iv.sigma;
                 iv.dqB = piece.tangent + piece.curvature * end;
@@ -409,7 +411,8 @@ namespace ompl_grasp
                     prev->q1 = q1;
                 }
                 else
-                    result.pieces.push_back(constantAccelerationPiece(t, h, q0, q1, piece.tangent * sd0, piece.tangent * u, false));
+                    result.pieces.push_back(
+                        constantAccelerationPiece(t, h, q0, q1, piece.tangent * sd0, piece.tangent * u, false));
                 t += h;
                 continue;
             }
@@ -441,7 +444,8 @@ namespace ompl_grasp
                 const ArmVector mid = fa + va * (0.5 * hs) + a1 * (0.125 * hs * hs);
                 const ArmVector vmid = va + a1 * (0.5 * hs);
                 result.pieces.push_back(constantAccelerationPiece(t + ta, 0.5 * hs, fa, mid, va, a1, true));
-                result.pieces.push_back(constantAccelerationPiece(t + ta + 0.5 * hs, 0.5 * hs, mid, fb, vmid, a2, true));
+                result.pieces.push_back(
+                    constantAccelerationPiece(t + ta + 0.5 * hs, 0.5 * hs, mid, fb, vmid, a2, true));
                 fa = fb;
                 va = vb;
             }

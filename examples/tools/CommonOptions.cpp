@@ -35,9 +35,9 @@ namespace ompl_grasp
                          "stop at every corner of the transfer (default: parabolic corner blends, each checked for "
                          "collisions; a rejected one becomes a stop)");
             app.add_option("--timing", values.timing,
-                           "rest | blend | optimal: how the transfer is timed (rest: a stop at every corner, = --no-blend; "
-                           "blend, the default: parabolic corner blends; optimal: the blended curve retimed "
-                           "time-optimally, TOPP-RA)")
+                           "rest | blend | optimal: how the transfer is timed (rest: a stop at every corner, "
+                           "= --no-blend; blend, the default: parabolic corner blends; optimal: the blended curve "
+                           "retimed time-optimally, TOPP-RA)")
                 ->check(CLI::IsMember({"rest", "blend", "optimal"}));
             app.add_flag("--verbose", values.verbose, "show OMPL's informational messages");
         }
@@ -75,7 +75,8 @@ namespace ompl_grasp
                 values.plan.start = values.start;
             if (values.noBlend && !values.timing.empty() && values.timing != "rest")
                 throwError("--no-blend conflicts with --timing ", values.timing, " (--no-blend is --timing rest)");
-            if (!values.timing.empty() && values.timing != "rest" && values.timing != "blend" && values.timing != "optimal")
+            const std::string &timing = values.timing;
+            if (!timing.empty() && timing != "rest" && timing != "blend" && timing != "optimal")
                 throwError("--timing: expected rest, blend or optimal, got '", values.timing, "'");
             values.execution.blendCorners = !values.noBlend && values.timing != "rest";
             values.execution.timeOptimal = values.execution.blendCorners && values.timing == "optimal";

@@ -139,27 +139,27 @@ namespace
     std::vector<Case> referenceCases()
     {
         std::vector<Case> cases;
+        auto blended = [&cases](const char *name, const std::vector<ArmVector> &waypoints) {
+            const Trajectory t = build(waypoints, acceptAll());
+            cases.push_back({name, PathGeometry::fromTrajectoryPieces(t.pieces), t.duration});
+        };
         const ArmVector a = arm(0, -1.9, 0, 3.0, 0, 0, 0), b = arm(1.2, -0.4, 0.5, 1.6, -0.7, 0.9, 0.3);
-        cases.push_back({"straight J1 1.5 rad", PathGeometry::fromWaypoints({ArmVector::Zero(), arm(1.5, 0, 0, 0, 0, 0, 0)}), 0.0});
+        const ArmVector c = arm(0, -0.5, 0, 1.5, 0, 0.5, 0), d = arm(0.9, 0.4, -0.6, 1.1, 0.7, -0.8, 1.4);
+        cases.push_back({"straight J1 1.5 rad",
+                         PathGeometry::fromWaypoints({ArmVector::Zero(), arm(1.5, 0, 0, 0, 0, 0, 0)}), 0.0});
         cases.push_back({"straight 7 joints", PathGeometry::fromWaypoints({a, b}), 0.0});
-        cases.push_back({"polyline, rest at corners", PathGeometry::fromWaypoints({a, b, arm(0.2, 0.1, -0.4, 1.0, 0.3, -0.2, 0.6)}), 0.0});
-        const std::vector<ArmVector> tour = {a, arm(0, -0.5, 0, 1.5, 0, 0.5, 0), arm(0.9, 0.4, -0.6, 1.1, 0.7, -0.8, 1.4),
-                                             arm(-1.2, 0.2, 0.8, 0.9, -1.0, 0.6, -0.4), arm(0.0, -0.2, 0.2, 1.2, 0, 0, 0)};
-        const Trajectory blendedTour = build(tour, acceptAll());
-        const std::vector<ArmVector> shortOnes = {a, arm(0, -0.5, 0, 1.5, 0, 0.5, 0), arm(0.05, -0.45, 0.05, 1.45, 0, 0.5, 0.05),
-                                                  arm(0.1, -0.5, 0.1, 1.5, 0.05, 0.45, 0.1), arm(0.9, 0.4, -0.6, 1.1, 0.7, -0.8, 1.4)};
-        const Trajectory blendedShort = build(shortOnes, acceptAll());
-        cases.push_back({"short segments, blended", PathGeometry::fromTrajectoryPieces(blendedShort.pieces), blendedShort.duration});
-        cases.push_back({"multi-corner, blended", PathGeometry::fromTrajectoryPieces(blendedTour.pieces), blendedTour.duration});
-        // J1 reverses at the corner and decides its blend: there the blended timing is not optimal
-        const Trajectory reversal = build({ArmVector::Zero(), arm(1.0, 0.3, 0, 0, 0, 0, 0), arm(0.1, 0.6, 0, 0, 0, 0, 0)}, acceptAll());
-        cases.push_back({"reversal corner, blended", PathGeometry::fromTrajectoryPieces(reversal.pieces), reversal.duration});
-        const std::vector<std::vector<ArmVector>> random = randomPolylines(4);
-        for (std::size_t c = 0; c < random.size(); ++c)
-        {
-            const Trajectory t = build(random[c], acceptAll());
-            cases.push_back({"random, blended", PathGeometry::fromTrajectoryPieces(t.pieces), t.duration});
-        }
+        cases.push_back({"polyline, rest at corners",
+                         PathGeometry::fromWaypoints({a, b, arm(0.2, 0.1, -0.4, 1.0, 0.3, -0.2, 0.6)}), 0.0});
+        // overlapping blends: the blended timing slows the short segments
+        blended("short segments, blended",
+                {a, c, arm(0.05, -0.45, 0.05, 1.45, 0, 0.5, 0.05), arm(0.1, -0.5, 0.1, 1.5, 0.05, 0.45, 0.1), d});
+        blended("multi-corner, blended",
+                {a, c, d, arm(-1.2, 0.2, 0.8, 0.9, -1.0, 0.6, -0.4), arm(0.0, -0.2, 0.2, 1.2, 0, 0, 0)});
+        // J1 reverses in the blend and decides it (the blended timing stays optimal: q'' sdot^2 <= a there)
+        blended("reversal corner, blended",
+                {ArmVector::Zero(), arm(1.0, 0.3, 0, 0, 0, 0, 0), arm(0.1, 0.6, 0, 0, 0, 0, 0)});
+        for (const std::vector<ArmVector> &random : randomPolylines(4))
+            blended("random, blended", random);
         return cases;
     }
 }  // namespace
@@ -280,7 +280,8 @@ TEST(TimeOptimal, BadInput)
     p.length = 1.0;
     PathGeometry::Piece gap = p;
     gap.start = b + arm(0, 0, 0.1, 0, 0, 0, 0);
-    EXPECT_ERROR_MATCHES(PathGeometry({p, gap}), "PathGeometry: pieces\\[1\\].start: 0.1.* rad from the end of pieces\\[0\\]");
+    EXPECT_ERROR_MATCHES(PathGeometry({p, gap}),
+                         "PathGeometry: pieces\\[1\\].start: 0.1.* rad from the end of pieces\\[0\\]");
     PathGeometry::Piece still = p;
     still.tangent.setZero();
     EXPECT_ERROR_MATCHES(PathGeometry({still}), "pieces\\[0\\]: zero tangent and curvature");
@@ -292,10 +293,12 @@ TEST(TimeOptimal, BadInput)
     const PathGeometry path = PathGeometry::fromWaypoints({a, b});
     TrajectoryLimits limits;
     limits.maxVelocity[2] = 0.0;
-    EXPECT_ERROR_MATCHES(computeTimeOptimal(path, limits), "TrajectoryLimits.maxVelocity\\[2\\]: expected a finite value > 0");
+    EXPECT_ERROR_MATCHES(computeTimeOptimal(path, limits),
+                         "TrajectoryLimits.maxVelocity\\[2\\]: expected a finite value > 0");
     limits = TrajectoryLimits();
     limits.maxAcceleration[5] = -1.0;
-    EXPECT_ERROR_MATCHES(computeTimeOptimal(path, limits), "TrajectoryLimits.maxAcceleration\\[5\\]: expected a finite value > 0");
+    EXPECT_ERROR_MATCHES(computeTimeOptimal(path, limits),
+                         "TrajectoryLimits.maxAcceleration\\[5\\]: expected a finite value > 0");
     limits = TrajectoryLimits();
     limits.maxVelocity[0] = kNaN;
     EXPECT_ERROR_MATCHES(computeTimeOptimal(path, limits), "TrajectoryLimits.maxVelocity\\[0\\]");
@@ -307,13 +310,15 @@ TEST(TimeOptimal, BadInput)
     options.curveTolerance = 0.0;
     EXPECT_ERROR_MATCHES(computeTimeOptimal(path, TrajectoryLimits(), options),
                          "TimeOptimalOptions.curveTolerance: expected a finite value > 0");
-    EXPECT_ERROR_MATCHES(computeTimeOptimal(PathGeometry(), TrajectoryLimits()), "computeTimeOptimal: path: empty path");
+    EXPECT_ERROR_MATCHES(computeTimeOptimal(PathGeometry(), TrajectoryLimits()),
+                         "computeTimeOptimal: path: empty path");
 
     // the builder's option
     CornerBlending blending = acceptAll();
     blending.enabled = false;
     blending.timeOptimal = true;
-    EXPECT_ERROR_MATCHES(build({a, b, arm(0.5, 1.0, 0, 0, 0, 0, 0)}, blending), "CornerBlending.timeOptimal: requires enabled");
+    EXPECT_ERROR_MATCHES(build({a, b, arm(0.5, 1.0, 0, 0, 0, 0, 0)}, blending),
+                         "CornerBlending.timeOptimal: requires enabled");
     blending = acceptAll();
     blending.timeOptimal = true;
     blending.gridSize = 1;
@@ -326,9 +331,12 @@ TEST(TimeOptimal, BadInput)
 TEST(TimeOptimal, BuilderRetimesTheFinalBlendedCurve)
 {
     // short segments (their blends overlap: the blended timing slows them) and a corner whose blend is rejected
-    const std::vector<ArmVector> tour = {arm(0, -1.9, 0, 3.0, 0, 0, 0),           arm(0, -0.5, 0, 1.5, 0, 0.5, 0),
-                                         arm(0.05, -0.45, 0.05, 1.45, 0, 0.5, 0.05), arm(0.1, -0.5, 0.1, 1.5, 0.05, 0.45, 0.1),
-                                         arm(0.9, 0.4, -0.6, 1.1, 0.7, -0.8, 1.4),   arm(-1.2, 0.2, 0.8, 0.9, -1.0, 0.6, -0.4)};
+    const std::vector<ArmVector> tour = {arm(0, -1.9, 0, 3.0, 0, 0, 0),
+                                         arm(0, -0.5, 0, 1.5, 0, 0.5, 0),
+                                         arm(0.05, -0.45, 0.05, 1.45, 0, 0.5, 0.05),
+                                         arm(0.1, -0.5, 0.1, 1.5, 0.05, 0.45, 0.1),
+                                         arm(0.9, 0.4, -0.6, 1.1, 0.7, -0.8, 1.4),
+                                         arm(-1.2, 0.2, 0.8, 0.9, -1.0, 0.6, -0.4)};
     CornerBlending blending = acceptAll();
     const ArmVector rejected = tour[4];
     blending.isValid = [rejected](const ArmVector &q) { return (q - rejected).norm() > 0.8; };
