@@ -76,16 +76,6 @@ namespace
         return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
     }
 
-    /* The transfer's arm pieces (the phase "transfer" of the execution trajectory). */
-    std::vector<TrajectoryPiece> transferPieces(const Trajectory &t, const TrajectoryPhase &transfer)
-    {
-        std::vector<TrajectoryPiece> out;
-        for (const TrajectoryPiece &p : t.pieces)
-            if (p.t1 <= transfer.end + 1e-12)
-                out.push_back(p);
-        return out;
-    }
-
     struct Timing
     {
         const char *name;

@@ -640,6 +640,7 @@ namespace ompl_grasp
                     stopped = shrunkStopped;
                 }
             }
+            best.back().q1 = vertices.back();  // exactly (the retimed curve ends there up to rounding)
             for (TrajectoryPiece &p : best)
             {
                 p.t0 += time_;

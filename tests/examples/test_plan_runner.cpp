@@ -363,21 +363,26 @@ TEST_F(Execution_, TransferCornersBlendedSafelyOrSwitchedOff)
     for (const TrajectoryPiece &p : plain.trajectory.pieces)
         EXPECT_FALSE(p.blend);
 
-    // retimed time-optimally (TOPP-RA on the same blended curve): never slower, the same corners, within the
-    // limits, collision-free where it leaves the polyline (same path: the shortcut RNG is seeded the same)
+    // retimed time-optimally (TOPP-RA on the blended curve): every corner blended or stopped, faster than stops
+    // at every corner, within the limits, collision-free where it leaves the polyline (its shortcut path can
+    // differ from the blended run's: the PathSimplifier draws from OMPL's global RNG)
     ExecutionOptions optimal;
     optimal.timeOptimal = true;
     const Execution fast = computeExecution(problem, grasp, optimal);
     ASSERT_TRUE(fast.ok) << fast.reason;
-    ASSERT_EQ(fast.path, blended.path);
     const TrajectoryPhase *ft = fast.trajectory.findPhase("transfer");
-    EXPECT_EQ(ft->blendedCorners, bt->blendedCorners);
-    EXPECT_EQ(ft->stoppedCorners, bt->stoppedCorners);
-    EXPECT_LE(ft->end - ft->start, (bt->end - bt->start) * (1 + 1e-12));
+    ASSERT_NE(ft, nullptr);
+    const std::vector<ArmVector> fastTransfer(fast.path.begin(), fast.path.end() - 1);
+    const double fastStops = timeParameterize(fastTransfer, limits).duration;
+    if (fastTransfer.size() >= 3)
+    {
+        EXPECT_EQ(ft->blendedCorners + ft->stoppedCorners, static_cast<int>(fastTransfer.size()) - 2);
+        EXPECT_LT(ft->end - ft->start, fastStops);
+    }
+    EXPECT_EQ(fast.trajectory.sample(ft->end), fastTransfer.back());
     for (const TrajectoryPoint &p : fast.trajectory.points)
         for (int j = 0; j < kArmDof; ++j)
             ASSERT_LE(std::abs(p.qd[j]), v[j] * (1.0 + 1e-9)) << "t = " << p.t << " joint " << j;
-    EXPECT_EQ(fast.trajectory.sample(ft->end), transfer.back());
     for (double time = 0.0; time <= ft->end; time += 0.002)
     {
         CollisionReport report;
@@ -532,8 +537,10 @@ TEST_F(PlanRunnerTest, JsonCarriesTheDocumentedFields)
     for (const char *key : {"schema", "robot", "scene", "target", "planner", "seed", "params", "success", "reason",
                             "plan_time", "breakdown", "grasp_quality", "scorer", "pre_grasp_state", "grasp_state",
                             "hand_joints", "preshape", "contacts", "path", "execution_duration",
-                            "execution_lower_bound", "arm_motion_duration", "phases", "lift"})
+                            "execution_lower_bound", "arm_motion_duration", "phases", "lift", "transfer_timing"})
         EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["transfer_timing"], "blend");
+    EXPECT_FALSE(j["phases"][0]["time_optimal"].get<bool>());
     EXPECT_EQ(j["planner"], "BiGraspRRT");
     EXPECT_EQ(j["params"]["range"], "2.0");
     EXPECT_EQ(j["path"].size(), r.path.size());
