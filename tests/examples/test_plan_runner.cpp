@@ -363,6 +363,41 @@ TEST_F(Execution_, TransferCornersBlendedSafelyOrSwitchedOff)
     for (const TrajectoryPiece &p : plain.trajectory.pieces)
         EXPECT_FALSE(p.blend);
 
+    // retimed time-optimally (TOPP-RA on the blended curve): every corner blended or stopped, faster than stops
+    // at every corner, within the limits, collision-free where it leaves the polyline (its shortcut path can
+    // differ from the blended run's: the PathSimplifier draws from OMPL's global RNG)
+    ExecutionOptions optimal;
+    optimal.timeOptimal = true;
+    const Execution fast = computeExecution(problem, grasp, optimal);
+    ASSERT_TRUE(fast.ok) << fast.reason;
+    const TrajectoryPhase *ft = fast.trajectory.findPhase("transfer");
+    ASSERT_NE(ft, nullptr);
+    const std::vector<ArmVector> fastTransfer(fast.path.begin(), fast.path.end() - 1);
+    const double fastStops = timeParameterize(fastTransfer, limits).duration;
+    if (fastTransfer.size() >= 3)
+    {
+        EXPECT_EQ(ft->blendedCorners + ft->stoppedCorners, static_cast<int>(fastTransfer.size()) - 2);
+        EXPECT_LT(ft->end - ft->start, fastStops);
+    }
+    EXPECT_EQ(fast.trajectory.sample(ft->end), fastTransfer.back());
+    for (const TrajectoryPoint &p : fast.trajectory.points)
+        for (int j = 0; j < kArmDof; ++j)
+            ASSERT_LE(std::abs(p.qd[j]), v[j] * (1.0 + 1e-9)) << "t = " << p.t << " joint " << j;
+    for (double time = 0.0; time <= ft->end; time += 0.002)
+    {
+        CollisionReport report;
+        const Trajectory &f = fast.trajectory;
+        ASSERT_TRUE(problem.robotModel()->withinArmLimits(f.sample(time))) << "t = " << time;
+        bool curved = false;
+        for (const TrajectoryPiece &p : f.pieces)
+            curved = curved || (p.blend && p.t0 <= time && time <= p.t1);
+        if (curved)
+        {
+            ASSERT_FALSE(inCollision(*problem.collisionScene(), cd, f.sample(time), f.sampleHand(time), &report))
+                << "t = " << time << ": " << report.describe(*problem.collisionScene());
+        }
+    }
+
     ExecutionOptions bad;
     for (double value : {0.0, -0.01, std::nan("")})
     {
@@ -502,8 +537,10 @@ TEST_F(PlanRunnerTest, JsonCarriesTheDocumentedFields)
     for (const char *key : {"schema", "robot", "scene", "target", "planner", "seed", "params", "success", "reason",
                             "plan_time", "breakdown", "grasp_quality", "scorer", "pre_grasp_state", "grasp_state",
                             "hand_joints", "preshape", "contacts", "path", "execution_duration",
-                            "execution_lower_bound", "arm_motion_duration", "phases", "lift"})
+                            "execution_lower_bound", "arm_motion_duration", "phases", "lift", "transfer_timing"})
         EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["transfer_timing"], "blend");
+    EXPECT_FALSE(j["phases"][0]["time_optimal"].get<bool>());
     EXPECT_EQ(j["planner"], "BiGraspRRT");
     EXPECT_EQ(j["params"]["range"], "2.0");
     EXPECT_EQ(j["path"].size(), r.path.size());
@@ -666,6 +703,25 @@ TEST_F(CommonOptionsTest, BadCommandLinesAreRejected)
     EXPECT_TRUE(noBlend.noBlend);
     applyCommonOptions(noBlend);
     EXPECT_FALSE(noBlend.execution.blendCorners);
+    EXPECT_FALSE(noBlend.execution.timeOptimal);
+    // --timing rest | blend | optimal; --no-blend is rest and conflicts with the others
+    const char *timings[3] = {"rest", "blend", "optimal"};
+    for (int k = 0; k < 3; ++k)
+    {
+        CommonOptions t;
+        ASSERT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--timing", timings[k]}, t), -1);
+        applyCommonOptions(t);
+        EXPECT_EQ(t.execution.blendCorners, k > 0) << timings[k];
+        EXPECT_EQ(t.execution.timeOptimal, k == 2) << timings[k];
+        EXPECT_STREQ(transferTimingName(t.execution.blendCorners, t.execution.timeOptimal), timings[k]);
+    }
+    CommonOptions badTiming;
+    EXPECT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--timing", "fast"}, badTiming), 2);
+    CommonOptions conflict;
+    ASSERT_EQ(parseCommon({"--robot", "r", "--scene", "s", "--time", "1", "--seed", "1", "--no-blend", "--timing", "optimal"},
+                          conflict),
+              -1);
+    EXPECT_ERROR_MATCHES(applyCommonOptions(conflict), "--no-blend conflicts with --timing optimal");
     if (physicsAvailable())
         EXPECT_NO_THROW(applyCommonOptions(physics));
     else

@@ -86,6 +86,9 @@ namespace ompl_grasp
         int blendedCorners = 0;
         /** \brief For arm paths built with CornerBlending::enabled: real corners executed as a full stop. */
         int stoppedCorners = 0;
+        /** \brief For arm paths: retimed time-optimally (CornerBlending::timeOptimal, and the retiming was the
+            faster one). */
+        bool timeOptimal = false;
     };
 
     /** \brief One piece of the exact, continuous trajectory over [t0, t1]: the arm moves at constant joint
@@ -194,9 +197,22 @@ namespace ompl_grasp
         /** \brief Blend shrinks (segment slow-downs by 1.5x) tried at a rejected corner before it becomes a
             stop; 0 .. 20. */
         int maxShrinks = 2;
+        /** \brief Retime the final blended path (the blends as accepted, shrunk or stopped by isValid; the
+            straight segments between them) time-optimally under the limits (computeTimeOptimal(), TOPP-RA,
+            TimeOptimal.h) instead of the blended timing: the same curve, passed faster where the limits allow
+            (within TimeOptimalOptions::curveTolerance, 1e-6 rad, on the blends). The blended timing is already
+            optimal for its curve where no segment was slowed; the retiming gains where blends overlapped or were
+            shrunk (their slowed segments run at full speed again). When a corner stopped, the curve with every
+            rejected blend shrunk as far as maxShrinks allows (rather than stopped where the blended timing finds
+            a stop faster) is retimed too. The fastest of these and the blended timing is kept (the grid's
+            discretisation can make a retiming a hair slower). Requires enabled. */
+        bool timeOptimal = false;
+        /** \brief Grid points of that retiming (TimeOptimalOptions::gridSize), >= 2. */
+        int gridSize = 1000;
 
         /** \brief Throws ompl_grasp::Error naming the field ("CornerBlending.resolution") if enabled and
-            isValid is empty, resolution is not finite and > 0, or maxShrinks is outside 0 .. 20. */
+            isValid is empty, resolution is not finite and > 0, maxShrinks is outside 0 .. 20, timeOptimal is set
+            without enabled, or gridSize < 2. */
         void validate() const;
     };
 
@@ -223,7 +239,9 @@ namespace ompl_grasp
         With CornerBlending (addArmPath's last argument) the corners of a path are passed in parabolic blends
         instead (see CornerBlending): the duration drops to about the velocity-limited lower bound plus half a
         start and an end blend, at the price of leaving the polyline near the corners by up to
-        |dv| tb / 8 rad; rejected blends fall back to stops.
+        |dv| tb / 8 rad; rejected blends fall back to stops. CornerBlending::timeOptimal retimes the blended curve
+        time-optimally (TOPP-RA, TimeOptimal.h); the blended timing is already optimal on its curve except where
+        blends overlapped, shrank or stopped.
 
         Hand motions hold the arm and move every hand joint linearly from \a from to \a to in the time the
         largest joint travel takes at \a handSpeed (the BarrettHand's one motor drives all fingers at
