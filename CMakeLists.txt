@@ -133,6 +133,26 @@ target_link_libraries(ompl_grasp
   PRIVATE ${urdfdom_LIBRARIES} yaml-cpp Qhull::qhull_r PkgConfig::CLP assimp::assimp)
 target_include_directories(ompl_grasp SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 
+# Precompiled headers: the heavy third-party headers most of our sources include (Eigen, OMPL and the boost under it,
+# the standard library) are parsed once per target instead of once per source file (docs/BENCHMARKS.md, "CI build
+# time"). PRIVATE and never exported, so a build detail: consumers compile the installed headers without it;
+# -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON builds without (to catch a missing #include the PCH would hide). FCL is left
+# out: its headers made the PCH 230 MB instead of 170 and loading it cost more than parsing FCL where it is used.
+set(OMPL_GRASP_PCH_HEADERS
+  <algorithm> <cmath> <functional> <limits> <map> <memory> <sstream> <string> <utility> <vector>
+  <Eigen/Core> <Eigen/Geometry>
+  <ompl/base/SpaceInformation.h> <ompl/base/Planner.h> <ompl/base/goals/GoalSampleableRegion.h>
+  <ompl/geometric/PathGeometric.h> <ompl/geometric/SimpleSetup.h> <ompl/util/RandomNumbers.h>)
+target_precompile_headers(ompl_grasp PRIVATE ${OMPL_GRASP_PCH_HEADERS})
+# The programs' (examples, benchmarks, tools) shared precompiled header: GCC refuses a PCH built with other -fpie/-fPIC
+# settings or without a macro defined when it was built (ompl_grasp_EXPORTS), so not the library's; built only when a
+# program reuses it. ompl_grasp_physics and ompl_grasp_tools (few sources, -fPIC) have none.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp_program_pch.cpp CONTENT "")
+add_library(ompl_grasp_program_pch OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp_program_pch.cpp)
+target_link_libraries(ompl_grasp_program_pch PRIVATE ompl_grasp)
+target_compile_options(ompl_grasp_program_pch PRIVATE -Wall -Wextra)
+target_precompile_headers(ompl_grasp_program_pch PRIVATE ${OMPL_GRASP_PCH_HEADERS})
+
 # ---- install and package config (build tree and install tree) ----
 install(TARGETS ompl_grasp EXPORT ompl_graspTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -2,6 +2,7 @@
 # examples and embed_in_existing_app are run by ctest (tests/CMakeLists.txt, "examples" block).
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# The programs reuse the programs' precompiled header (ompl_grasp_program_pch, top-level CMakeLists.txt).
 
 # Code shared by the tools (and their tests): planner allocation, execution trajectory, JSON, common options,
 # physics check.
@@ -30,12 +31,14 @@ foreach(tool ompl_grasp_plan ompl_grasp_benchmark)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE ompl_grasp_tools CLI11::CLI11)
   target_compile_options(${tool} PRIVATE -Wall -Wextra)
+  target_precompile_headers(${tool} REUSE_FROM ompl_grasp_program_pch)
   set_target_properties(${tool} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endforeach()
 # ompl_grasp_abstract: a mesh or point cloud into primitives (ObjectAbstractor)
 add_executable(ompl_grasp_abstract ompl_grasp_abstract.cpp)
 target_link_libraries(ompl_grasp_abstract PRIVATE ompl_grasp::ompl_grasp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(ompl_grasp_abstract PRIVATE -Wall -Wextra)
+target_precompile_headers(ompl_grasp_abstract REUSE_FROM ompl_grasp_program_pch)
 set_target_properties(ompl_grasp_abstract PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS ompl_grasp_plan ompl_grasp_benchmark ompl_grasp_abstract RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -45,5 +48,6 @@ foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_caps
   add_executable(example_${example} ${example}.cpp)
   target_link_libraries(example_${example} PRIVATE ompl_grasp::ompl_grasp)
   target_compile_options(example_${example} PRIVATE -Wall -Wextra)
+  target_precompile_headers(example_${example} REUSE_FROM ompl_grasp_program_pch)
   target_compile_definitions(example_${example} PRIVATE OMPL_GRASP_DATA_DIR="${OMPL_GRASP_DATA_DIR}")
 endforeach()

@@ -1,11 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The test programs' shared precompiled header: the library's third-party headers and gtest (its GTEST_* defines
+# come from GTest::gtest), parsed once for all test programs instead of once per test source.
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp_test_pch.cpp CONTENT "")
+add_library(ompl_grasp_test_pch OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_BINARY_DIR}/ompl_grasp_test_pch.cpp)
+target_link_libraries(ompl_grasp_test_pch PRIVATE ompl_grasp::ompl_grasp GTest::gtest)
+target_compile_options(ompl_grasp_test_pch PRIVATE -Wall -Wextra)
+target_precompile_headers(ompl_grasp_test_pch PRIVATE ${OMPL_GRASP_PCH_HEADERS} <gtest/gtest.h>)
+
 # ompl_grasp_add_test(<name> <sources...>): one GoogleTest executable, each TEST a ctest case.
 function(ompl_grasp_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ompl_grasp::ompl_grasp GTest::gtest GTest::gtest_main pthread)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
+  target_precompile_headers(${name} REUSE_FROM ompl_grasp_test_pch)
   target_compile_definitions(${name} PRIVATE OMPL_GRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
