@@ -30,6 +30,7 @@ namespace ompl_grasp
         // the scene may place this robot (by its URDF name) differently from its default (the WAM's) placement
         RobotModelOptions probe;
         probe.handFile = config_.handFile;
+        probe.packagePath = config_.packagePath;
         const std::string robotName = RobotModel::fromUrdfFile(config_.robot, probe)->name();
         const auto placed = scene_.robots.find(robotName);
         const RobotPlacement *placement = placed != scene_.robots.end() ? &placed->second : nullptr;
@@ -47,6 +48,7 @@ namespace ompl_grasp
         else if (scene_.handYaw)
             ro.handYaw = *scene_.handYaw;
         ro.handFile = config_.handFile;
+        ro.packagePath = config_.packagePath;
         model_ = RobotModel::fromUrdfFile(config_.robot, ro);
         collision_ = std::make_shared<CollisionScene>(model_, scene_.objects);
 

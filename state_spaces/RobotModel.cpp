@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -23,6 +25,55 @@ namespace ompl_grasp
             pose.rotation.getQuaternion(qx, qy, qz, qw);
             X.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
             return X;
+        }
+
+        /** Resolves a URDF mesh filename: package://NAME/REST through \a packagePath and OMPL_GRASP_PACKAGE_PATH,
+            file:// and absolute paths as they are, relative ones against \a baseDir. Throws Error naming the link
+            when no file is found. */
+        std::string resolveMeshFile(const std::string &name, const std::string &baseDir,
+                                    const std::vector<std::string> &packagePath, const std::string &context)
+        {
+            namespace fs = std::filesystem;
+            std::string n = name;
+            if (n.rfind("file://", 0) == 0)
+                n = n.substr(7);
+            if (n.rfind("package://", 0) == 0)
+            {
+                const std::string rest = n.substr(10);
+                const std::size_t slash = rest.find('/');
+                if (slash == std::string::npos || slash == 0)
+                    throwError(context, ": mesh '", name, "': expected package://NAME/PATH");
+                const std::string pkg = rest.substr(0, slash), path = rest.substr(slash + 1);
+                std::vector<std::string> dirs = packagePath;
+                if (const char *env = std::getenv("OMPL_GRASP_PACKAGE_PATH"))
+                {
+                    std::stringstream ss(env);
+                    std::string d;
+                    while (std::getline(ss, d, ':'))
+                        if (!d.empty())
+                            dirs.push_back(d);
+                }
+                for (const std::string &d : dirs)
+                {
+                    const fs::path p = fs::path(d) / pkg / path;
+                    if (fs::is_regular_file(p))
+                        return p.string();
+                    if (fs::path(d).filename() == pkg && fs::is_regular_file(fs::path(d) / path))
+                        return (fs::path(d) / path).string();
+                }
+                std::string searched;
+                for (const std::string &d : dirs)
+                    searched += (searched.empty() ? "" : ", ") + d;
+                throwError(context, ": mesh '", name, "': package '", pkg, "' not found (searched: ",
+                           searched.empty() ? std::string("nothing") : searched,
+                           "; set OMPL_GRASP_PACKAGE_PATH, RobotModelOptions::packagePath or --package-path)");
+            }
+            fs::path p(n);
+            if (p.is_relative())
+                p = fs::path(baseDir) / p;
+            if (!fs::is_regular_file(p))
+                throwError(context, ": mesh file '", p.string(), "' not found");
+            return p.string();
         }
 
         bool geometryToShape(const urdf::GeometrySharedPtr &g, ShapeSpec &shape)
@@ -140,6 +191,11 @@ namespace ompl_grasp
         if (!root)
             throwError(sourceName, ": URDF has no root link");
 
+        // relative mesh names start from the URDF's directory (a URDF given as a string: the working directory)
+        const std::string baseDir = std::filesystem::path(sourceName).has_parent_path() &&
+                                            std::filesystem::is_regular_file(sourceName)
+                                        ? std::filesystem::path(sourceName).parent_path().string()
+                                        : std::string(".");
         std::shared_ptr<RobotModel> model(new RobotModel());
         model->name_ = urdfModel->getName();
         model->source_ = sourceName;
@@ -165,9 +221,19 @@ namespace ompl_grasp
                 if (!c || !c->geometry)
                     continue;
                 LinkCollision lc;
-                if (!geometryToShape(c->geometry, lc.shape))
+                if (c->geometry->type == urdf::Geometry::MESH)
+                {
+                    const auto *m = static_cast<const urdf::Mesh *>(c->geometry.get());
+                    const std::string context = sourceName + ": link '" + link->name + "'";
+                    lc.meshFile = resolveMeshFile(m->filename, baseDir, options.packagePath, context);
+                    lc.meshScale << m->scale.x, m->scale.y, m->scale.z;
+                    if (!lc.meshScale.allFinite() || !(lc.meshScale.minCoeff() > 0.0))
+                        throwError(context, ": mesh scale must be finite and > 0");
+                    lc.shape = ShapeSpec{ShapeType::Box, {1.0, 1.0, 1.0}};
+                }
+                else if (!geometryToShape(c->geometry, lc.shape))
                     throwError(sourceName, ": link '", link->name,
-                               "': collision geometry must be a box, sphere or cylinder (meshes are not supported)");
+                               "': collision geometry must be a box, sphere, cylinder or mesh");
                 lc.shape.validate(sourceName + ": link '" + link->name + "' collision geometry");
                 lc.X_LS = toIsometry(c->origin);
                 l.collisions.push_back(lc);

@@ -1,6 +1,7 @@
 #include "ompl_grasp/validity/CollisionScene.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -127,15 +128,16 @@ namespace ompl_grasp
             modes_[o] = kv.second;
         }
         const auto &links = robot_->links();
+        const std::vector<std::vector<ResolvedCollision>> resolved = resolveLinkCollisions(*robot_);
         for (std::size_t l = 0; l < links.size(); ++l)
-            for (const auto &c : links[l].collisions)
+            for (const auto &c : resolved[l])
             {
                 RobotGeometry g;
                 g.link = static_cast<int>(l);
                 g.isHand = links[l].isHand;
                 g.shape = c.shape;
                 g.X_LS = c.X_LS;
-                g.geometry = createCollisionGeometry(c.shape);
+                g.geometry = c.hull ? createConvexGeometry(*c.hull) : createCollisionGeometry(c.shape);
                 g.radius = boundingRadius(c.shape);
                 g.halfExtents = shapeHalfExtents(c.shape);
                 {
@@ -349,6 +351,45 @@ namespace ompl_grasp
         for (std::size_t k = 0; k < candidates.size(); ++k)
             if (closest[k] <= kMargin && hits[k] < options.selfCollisionSamples)
                 selfPairs_.push_back(candidates[k]);
+    }
+
+    std::vector<std::vector<ResolvedCollision>> resolveLinkCollisions(const RobotModel &model)
+    {
+        std::vector<std::vector<ResolvedCollision>> out(model.links().size());
+        std::map<std::pair<std::string, std::vector<double>>, std::shared_ptr<const TriangleMesh>> hulls;
+        for (std::size_t l = 0; l < model.links().size(); ++l)
+            for (const LinkCollision &c : model.links()[l].collisions)
+            {
+                ResolvedCollision r;
+                r.shape = c.shape;
+                r.X_LS = c.X_LS;
+                if (!c.meshFile.empty())
+                {
+                    const std::string context = model.source() + ": link '" + model.links()[l].name + "' mesh '" +
+                                                c.meshFile + "'";
+                    auto &hull = hulls[{c.meshFile, {c.meshScale.x(), c.meshScale.y(), c.meshScale.z()}}];
+                    if (!hull)
+                    {
+                        const TriangleMesh mesh = loadMeshFile(c.meshFile, c.meshScale);
+                        hull = std::make_shared<const TriangleMesh>(convexHullMesh(mesh.vertices, context));
+                    }
+                    Eigen::Vector3d lo = hull->vertices.front(), hi = lo;
+                    for (const Eigen::Vector3d &v : hull->vertices)
+                    {
+                        lo = lo.cwiseMin(v);
+                        hi = hi.cwiseMax(v);
+                    }
+                    const Eigen::Vector3d centre = (lo + hi) / 2.0, size = hi - lo;
+                    auto shifted = std::make_shared<TriangleMesh>(*hull);
+                    for (Eigen::Vector3d &v : shifted->vertices)
+                        v -= centre;
+                    r.hull = shifted;
+                    r.shape = ShapeSpec{ShapeType::Box, {size.x(), size.y(), size.z()}};
+                    r.X_LS = c.X_LS * Eigen::Translation3d(centre);
+                }
+                out[l].push_back(r);
+            }
+        return out;
     }
 
     CollisionData::CollisionData(const CollisionScene &scene)

@@ -217,14 +217,16 @@ namespace ompl_grasp
                 double inertia = 0.0;  // isotropic approximation (kg m^2)
             };
 
-            std::vector<LinkMass> linkMasses(const RobotModel &model, const PhysicsOptions &options)
+            /** Link masses from the collision volumes (URDF meshes: their hulls' bounding boxes, \a cols). */
+            std::vector<LinkMass> linkMasses(const RobotModel &model, const PhysicsOptions &options,
+                                             const std::vector<std::vector<ResolvedCollision>> &cols)
             {
                 const auto &links = model.links();
                 std::vector<LinkMass> out(links.size());
                 double handVolume = 0.0;
-                for (const auto &l : links)
-                    if (l.isHand)
-                        for (const auto &c : l.collisions)
+                for (std::size_t i = 0; i < links.size(); ++i)
+                    if (links[i].isHand)
+                        for (const auto &c : cols[i])
                             handVolume += shapeVolume(c.shape);
                 for (std::size_t i = 0; i < links.size(); ++i)
                 {
@@ -233,7 +235,7 @@ namespace ompl_grasp
                     LinkMass &lm = out[i];
                     double volume = 0.0;
                     Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
-                    for (const auto &c : l.collisions)
+                    for (const auto &c : cols[i])
                     {
                         const double v = shapeVolume(c.shape);
                         volume += v;
@@ -244,7 +246,7 @@ namespace ompl_grasp
                         lm.com = weighted / volume;
                         lm.mass = l.isHand ? options.handMass * volume / std::max(handVolume, 1e-12)
                                            : kArmLinkDensity * volume;
-                        for (const auto &c : l.collisions)
+                        for (const auto &c : cols[i])
                         {
                             const double m = lm.mass * shapeVolume(c.shape) / volume;
                             const double r = shapeHalfExtents(c.shape).norm();
@@ -537,7 +539,9 @@ namespace ompl_grasp
                 }
 
             const HandLayout layout = handLayout(model);
-            const std::vector<LinkMass> masses = linkMasses(model, options);
+            // URDF meshes are simulated as their hulls' bounding boxes (conservative; MuJoCo would need mesh assets)
+            const std::vector<std::vector<ResolvedCollision>> cols = resolveLinkCollisions(model);
+            const std::vector<LinkMass> masses = linkMasses(model, options, cols);
             MjcfWriter w;
             const int condim = options.torsionalFriction > 0.0 ? 4 : 3;
             const std::string contact = "friction=\"" + num(options.friction) + " " + num(options.torsionalFriction) +
@@ -674,10 +678,10 @@ namespace ompl_grasp
                     world << ind << "  <inertial pos=\"" << vec3(lm.com) << "\" mass=\"" << num(lm.mass)
                           << "\" diaginertia=\"" << num(lm.inertia) << " " << num(lm.inertia) << " " << num(lm.inertia)
                           << "\"/>\n";
-                for (std::size_t c = 0; c < l.collisions.size(); ++c)
+                for (std::size_t c = 0; c < cols[li].size(); ++c)
                     world << ind << "  "
-                          << w.geom("geom:" + l.name + ":" + std::to_string(c), l.collisions[c].shape,
-                                    l.collisions[c].X_LS, robotGeom);
+                          << w.geom("geom:" + l.name + ":" + std::to_string(c), cols[li][c].shape, cols[li][c].X_LS,
+                                    robotGeom);
                 for (int cj : childJoints[li])
                     emit(joints[cj].childLink, joints[cj].X_PJ, depth + 1);
                 world << ind << "</body>\n";

@@ -12,6 +12,7 @@
 #include <fcl/geometry/shape/sphere.h>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/validity/Mesh.h"
 
 namespace ompl_grasp
 {
@@ -89,4 +90,14 @@ namespace ompl_grasp
         throwError("createCollisionGeometry: unknown shape type");
     }
 
+    std::shared_ptr<fcl::CollisionGeometry<double>> createConvexGeometry(const TriangleMesh &hull)
+    {
+        if (hull.vertices.size() < 4 || hull.triangles.empty())
+            throwError("createConvexGeometry: a convex hull needs at least 4 vertices and a triangle");
+        auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
+        auto faces = std::make_shared<std::vector<int>>();
+        for (const Eigen::Vector3i &t : hull.triangles)
+            faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+        return std::make_shared<fcl::Convex<double>>(vertices, static_cast<int>(hull.triangles.size()), faces);
+    }
 }  // namespace ompl_grasp

@@ -16,6 +16,9 @@ namespace ompl_grasp
             app.add_option("--robot", p.robot, "robot URDF (e.g. robots/wam7_bh280.urdf, robots/panda.urdf)")->required();
             app.add_option("--hand", p.handFile,
                            "hand description YAML (default: <URDF without .urdf>.hand.yaml beside the URDF; docs/ROBOT.md)");
+            app.add_option("--package-path", p.packagePath,
+                           "directory in which the URDF's package://NAME/... mesh names are looked up (repeatable; "
+                           "before OMPL_GRASP_PACKAGE_PATH)");
             app.add_option("--scene", p.scene, "scene YAML (MoveIt PlanningScene format, scenes/README.md)")
                 ->required();
             app.add_option("--target", p.target, "object id to grasp (default: the scene's ompl_grasp.target)");

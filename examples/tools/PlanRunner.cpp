@@ -321,6 +321,7 @@ namespace ompl_grasp
             GraspProblem::Config cfg;
             cfg.robot = options.robot;
             cfg.handFile = options.handFile;
+            cfg.packagePath = options.packagePath;
             cfg.scene = options.scene;
             cfg.target = options.target;
             cfg.basePose = options.basePose;

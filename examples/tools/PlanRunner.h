@@ -49,6 +49,7 @@ namespace ompl_grasp
         {
             std::string robot;                          ///< URDF path
             std::string handFile;                       ///< hand description ("" = beside the URDF or built-in)
+            std::vector<std::string> packagePath;       ///< directories for package:// mesh names
             std::string scene;                          ///< scene YAML path
             std::string target;                         ///< object id; empty: the scene's target
             std::optional<BasePose> basePose;           ///< m, rad; default: the scene's

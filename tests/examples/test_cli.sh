@@ -100,6 +100,14 @@ expect 2 "base" "${ok[@]}" --base 0 0
 expect 2 "--time" --robot "$robot" --scene "$table" --planner BiGraspRRT --seed 1
 expect 2 "cannot open" "${ok[@]}" --json "$work/no/such/dir/x.json"
 
+# other robots (docs/ROBOT.md): the Panda with its hand file beside the URDF, and bad hand files
+panda=(--robot "$src/robots/panda.urdf" --scene "$table" --planner BiGraspRRT --time 5 --seed 1)
+expect 0 "contacts: .*panda_leftfinger.*panda_rightfinger" "${panda[@]}"
+expect 2 "nope.hand.yaml: cannot open hand description file" "${panda[@]}" --hand "$work/nope.hand.yaml"
+printf 'family: parallel_jaw\npalm_link: panda_hand\nfingers:\n  - {joints: [no_joint]}\n  - {joints: [panda_finger_joint2]}\n' \
+  > "$work/bad.hand.yaml"
+expect 2 "bad.hand.yaml: field 'fingers\[0\].joints': the URDF has no joint 'no_joint'" "${panda[@]}" --hand "$work/bad.hand.yaml"
+
 # physics validation (MuJoCo lift and shake): JSON block, summary line, exit 0 on pass / 3 on failure
 phys=(--robot "$robot" --scene "$src/scenes/shape_cylinder.yaml" --planner BiGraspRRT --time 5 --seed 1
       --validate-physics)

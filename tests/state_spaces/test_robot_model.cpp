@@ -206,10 +206,12 @@ TEST(RobotModelBadInput, WrongChain)
     EXPECT_ERROR_MATCHES(RobotModel::fromUrdfString(xml, {}, "six.urdf"), "six.urdf: expected 7 movable joints.*got 6");
 }
 
-TEST(RobotModelBadInput, MeshGeometryRejected)
+TEST(RobotModelBadInput, MissingMeshFileRejected)
 {
-    const std::string xml = R"(<robot name="m"><link name="a"><collision><geometry><mesh filename="x.stl"/></geometry></collision></link></robot>)";
-    EXPECT_ERROR_MATCHES(RobotModel::fromUrdfString(xml, {}, "mesh.urdf"), "mesh.urdf: link 'a'.*box, sphere or cylinder");
+    // meshes are supported (tests/validity/test_collision.cpp, UrdfMeshes.*); one that is not there is bad input
+    const std::string xml = R"(<robot name="m"><link name="a"><collision><geometry><mesh filename="/nonexistent/x.stl"/></geometry></collision></link></robot>)";
+    EXPECT_ERROR_MATCHES(RobotModel::fromUrdfString(xml, {}, "mesh.urdf"),
+                         "mesh.urdf: link 'a': mesh file '/nonexistent/x.stl' not found");
 }
 
 TEST(RobotModelBadInput, NonFiniteBasePose)

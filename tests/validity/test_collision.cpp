@@ -1,8 +1,12 @@
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <thread>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <gtest/gtest.h>
 #include <ompl/base/SpaceInformation.h>
@@ -401,4 +405,100 @@ TEST(CollisionScene, CoverSpheresContainEveryRobotGeometry)
             ++tighter;
     }
     EXPECT_GE(tighter, 3);  // at least the finger links
+}
+
+// ---- URDF <mesh> collision geometry (issue 15) ----
+
+namespace
+{
+    /** A temporary directory with cube.obj (side 2, centred at the origin) at \a relative below it. */
+    std::filesystem::path meshDir(const std::string &name, const std::string &relative = "cube.obj")
+    {
+        const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
+        std::filesystem::create_directories((dir / relative).parent_path());
+        std::ofstream obj(dir / relative);
+        for (int k = 0; k < 8; ++k)
+            obj << "v " << ((k & 1) ? 1 : -1) << " " << ((k & 2) ? 1 : -1) << " " << ((k & 4) ? 1 : -1) << "\n";
+        const int f[12][3] = {{1, 3, 4}, {1, 4, 2}, {5, 6, 8}, {5, 8, 7}, {1, 2, 6}, {1, 6, 5},
+                              {3, 7, 8}, {3, 8, 4}, {1, 5, 7}, {1, 7, 3}, {2, 4, 8}, {2, 8, 6}};
+        for (const auto &t : f)
+            obj << "f " << t[0] << " " << t[1] << " " << t[2] << "\n";
+        return dir;
+    }
+
+    /** The WAM's URDF with a mesh collision on the flange link (\a filename, scale 0.02: a 4 cm cube). */
+    std::string wamWithFlangeMesh(const std::string &filename)
+    {
+        std::string urdf = ompl_grasp_test::readFile(ompl_grasp_test::robotUrdf());
+        const std::string flange = "<link name=\"wam_flange\"/>";
+        urdf.replace(urdf.find(flange), flange.size(),
+                     "<link name=\"wam_flange\"><collision><origin xyz=\"0 0 -0.03\"/><geometry><mesh filename=\"" +
+                         filename + "\" scale=\"0.02 0.02 0.02\"/></geometry></collision></link>");
+        return urdf;
+    }
+}  // namespace
+
+TEST(UrdfMeshes, ARelativeMeshCollidesAsItsConvexHull)
+{
+    const std::filesystem::path dir = meshDir("ompl_grasp_urdf_mesh");
+    std::ofstream(dir / "wam_mesh.urdf") << wamWithFlangeMesh("cube.obj");
+    const RobotModelPtr model = RobotModel::fromUrdfFile((dir / "wam_mesh.urdf").string());
+    const RobotLink &flange = model->links()[model->requireLink("wam_flange")];
+    ASSERT_EQ(flange.collisions.size(), 1u);
+    EXPECT_EQ(std::filesystem::path(flange.collisions[0].meshFile), dir / "cube.obj");
+    auto scene = std::make_shared<CollisionScene>(model, std::vector<SceneObject>{});
+    int g = -1;
+    for (std::size_t i = 0; i < scene->robotGeometries().size(); ++i)
+        if (scene->robotGeometries()[i].link == model->requireLink("wam_flange"))
+            g = static_cast<int>(i);
+    ASSERT_GE(g, 0);
+    const RobotGeometry &rg = scene->robotGeometries()[g];
+    EXPECT_NEAR(rg.halfExtents.maxCoeff(), 0.02, 1e-12);  // the hull's bounding box
+    EXPECT_NEAR(rg.X_LS.translation().z(), -0.03, 1e-12);
+    CollisionData cd(*scene);
+    ArmVector q;
+    q << 0.2, 0.6, 0.1, 1.6, 0.3, 0.6, 0.4;
+    updateRobotGeometry(*scene, cd, q, model->openHand());
+    const Eigen::Isometry3d X = cd.X_WG[g];
+    // a 1 cm ball 2.5 cm from the cube's centre along a face normal overlaps it; at 3.5 cm it does not
+    fcl::Sphered ball(0.01);
+    for (const auto &[offset, hit] : {std::pair<double, bool>{0.025, true}, {0.035, false}})
+    {
+        fcl::CollisionRequestd request;
+        fcl::CollisionResultd result;
+        fcl::collide(rg.geometry.get(), X, &ball, Eigen::Isometry3d(Eigen::Translation3d(X * Eigen::Vector3d(offset, 0, 0))),
+                     request, result);
+        EXPECT_EQ(result.isCollision(), hit) << offset;
+    }
+}
+
+TEST(UrdfMeshes, PackageNamesResolveThroughTheSearchPath)
+{
+    const std::filesystem::path dir = meshDir("ompl_grasp_urdf_pkg", "my_robot/meshes/cube.obj");
+    const std::string urdf = wamWithFlangeMesh("package://my_robot/meshes/cube.obj");
+    RobotModelOptions o;
+    o.packagePath = {"/nonexistent", dir.string()};
+    const RobotModelPtr model = RobotModel::fromUrdfString(urdf, o, "pkg.urdf");
+    EXPECT_EQ(std::filesystem::path(model->links()[model->requireLink("wam_flange")].collisions[0].meshFile),
+              dir / "my_robot/meshes/cube.obj");
+    // the environment variable works too; no path at all names the package and what was searched
+    ::setenv("OMPL_GRASP_PACKAGE_PATH", ("/nonexistent:" + dir.string()).c_str(), 1);
+    EXPECT_NO_THROW(RobotModel::fromUrdfString(urdf, {}, "pkg.urdf"));
+    ::unsetenv("OMPL_GRASP_PACKAGE_PATH");
+    EXPECT_ERROR_MATCHES(RobotModel::fromUrdfString(urdf, {}, "pkg.urdf"),
+                         "pkg.urdf: link 'wam_flange': mesh 'package://my_robot/meshes/cube.obj': package 'my_robot' "
+                         "not found \\(searched: nothing; set OMPL_GRASP_PACKAGE_PATH");
+}
+
+TEST(UrdfMeshes, AMissingMeshFileIsReported)
+{
+    const std::filesystem::path dir = meshDir("ompl_grasp_urdf_missing");
+    std::ofstream(dir / "wam_missing.urdf") << wamWithFlangeMesh("meshes/nope.stl");
+    EXPECT_ERROR_MATCHES(RobotModel::fromUrdfFile((dir / "wam_missing.urdf").string()),
+                         "wam_missing.urdf: link 'wam_flange': mesh file '.*meshes/nope.stl' not found");
+    // a mesh file that is not a mesh: named when the collision scene loads it
+    std::ofstream(dir / "bad.obj") << "this is not an OBJ file\n";
+    std::ofstream(dir / "wam_bad.urdf") << wamWithFlangeMesh("bad.obj");
+    const RobotModelPtr model = RobotModel::fromUrdfFile((dir / "wam_bad.urdf").string());
+    EXPECT_ERROR_MATCHES(CollisionScene(model, std::vector<SceneObject>{}), "bad.obj");
 }

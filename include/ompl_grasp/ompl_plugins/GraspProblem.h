@@ -57,6 +57,8 @@ namespace ompl_grasp
             /** \brief Hand description file; empty: `<urdf without .urdf>.hand.yaml` beside the URDF if it exists,
                 else the built-in BH8-280 description (docs/ROBOT.md). */
             std::string handFile;
+            /** \brief Directories for the URDF's `package://` mesh names (RobotModelOptions::packagePath). */
+            std::vector<std::string> packagePath;
             std::string scene;                      ///< scene YAML path
             std::string target;                     ///< object id; empty: the scene's ompl_grasp.target
             std::optional<BasePose> basePose;       ///< default: the scene's base_pose, else the origin

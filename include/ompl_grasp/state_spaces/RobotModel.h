@@ -40,6 +40,10 @@ namespace ompl_grasp
         /** \brief Hand description file (docs/ROBOT.md). Empty: fromUrdfFile() reads `<urdf without .urdf>.hand.yaml`
             beside the URDF when it exists; otherwise (and for fromUrdfString()) the built-in BH8-280 description. */
         std::string handFile;
+        /** \brief Directories that `package://NAME/...` mesh names are resolved in (NAME/... below each, or ... when
+            the directory itself is named NAME), before those of the OMPL_GRASP_PACKAGE_PATH environment variable
+            (colon-separated). Relative mesh names are resolved against the URDF's directory. */
+        std::vector<std::string> packagePath;
         /** \brief A hand description given in code; takes precedence over handFile. */
         std::optional<HandDescription> hand;
     };
@@ -47,11 +51,15 @@ namespace ompl_grasp
     /** \brief Robot base pose in the world from (x, y, z, yaw): metres and rad about world z. */
     Eigen::Isometry3d basePose(double x, double y, double z, double yaw);
 
-    /** \brief One collision primitive of a link, in the link frame L. */
+    /** \brief One collision element of a link, in the link frame L: a primitive, or a mesh file (URDF `<mesh>`). */
     struct LinkCollision
     {
-        ShapeSpec shape;
+        ShapeSpec shape;  ///< the primitive (a mesh: unused, a unit box)
         Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+        /** \brief Resolved path of a mesh (OBJ, STL, DAE, ... ; empty for a primitive) and its `scale`. The model
+            does not read it: the validity layer loads it and collides with its convex hull (resolvedCollisions()). */
+        std::string meshFile;
+        Eigen::Vector3d meshScale = Eigen::Vector3d::Ones();
     };
 
     struct RobotLink

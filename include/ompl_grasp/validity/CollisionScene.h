@@ -16,6 +16,7 @@
 #include <fcl/narrowphase/distance_result.h>
 
 #include "ompl_grasp/state_spaces/RobotModel.h"
+#include "ompl_grasp/validity/Mesh.h"
 #include "ompl_grasp/validity/Scene.h"
 
 namespace ompl_grasp
@@ -42,6 +43,20 @@ namespace ompl_grasp
     };
 
     /** \brief One collision primitive of a robot link. */
+    /** \brief A link collision element as the validity layer uses it: a primitive as in the model, or a URDF mesh
+        loaded (assimp) and replaced by its convex hull \a hull (in S), \a shape then being the hull's bounding box
+        about S (X_LS moved to the box centre). */
+    struct ResolvedCollision
+    {
+        ShapeSpec shape;
+        Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
+        std::shared_ptr<const TriangleMesh> hull;  ///< null for a primitive
+    };
+
+    /** \brief Every link's collision elements with the meshes loaded (per link, in RobotModel::links() order).
+        Throws ompl_grasp::Error naming the mesh file when it cannot be read or spans no volume. */
+    std::vector<std::vector<ResolvedCollision>> resolveLinkCollisions(const RobotModel &model);
+
     struct RobotGeometry
     {
         int link = -1;

@@ -23,6 +23,10 @@ namespace ompl_grasp
     std::shared_ptr<fcl::CollisionGeometry<double>> createCollisionGeometry(const ShapeSpec &shape,
                                                                              int frustumSegments = 32);
 
+    struct TriangleMesh;
+    /** \brief FCL convex geometry (fcl::Convex) of a closed convex triangle mesh (e.g. convexHullMesh()'s), in the
+        mesh's frame. */
+    std::shared_ptr<fcl::CollisionGeometry<double>> createConvexGeometry(const TriangleMesh &hull);
 }  // namespace ompl_grasp
 
 #endif
