@@ -40,12 +40,6 @@ set(OMPL_GRASP_SANITIZER_COMPILE_FLAGS ${OMPL_GRASP_SANITIZER_FLAGS} -fno-omit-f
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND OMPL_GRASP_SANITIZER_COMPILE_FLAGS -Wno-maybe-uninitialized)
 endif()
-# UBSan's vptr check (dynamic types of polymorphic objects) costs about a fifth of the sanitized library's compile
-# time; CI's fast subset leaves it out (scripts/run-tests.sh --sanitize-subset), the full --sanitize build keeps it
-option(OMPL_GRASP_SANITIZE_VPTR "With OMPL_GRASP_SANITIZE: keep UBSan's vptr check" ON)
-if(NOT OMPL_GRASP_SANITIZE_VPTR)
-  list(APPEND OMPL_GRASP_SANITIZER_COMPILE_FLAGS -fno-sanitize=vptr)
-endif()
 if(OMPL_GRASP_SANITIZE)
   if(OMPL_GRASP_SANITIZE_PROGRAMS)
     add_compile_options(${OMPL_GRASP_SANITIZER_COMPILE_FLAGS})

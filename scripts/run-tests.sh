@@ -40,7 +40,7 @@ if [ "$mode" = "--sanitize-subset" ]; then
   # only the subset's test sources are built (OMPL_GRASP_TEST_SUBSET): less than half the compile time
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${sanitize_args[@]}" \
     -DOMPL_GRASP_BUILD_EXAMPLES=OFF -DOMPL_GRASP_WITH_MUJOCO=OFF \
-    -DOMPL_GRASP_SANITIZE_PROGRAMS=OFF -DOMPL_GRASP_TEST_SUBSET=ON -DOMPL_GRASP_SANITIZE_VPTR=OFF >/dev/null
+    -DOMPL_GRASP_SANITIZE_PROGRAMS=OFF -DOMPL_GRASP_TEST_SUBSET=ON >/dev/null
   phase "sanitized build (subset)" \
     cmake --build "$build" -j2 --target test_state_spaces test_validity test_goals test_ompl_plugins
   phase "sanitized subset tests" ctest --test-dir "$build" --output-on-failure -j2 -L sanitize_subset
@@ -52,7 +52,7 @@ args=()
 if [ "$mode" = "--sanitize" ]; then
   build="$root/build-sanitize"
   args=("${sanitize_args[@]}" -DOMPL_GRASP_BUILD_EXAMPLES=ON -DOMPL_GRASP_WITH_MUJOCO=ON
-        -DOMPL_GRASP_SANITIZE_PROGRAMS=ON -DOMPL_GRASP_TEST_SUBSET=OFF -DOMPL_GRASP_SANITIZE_VPTR=ON)
+        -DOMPL_GRASP_SANITIZE_PROGRAMS=ON -DOMPL_GRASP_TEST_SUBSET=OFF)
   sanitize_env
 elif [ "${CI:-}" = "true" ]; then
   # CI's budget (2 cores, well inside 15 min): the Google Benchmark kernels are not built (no test runs them)
