@@ -40,7 +40,7 @@ int main(int argc, char **argv)
 
         // --- added: the goal is any force-closure grasp of "Can1"; the arm travels with the hand at spread 0
         auto region = std::make_shared<GraspGoalRegion>(si, collision, "Can1");
-        checker->setHandConfiguration(region->graspChecker().hand().preshape(0.0));
+        checker->setHandConfiguration(region->graspChecker().hand().travelHand());
         ss.setGoal(region);
         ss.setPlanner(std::make_shared<ompl::geometric::RRTConnect>(si));  // any GoalSampleableRegion planner
 

@@ -37,8 +37,73 @@ namespace ompl_grasp
             return scene->objects()[i];
         }
 
-        /* \a o with the approach rules' hand measured from the robot (when not given) and the stand-off resolved. */
-        GraspGoalOptions withHandGeometry(GraspGoalOptions o, const CollisionScenePtr &scene, int target)
+        /* The widths (m, ascending) across which the two-opposing-one rules of \a target's approach parts close the
+           hand, whatever the aperture. */
+        std::vector<double> pinchWidths(const GraspTarget &target, ApproachOptions probe)
+        {
+            probe.hand->aperture = probe.hand->circleAperture = 1e3;
+            probe.maxAperture = 0.0;
+            std::vector<double> widths;
+            for (const ApproachPart &part : target.approachParts())
+            {
+                const ApproachRules rules(part.primitive, probe);
+                for (const ApproachCandidate &c : rules.candidates())
+                    if (c.spread == 0.0 && c.width > 0.0)
+                        widths.push_back(c.width);
+            }
+            std::sort(widths.begin(), widths.end());
+            return widths;
+        }
+
+        /* The opened hand of a wide target: its opening (rad) and the hand geometry the approach rules get. */
+        struct Opening
+        {
+            double opening = 0.0;
+            HandGeometry hand;
+        };
+
+        /* GraspGoalOptions::fingerOpening < 0: no opening when the target's narrowest pinch fits between the travel
+           hand's (\a straight) fingers; else the smallest opening (bisection to 0.005 rad) whose
+           aperture (the gap between the opened distal links, BarrettHand::openGeometry()) leaves fingerClearance +
+           openingMargin beside the widest pinch that the hand's largest opening (HandDescription::maxOpening) fits.
+           (Measured in MuJoCo, bench/size_sweep: sizing the gap at the depth of the object's half width instead,
+           which opens the fingers further, held fewer of the 0.08-0.13 m objects.) */
+        Opening automaticOpening(const GraspGoalOptions &o, const HandGeometry &straight, const CollisionScenePtr &scene,
+                                 int target, const GraspTarget &gt)
+        {
+            Opening none{0.0, straight};
+            const HandDescription &hd = scene->robot()->hand();
+            if (!(hd.maxOpening > 0.0) || hd.family != HandFamily::Barrett)
+                return none;
+            ApproachOptions probe = o.approach;
+            probe.hand = straight;
+            const std::vector<double> widths = pinchWidths(gt, probe);
+            const double clearance = o.approach.fingerClearance;
+            // an object the straight fingers pass at all keeps them (its grasp state stays valid for stock planners)
+            if (widths.empty() || widths.front() <= straight.aperture)
+                return none;
+            auto geometry = [&](double opening) { return createHandModel(scene, target, opening)->openGeometry(); };
+            const double widest = geometry(hd.maxOpening).aperture - 2.0 * (clearance + o.openingMargin);
+            double width = -1.0;
+            for (double w : widths)
+                if (w <= widest)
+                    width = w;
+            if (width < 0.0)
+                return none;
+            const double wanted = width + 2.0 * (clearance + o.openingMargin);
+            double lo = 0.0, hi = hd.maxOpening;
+            while (hi - lo > 0.005)
+            {
+                const double mid = 0.5 * (lo + hi);
+                (geometry(mid).aperture >= wanted ? hi : lo) = mid;
+            }
+            return {hi, geometry(hi)};
+        }
+
+        /* \a o with the approach rules' hand measured from the robot (when not given; opened for a wide target) and
+           the stand-off resolved. */
+        GraspGoalOptions withHandGeometry(GraspGoalOptions o, const CollisionScenePtr &scene, int target,
+                                          const GraspTarget &gt)
         {
             // contact counts left at the BH8-280's defaults follow the hand: a parallel jaw holds with 2 pads
             const HandDescription &hd = scene->robot()->hand();
@@ -49,8 +114,29 @@ namespace ompl_grasp
                 o.preferredMinContacts = hd.preferredContacts;
             if (o.scorer == defaults.scorer && !hd.scorer.empty())
                 o.scorer = hd.scorer;
+            if (!std::isfinite(o.fingerOpening))
+                throwError("GraspGoalOptions.fingerOpening must be finite (rad; < 0 = from the target), got ",
+                           o.fingerOpening);
+            if (!(o.openingMargin >= 0.0) || !std::isfinite(o.openingMargin))
+                throwError("GraspGoalOptions.openingMargin must be finite and >= 0 (m), got ", o.openingMargin);
             if (!o.approach.hand)
-                o.approach.hand = createHandModel(scene, target)->openGeometry();
+            {
+                o.approach.validate();
+                const HandGeometry straight = createHandModel(scene, target)->openGeometry();
+                Opening open{0.0, straight};
+                if (o.fingerOpening < 0.0)
+                    open = automaticOpening(o, straight, scene, target, gt);
+                else if (o.fingerOpening > 0.0)
+                    open = {o.fingerOpening, createHandModel(scene, target, o.fingerOpening)->openGeometry()};
+                o.grasp.fingerOpening = std::min(open.opening, scene->robot()->hand().maxOpening);
+                o.approach.hand = o.grasp.fingerOpening > 0.0 ? open.hand : straight;
+                // the arm reaches the pre-grasp with the straight fingers (they open there): they, reaching farther
+                // than the opened ones, set the derived stand-off
+                if (o.grasp.fingerOpening > 0.0 && o.approach.standoff < 0.0)
+                    o.approach.standoff = straight.fingertipReach + o.approach.standoffClearance;
+            }
+            else
+                o.grasp.fingerOpening = std::max(0.0, o.fingerOpening);
             o.approach = o.approach.resolved();
             return o;
         }
@@ -106,7 +192,7 @@ namespace ompl_grasp
       , graspTarget_(GraspTarget::create(requireTarget(scene_, target), options.abstraction, "GraspGoalRegion"))
       , primitive_(graspTarget_->approachParts().front().primitive)
       , X_WO_(graspTarget_->approachParts().front().X_WP)
-      , options_(withHandGeometry(std::move(options), scene_, targetIndex_))
+      , options_(withHandGeometry(std::move(options), scene_, targetIndex_, *graspTarget_))
       , rules_(primitive_, options_.approach)
       , fallbackRules_(primitive_,
                        [this] {
@@ -147,6 +233,7 @@ namespace ompl_grasp
         if (!(options_.slideStep > 0.0) || !(options_.contactGap >= 0.0))
             throwError("GraspGoalRegion: slideStep must be > 0 and contactGap >= 0");
         makeChecker();
+        travelHand_ = checker_->hand().travelHand();
         // the approach parts (one for a primitive target), their rules numbered one after the other
         double cumulative = 0.0;
         int firstRule = 0;
@@ -422,7 +509,7 @@ namespace ompl_grasp
         else
         {
             bool preFailed = false, liftFailed = false;
-            if (!checkApproach(td, X_WG, centred, cand.spread, preshape, ik.q, ev.qHand, local, preGrasp, preFailed,
+            if (!checkApproach(td, X_WG, centred, preshape, ik.q, ev.qHand, local, preGrasp, preFailed,
                                liftFailed))
             {
                 if (preFailed)
@@ -458,7 +545,7 @@ namespace ompl_grasp
         return true;
     }
 
-    bool GraspGoalRegion::checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred, double spread,
+    bool GraspGoalRegion::checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred,
                                         const Eigen::VectorXd &preshape, const ArmVector &q,
                                         const Eigen::VectorXd &qHand, GraspGoalStatistics &local,
                                         ArmVector &preGrasp, bool &preFailed, bool &liftFailed) const
@@ -493,10 +580,13 @@ namespace ompl_grasp
                 ArmStateSpace::copyFromArm(q, s);
                 approachOk = graspMotionValid(p, s);
             }
-            const int spreadSteps = std::max(1, static_cast<int>(std::ceil(std::abs(spread) / 0.1)));
-            for (int k = 1; k <= spreadSteps && approachOk; ++k)
+            // the hand turns from the travel hand to the preshape (spread, finger opening) in steps of 0.1 rad
+            const Eigen::VectorXd &travel = travelHand_;
+            const double turn = (preshape - travel).cwiseAbs().maxCoeff();
+            const int turnSteps = std::max(1, static_cast<int>(std::ceil(turn / 0.1)));
+            for (int k = 1; k <= turnSteps && approachOk; ++k)
                 approachOk = !inCollision(*scene_, td.collision, pre.q,
-                                          checker_->hand().preshape(spread * static_cast<double>(k) / spreadSteps));
+                                          travel + (preshape - travel) * (static_cast<double>(k) / turnSteps));
             const int n = std::max(2, static_cast<int>(std::ceil((pre.q - q).cwiseAbs().maxCoeff() / 0.01)));
             for (int k = 0; k <= n && approachOk; ++k)
             {
@@ -623,7 +713,7 @@ namespace ompl_grasp
                 break;
             PendingPinch &p = td.verifying[verified];
             bool preFailed = false, liftFailed = false;
-            if (checkApproach(td, p.X_WGslide, p.centred, p.grasp.spread, p.grasp.preshape, p.grasp.q,
+            if (checkApproach(td, p.X_WGslide, p.centred, p.grasp.preshape, p.grasp.q,
                               p.grasp.handClosed, local, p.grasp.preGrasp, preFailed, liftFailed))
             {
                 grasp = p.grasp;

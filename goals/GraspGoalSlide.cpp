@@ -230,8 +230,24 @@ namespace ompl_grasp
 
     Eigen::Isometry3d GraspGoalRegion::preGraspPose(const Eigen::Isometry3d &X_WG) const
     {
+        const Eigen::Vector3d z = X_WG.linear().col(2);
+        double back = options_.approach.standoff;
+        // opened fingers (a wide target): the arm arrives with the straight ones, which reach where the object is,
+        // so the pre-grasp also backs off by the depth of G inside the object along -z (bisection on the distance
+        // bound, which errs outward)
+        const Eigen::Vector3d p = X_WG.translation();
+        if (checker_->hand().opening() > 0.0 && graspTarget_->distanceLowerBound(p) < 0.0)
+        {
+            double lo = 0.0, hi = 2.0 * graspTarget_->boundingRadius() + 0.01;
+            for (int k = 0; k < 30; ++k)
+            {
+                const double mid = 0.5 * (lo + hi);
+                (graspTarget_->distanceLowerBound(p - mid * z) < 0.0 ? lo : hi) = mid;
+            }
+            back += hi;
+        }
         Eigen::Isometry3d X = X_WG;
-        X.translation() -= options_.approach.standoff * X_WG.linear().col(2);
+        X.translation() -= back * z;
         return X;
     }
 }  // namespace ompl_grasp

@@ -75,7 +75,12 @@ namespace ompl_grasp
         goal_ = std::make_shared<GraspGoalRegion>(si, collision_, target, config_.goal);
         // The arm travels with the hand open at spread 0; the goal region checks the turn to each grasp's
         // preshape at its pre-grasp state and the straight approach with that preshape.
-        checker_ = std::make_shared<ArmValidityChecker>(si, collision_, goal_->graspChecker().hand().preshape(0.0));
+        checker_ = std::make_shared<ArmValidityChecker>(si, collision_, goal_->graspChecker().hand().travelHand());
+        // a target wider than the travel hand's aperture: the fingers open at the pre-grasp, so the grasp state is
+        // valid with the opened hand (the straight fingers would be inside the object there)
+        if (goal_->graspChecker().hand().opening() > 0.0)
+            goal_->setGraspStateChecker(
+                std::make_shared<ArmValidityChecker>(si, collision_, goal_->graspChecker().hand().preshape(0.0)));
         ss_->setStateValidityChecker(checker_);
         ss_->setGoal(goal_);
 
@@ -328,9 +333,10 @@ namespace ompl_grasp
         if (goal.approach.standoff < 0.0)
             goal.approach.standoffClearance = std::max(goal.approach.standoffClearance, config_.movingStandoffClearance);
         goal_ = std::make_shared<GraspGoalRegion>(si, collision_, config_.target, goal);
-        const Eigen::VectorXd travelHand = goal_->graspChecker().hand().preshape(0.0);
+        const Eigen::VectorXd travelHand = goal_->graspChecker().hand().travelHand();
         checker_ = std::make_shared<ArmValidityChecker>(si, transfer_, travelHand);
-        goal_->setGraspStateChecker(std::make_shared<ArmValidityChecker>(si, collision_, travelHand));
+        goal_->setGraspStateChecker(
+            std::make_shared<ArmValidityChecker>(si, collision_, goal_->graspChecker().hand().preshape(0.0)));
         ss_->setStateValidityChecker(checker_);
         ss_->setGoal(goal_);
         ss_->getProblemDefinition()->clearSolutionPaths();

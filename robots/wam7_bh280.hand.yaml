@@ -16,6 +16,7 @@ fingers:
 preshape:
   joints: [bh_j11]                  # spread of F1 (bh_j21 mimics it)
   values: [0.0, 1.0471975511965976, 1.5707963267948966]   # two-opposing-one, circle, T
+max_opening: 0.8                    # rad: proximal joints open from 0 (travel) down to -0.8 for wide objects
 breakaway: true                     # TorqueSwitch
 close_speed: 2.44                   # rad/s of the proximal joints
 finger_force: {min: 5, max: 10}     # N per finger contact in the squeeze test

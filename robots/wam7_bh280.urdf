@@ -13,8 +13,10 @@
     (the other published set is the conservative (0.75, 0.75, 2.0, 2.0, 2.5, 2.5, 2.5));
     ompl_grasp time-parameterises paths with these values.
   - Hand: F1/F2 spread (bh_j11 / bh_j21, mirrored, bh_j21 mimics bh_j11), proximal joints
-    bh_jk2 (0..2.44 rad), distal joints bh_jk3 (0..0.84 rad) coupled to the proximal
-    (distal = proximal / 3, 0.81 rad at full close). The facts also mention a fixed ~42 deg distal
+    bh_jk2 (-0.8..2.44 rad), distal joints bh_jk3 (-0.27..0.84 rad) coupled to the proximal
+    (distal = proximal / 3, 0.81 rad at full close). At 0 the fingers are straight (the open hand the
+    arm travels with); below 0 they open outward, as the real hand's fingers open toward flat, for
+    objects wider than the straight fingers' 81 mm gap (the hand description's max_opening). The facts also mention a fixed ~42 deg distal
     bend; modelled as an open-hand offset it leaves the open fingertips only ~34 mm apart, so no
     object of the bundled scenes (cans 60 mm) could enter the hand and every straight approach would
     end in a fingertip-only, non-force-closure grasp. We therefore keep the open fingers straight and
@@ -169,7 +171,7 @@
   <joint name="bh_j12" type="revolute">
     <parent link="bh_f1_base"/><child link="bh_f1_prox"/>
     <origin xyz="0.05 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="2.44" velocity="1.5" effort="5"/>
+    <limit lower="-0.8" upper="2.44" velocity="1.5" effort="5"/>
   </joint>
   <link name="bh_f1_prox">
     <visual><origin xyz="0 0 0.035"/><geometry><box size="0.019 0.021 0.07"/></geometry><material name="bh_black"/></visual>
@@ -178,7 +180,7 @@
   <joint name="bh_j22" type="revolute">
     <parent link="bh_f2_base"/><child link="bh_f2_prox"/>
     <origin xyz="0.05 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="2.44" velocity="1.5" effort="5"/>
+    <limit lower="-0.8" upper="2.44" velocity="1.5" effort="5"/>
   </joint>
   <link name="bh_f2_prox">
     <visual><origin xyz="0 0 0.035"/><geometry><box size="0.019 0.021 0.07"/></geometry><material name="bh_black"/></visual>
@@ -187,7 +189,7 @@
   <joint name="bh_j32" type="revolute">
     <parent link="bh_f3_base"/><child link="bh_f3_prox"/>
     <origin xyz="0.05 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="2.44" velocity="1.5" effort="5"/>
+    <limit lower="-0.8" upper="2.44" velocity="1.5" effort="5"/>
   </joint>
   <link name="bh_f3_prox">
     <visual><origin xyz="0 0 0.035"/><geometry><box size="0.019 0.021 0.07"/></geometry><material name="bh_black"/></visual>
@@ -198,7 +200,7 @@
   <joint name="bh_j13" type="revolute">
     <parent link="bh_f1_prox"/><child link="bh_f1_dist"/>
     <origin xyz="0 0 0.07" rpy="0 0 0"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.84" velocity="0.5" effort="5"/>
+    <limit lower="-0.27" upper="0.84" velocity="0.5" effort="5"/>
     <mimic joint="bh_j12" multiplier="0.3333333333333333" offset="0"/>
   </joint>
   <link name="bh_f1_dist">
@@ -208,7 +210,7 @@
   <joint name="bh_j23" type="revolute">
     <parent link="bh_f2_prox"/><child link="bh_f2_dist"/>
     <origin xyz="0 0 0.07" rpy="0 0 0"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.84" velocity="0.5" effort="5"/>
+    <limit lower="-0.27" upper="0.84" velocity="0.5" effort="5"/>
     <mimic joint="bh_j22" multiplier="0.3333333333333333" offset="0"/>
   </joint>
   <link name="bh_f2_dist">
@@ -218,7 +220,7 @@
   <joint name="bh_j33" type="revolute">
     <parent link="bh_f3_prox"/><child link="bh_f3_dist"/>
     <origin xyz="0 0 0.07" rpy="0 0 0"/><axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.84" velocity="0.5" effort="5"/>
+    <limit lower="-0.27" upper="0.84" velocity="0.5" effort="5"/>
     <mimic joint="bh_j32" multiplier="0.3333333333333333" offset="0"/>
   </joint>
   <link name="bh_f3_dist">

@@ -40,6 +40,7 @@ namespace ompl_grasp
         }
         h.preshapeJoints = {"bh_j11"};
         h.preshapeValues = {0.0, 1.0471975511965976, 1.5707963267948966};
+        h.maxOpening = -1.0;  // from the URDF
         return h;
     }
 
@@ -110,14 +111,14 @@ namespace ompl_grasp
             throwError(sourceName, ": a hand description must be a YAML map (docs/ROBOT.md)");
         const Reader r{sourceName};
         static const std::set<std::string> known = {"family",       "palm_link",   "mount_joint", "fingers",
-                                                    "preshape",     "breakaway",   "close_speed", "finger_force",
+                                                    "preshape",     "breakaway",   "close_speed", "finger_force", "max_opening",
                                                     "mu",           "contact_links", "ready",       "acceleration",  "min_contacts", "preferred_contacts", "scorer",        "grasp_frame"};
         for (const auto &kv : root)
         {
             const std::string key = kv.first.as<std::string>();
             if (!known.count(key))
                 r.fail(key, "unknown field (known: family, palm_link, mount_joint, fingers, preshape, breakaway, "
-                            "close_speed, finger_force, mu, contact_links, ready, acceleration, min_contacts, preferred_contacts, scorer, grasp_frame)");
+                            "close_speed, finger_force, max_opening, mu, contact_links, ready, acceleration, min_contacts, preferred_contacts, scorer, grasp_frame)");
         }
         HandDescription h;
         h.source = sourceName;
@@ -204,6 +205,12 @@ namespace ompl_grasp
             h.closeSpeed = r.number(root["close_speed"], "close_speed");
             if (!(h.closeSpeed > 0.0))
                 r.fail("close_speed", "must be > 0");
+        }
+        if (root["max_opening"])
+        {
+            h.maxOpening = r.number(root["max_opening"], "max_opening");
+            if (!(h.maxOpening >= 0.0) || !std::isfinite(h.maxOpening))
+                r.fail("max_opening", "must be a finite angle >= 0 (rad)");
         }
         if (const YAML::Node ff = root["finger_force"])
         {

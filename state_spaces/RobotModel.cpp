@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -489,6 +490,27 @@ namespace ompl_grasp
                     for (int b : h.fingers[k].jointIds)
                         if (a == b)
                             fail("fingers", "joint '" + joints_[a].name + "' is in two fingers");
+        // < 0 (the built-in BH8-280): the proximal joints open down to the URDF's lower limit where that is below 0
+        if (h.maxOpening < 0.0)
+        {
+            double open = h.fingers.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+            for (const FingerDescription &f : h.fingers)
+                open = std::min(open, std::max(0.0, -joints_[f.jointIds.front()].lower));
+            h.maxOpening = h.family == HandFamily::Barrett ? open : 0.0;
+        }
+        if (h.maxOpening > 0.0)
+        {
+            if (h.family != HandFamily::Barrett)
+                fail("max_opening", "only the barrett family opens its fingers beyond the open hand (got " +
+                                        std::to_string(h.maxOpening) + " rad)");
+            for (const FingerDescription &f : h.fingers)
+            {
+                const RobotJoint &j = joints_[f.jointIds.front()];
+                if (j.upper - j.lower < h.maxOpening)
+                    fail("max_opening", std::to_string(h.maxOpening) + " rad is more than the range of joint '" +
+                                            j.name + "' (" + std::to_string(j.upper - j.lower) + " rad)");
+            }
+        }
         h.preshapeJointIds.clear();
         for (std::size_t k = 0; k < h.preshapeJoints.size(); ++k)
             h.preshapeJointIds.push_back(joint(h.preshapeJoints[k], "preshape.joints[" + std::to_string(k) + "]"));
@@ -571,9 +593,15 @@ namespace ompl_grasp
             const RobotJoint &rj = joints_[j];
             q[rj.index] = std::min(std::max(0.0, rj.lower), rj.upper);
         }
+        // finger joints at the limit they close away from, moved inward by the opening a preshape may add
         for (const FingerDescription &f : hand_.fingers)
-            for (int j : f.jointIds)
-                q[joints_[j].index] = f.closeDirection > 0 ? joints_[j].lower : joints_[j].upper;
+            for (std::size_t k = 0; k < f.jointIds.size(); ++k)
+            {
+                const RobotJoint &j = joints_[f.jointIds[k]];
+                const double inward = hand_.maxOpening * f.coupling[k] / f.coupling.front();
+                q[j.index] = f.closeDirection > 0 ? std::min(j.lower + inward, j.upper)
+                                                  : std::max(j.upper - inward, j.lower);
+            }
         applyMimic(q);
         return q;
     }

@@ -9,7 +9,8 @@
 
 namespace ompl_grasp
 {
-    BarrettHand::BarrettHand(CollisionScenePtr scene, int target) : HandModel(std::move(scene), target)
+    BarrettHand::BarrettHand(CollisionScenePtr scene, int target, double opening)
+      : HandModel(std::move(scene), target)
     {
         const RobotModel &model = *scene_->robot();
         const HandDescription &hand = model.hand();
@@ -32,13 +33,33 @@ namespace ompl_grasp
             f.proximalGeoms = geomsOfLink(f.proximalLink);
             f.distalGeoms = geomsOfLink(f.distalLink);
         }
+        if (!(opening >= 0.0) || !std::isfinite(opening))
+            throwError("BarrettHand: the finger opening must be finite and >= 0 (rad), got ", opening);
+        opening_ = std::min(opening, hand.maxOpening);
     }
 
     Eigen::VectorXd BarrettHand::preshape(double spread) const
     {
+        const RobotModel &model = *scene_->robot();
+        Eigen::VectorXd q = model.openHand();
+        const RobotJoint &sj = model.joints()[model.handJoints()[spreadIndex_]];
+        q[spreadIndex_] = std::min(std::max(spread, sj.lower), sj.upper);
+        for (const Finger &f : fingers_)
+        {
+            q[f.proximalIndex] = std::max(q[f.proximalIndex] - opening_, model.joints()[f.proximalJoint].lower);
+            q[f.distalIndex] =
+                std::max(q[f.distalIndex] - opening_ * f.distalRatio, model.joints()[f.distalJoint].lower);
+        }
+        model.applyMimic(q);
+        return q;
+    }
+
+
+    Eigen::VectorXd BarrettHand::travelHand() const
+    {
         Eigen::VectorXd q = scene_->robot()->openHand();
         const RobotJoint &sj = scene_->robot()->joints()[scene_->robot()->handJoints()[spreadIndex_]];
-        q[spreadIndex_] = std::min(std::max(spread, sj.lower), sj.upper);
+        q[spreadIndex_] = std::min(std::max(0.0, sj.lower), sj.upper);
         scene_->robot()->applyMimic(q);
         return q;
     }
@@ -68,17 +89,21 @@ namespace ompl_grasp
         double inner3 = std::numeric_limits<double>::infinity(), inner12 = std::numeric_limits<double>::infinity();
         double tip = -std::numeric_limits<double>::infinity(), pairY = 0.0;
         for (int k = 0; k < 3; ++k)
+        {
             for (const Eigen::Vector3d &c : corners(open, fingerGeoms(k)))
             {
                 tip = std::max(tip, c.z());
+                if (k != 2)
+                    pairY = std::max(pairY, std::abs(c.y()));
+            }
+            for (const Eigen::Vector3d &c : corners(open, fingers_[static_cast<std::size_t>(k)].distalGeoms))
+            {
                 if (k == 2)
                     inner3 = std::min(inner3, side * c.x());
                 else
-                {
                     inner12 = std::min(inner12, -side * c.x());
-                    pairY = std::max(pairY, std::abs(c.y()));
-                }
             }
+        }
         if (!(inner3 > 0.0) || !(inner12 > 0.0))
             throwError(model.source(), ": BarrettHand::openGeometry: the open fingers do not straddle the palm axis "
                                        "at spread 0 (inner extents ",

@@ -46,7 +46,7 @@ namespace ompl_grasp
                                                double torqueScale, GraspValidityOptions options)
       : scene_(std::move(scene))
       , target_(target)
-      , hand_(createHandModel(scene_, targetIndex(scene_, target)))
+      , hand_(createHandModel(scene_, targetIndex(scene_, target), options.fingerOpening))
       , scorer_(std::move(scorer))
       , center_(center_W)
       , torqueScale_(torqueScale)

@@ -288,14 +288,16 @@ namespace ompl_grasp
         return J;
     }
 
-    HandModelPtr createHandModel(CollisionScenePtr scene, int target)
+    HandModelPtr createHandModel(CollisionScenePtr scene, int target, double opening)
     {
         if (!scene)
             throwError("createHandModel: null collision scene");
+        if (!(opening >= 0.0) || !std::isfinite(opening))
+            throwError("createHandModel: the finger opening must be finite and >= 0 (rad), got ", opening);
         switch (scene->robot()->hand().family)
         {
             case HandFamily::Barrett:
-                return std::make_shared<BarrettHand>(std::move(scene), target);
+                return std::make_shared<BarrettHand>(std::move(scene), target, opening);
             case HandFamily::ParallelJaw:
                 return std::make_shared<ParallelJawHand>(std::move(scene), target);
             case HandFamily::MultiFinger:

@@ -560,3 +560,55 @@ TEST(GraspGoalRegion, FallbacksTakeEffectWithinOneSearch)
     EXPECT_LT(region->statistics().attempts, 2000);
     EXPECT_EQ(region->statistics().found, 1);
 }
+
+TEST(GraspGoalRegion, WideTargetsOpenTheFingersNarrowOnesDoNot)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    // the bundled 0.06 m can fits the straight fingers (0.081 m apart): no opening, the hand as before
+    {
+        GraspProblem narrow(ompl_grasp_test::sceneConfig("shape_cylinder"));
+        EXPECT_EQ(narrow.goalRegion()->options().grasp.fingerOpening, 0.0);
+        EXPECT_EQ(narrow.goalRegion()->graspChecker().hand().opening(), 0.0);
+        EXPECT_NEAR(narrow.goalRegion()->options().approach.hand->aperture, 0.081, 1e-3);
+    }
+    // a 0.12 m can does not: the preshapes open the fingers until 13 mm are left beside it on each side (the
+    // default fingerClearance + openingMargin); the arm still travels with the straight fingers
+    std::string yaml = ompl_grasp_test::readFile(ompl_grasp_test::sourcePath("scenes/shape_cylinder.yaml"));
+    yaml.replace(yaml.find("dimensions: [0.12, 0.03]"), 24, "dimensions: [0.12, 0.06]");
+    auto cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
+    cfg.scene = ompl_grasp_test::writeTemp("shape_cylinder_wide.yaml", yaml);
+    ompl::RNG::setSeed(2);
+    GraspProblem wide(cfg);
+    const auto &region = wide.goalRegion();
+    const double opening = region->options().grasp.fingerOpening;
+    EXPECT_GT(opening, 0.2);
+    EXPECT_LE(opening, wide.robotModel()->hand().maxOpening);
+    EXPECT_EQ(region->graspChecker().hand().opening(), opening);
+    EXPECT_GE(region->options().approach.hand->aperture, 0.12 + 2.0 * 0.013 - 1e-9);
+    EXPECT_LT(region->options().approach.hand->aperture, 0.12 + 2.0 * 0.013 + 0.005);
+    EXPECT_EQ(wide.validityChecker()->handConfiguration(), wide.robotModel()->openHand());
+
+    Grasp g;
+    bool found = false;
+    for (int k = 0; k < 20 && !found; ++k)
+        found = region->findGrasp(g);
+    ASSERT_TRUE(found) << region->failureReason();
+    EXPECT_EQ(g.preshape, region->graspChecker().hand().preshape(g.spread));
+    EXPECT_NEAR(g.preshape[wide.robotModel()->handJointIndex("bh_j32")], -opening, 1e-12);
+    EXPECT_GE(static_cast<int>(g.contacts.size()), 3);
+    // the arm reaches the pre-grasp with the straight fingers (clear of the can there); at the grasp only the
+    // opened ones are clear: the straight ones would be inside the can
+    EXPECT_TRUE(wide.validityChecker()->isValid(g.preGrasp));
+    EXPECT_FALSE(wide.validityChecker()->isValid(g.q));
+    const ArmValidityChecker opened(wide.spaceInformation(), wide.collisionScene(), g.preshape);
+    EXPECT_TRUE(opened.isValid(g.q));
+
+    // an explicit opening is used as given; bad values name the field
+    cfg.goal.fingerOpening = 0.3;
+    EXPECT_NEAR(GraspProblem(cfg).goalRegion()->options().grasp.fingerOpening, 0.3, 1e-12);
+    cfg.goal.fingerOpening = std::nan("");
+    EXPECT_ERROR_MATCHES(GraspProblem{cfg}, "GraspGoalOptions.fingerOpening must be finite");
+    cfg.goal.fingerOpening = -1.0;
+    cfg.goal.openingMargin = -0.01;
+    EXPECT_ERROR_MATCHES(GraspProblem{cfg}, "GraspGoalOptions.openingMargin must be finite and >= 0");
+}

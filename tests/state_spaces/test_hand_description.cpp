@@ -316,3 +316,39 @@ fingers:
     EXPECT_ERROR_MATCHES(RobotModel::fromUrdfString(five, o, "five.urdf"),
                          "five.urdf: expected 6 to 7 movable joints on the chain from 'base_link' to 'grasp_frame', got 5");
 }
+
+TEST(HandDescription, MaxOpeningKeepsTheTravelHandStraightAndIsChecked)
+{
+    // the bundled BH8-280: the proximal joints open down to -0.8 rad, the open (travel) hand keeps them at 0
+    const RobotModelPtr file = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf());
+    EXPECT_DOUBLE_EQ(file->hand().maxOpening, 0.8);
+    RobotModelOptions builtIn;
+    builtIn.hand = defaultBarrettHand();
+    const RobotModelPtr code = RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), builtIn);
+    EXPECT_DOUBLE_EQ(code->hand().maxOpening, 0.8);  // the built-in description reads it from the URDF's limits
+    for (const RobotModelPtr &m : {file, code})
+    {
+        const Eigen::VectorXd open = m->openHand();
+        for (const FingerDescription &f : m->hand().fingers)
+            for (int j : f.jointIds)
+                EXPECT_NEAR(open[m->joints()[j].index], 0.0, 1e-12) << m->joints()[j].name;
+    }
+    // the Panda's jaw has none
+    EXPECT_DOUBLE_EQ(pandaWithHand(kPandaHand).get()->hand().maxOpening, 0.0);
+
+    const std::string wam = ompl_grasp_test::readFile(ompl_grasp_test::sourcePath("robots/wam7_bh280.hand.yaml"));
+    auto withOpening = [&](const std::string &value) {
+        std::string s = wam;
+        s.replace(s.find("max_opening: 0.8"), 16, "max_opening: " + value);
+        return s;
+    };
+    EXPECT_ERROR_MATCHES(parseHandDescription(withOpening("-0.1"), "w.hand.yaml"),
+                         "w.hand.yaml: field 'max_opening': must be a finite angle >= 0");
+    EXPECT_ERROR_MATCHES(parseHandDescription(withOpening(".nan"), "w.hand.yaml"), "field 'max_opening'");
+    RobotModelOptions tooFar;
+    tooFar.hand = parseHandDescription(withOpening("4.0"), "w.hand.yaml");
+    EXPECT_ERROR_MATCHES(RobotModel::fromUrdfFile(ompl_grasp_test::robotUrdf(), tooFar),
+                         "w.hand.yaml: field 'max_opening': 4.000000 rad is more than the range of joint 'bh_j12'");
+    EXPECT_ERROR_MATCHES(pandaWithHand(std::string(kPandaHand) + "max_opening: 0.01\n"),
+                         "field 'max_opening': only the barrett family opens its fingers");
+}

@@ -449,3 +449,52 @@ TEST(ParallelJawHand, EmptyJawClosesFullyWithoutContacts)
     EXPECT_NEAR(res.qHand[0], 0.0, 1e-12);
     EXPECT_NEAR(res.qHand[1], 0.0, 1e-12);
 }
+
+TEST(BarrettHand, OpenedFingersSurroundABallTheStraightOnesEnter)
+{
+    // a 0.12 m ball 2 mm below the palm surface (0.04 m behind G): inside the straight fingers' 0.081 m gap only
+    // where they would cut it; opened by 0.6 rad they pass it and close around it
+    HandFixture f;
+    Eigen::Isometry3d X_GS = Eigen::Isometry3d::Identity();
+    X_GS.translation() << 0, 0, -0.04 + 0.06 + 0.002;
+    auto scene = std::make_shared<CollisionScene>(
+        f.model, std::vector<SceneObject>{f.object("ball", {ShapeType::Sphere, {0.06}}, X_GS)});
+    const BarrettHand straight(scene, 0), opened(scene, 0, 0.6);
+    EXPECT_DOUBLE_EQ(straight.opening(), 0.0);
+    EXPECT_DOUBLE_EQ(opened.opening(), 0.6);
+    EXPECT_DOUBLE_EQ(BarrettHand(scene, 0, 5.0).opening(), f.model->hand().maxOpening);  // clamped
+    EXPECT_ERROR_MATCHES(createHandModel(scene, 0, -0.1), "createHandModel: the finger opening must be finite");
+
+    // the preshape opens the proximal joints by the opening, the distal ones by a third of it; the travel hand not
+    const Eigen::VectorXd p = opened.preshape(0.0);
+    for (const char *j : {"bh_j12", "bh_j22", "bh_j32"})
+        EXPECT_NEAR(p[f.model->handJointIndex(j)], -0.6, 1e-12) << j;
+    for (const char *j : {"bh_j13", "bh_j23", "bh_j33"})
+        EXPECT_NEAR(p[f.model->handJointIndex(j)], -0.2, 1e-12) << j;
+    EXPECT_EQ(opened.travelHand(), f.model->openHand());
+    EXPECT_EQ(straight.travelHand(), straight.preshape(0.0));
+
+    // the opened aperture (between the distal links) is wider; the fingertips reach less far along G z
+    const HandGeometry gs = straight.openGeometry(), go = opened.openGeometry();
+    EXPECT_NEAR(gs.aperture, 0.081, 1e-3);
+    EXPECT_GT(go.aperture, gs.aperture + 2.0 * 0.07 * std::sin(0.6) - 1e-3);
+    EXPECT_LT(go.fingertipReach, gs.fingertipReach);
+
+    HandCloseData data(*scene);
+    HandCloseResult res;
+    HandCloseOptions opt;
+    EXPECT_FALSE(straight.close(f.q, 0.0, opt, data, res));
+    EXPECT_TRUE(res.penetrating);
+    ASSERT_TRUE(opened.close(f.q, 0.0, opt, data, res)) << res.reason;
+    EXPECT_FALSE(res.obstacleHit);
+    EXPECT_GE(res.contacts.size(), 3u);
+    int fingers = 0;
+    for (int k = 0; k < 3; ++k)
+        for (const Contact &c : res.contacts)
+            if (opened.fingerOfLink(c.link) == k)
+            {
+                ++fingers;
+                break;
+            }
+    EXPECT_EQ(fingers, 3);  // every finger wraps the ball
+}

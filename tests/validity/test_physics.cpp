@@ -362,7 +362,7 @@ TEST(PhysicsValidation, BadArmAndHandInputThrows)
     Eigen::VectorXd farHand = in.open;
     farHand[1] = 3.0;  // bh_j12 closes to 2.44 at most
     EXPECT_ERROR_MATCHES(validateGraspPhysics(*in.model, in.scene.objects, "Target", in.q, in.q, in.open, farHand),
-                         "closedHand\\[1\\] \\(bh_j12\\) = 3 not in \\[0, 2.4");
+                         "closedHand\\[1\\] \\(bh_j12\\) = 3 not in \\[-0.8\\d*, 2.4");
     EXPECT_ERROR_MATCHES(validateGraspPhysics(*in.model, in.scene.objects, "Target", in.q, in.q, farHand, in.closed),
                          "preshape\\[1\\] \\(bh_j12\\)");
 }

@@ -48,6 +48,15 @@ namespace ompl_grasp
         AbstractionOptions abstraction;    ///< how a mesh target is abstracted into approach parts (seeded)
         GraspValidityOptions grasp;        ///< acceptance (contacts, closure, min score, hand closing)
         std::string scorer = "epsilon";    ///< "epsilon" | "lp" | "harada"
+        /** \brief How far (rad) the preshapes open the fingers beyond the travel hand (barrett hands whose
+            HandDescription::maxOpening > 0). < 0 (default): from the target, 0 when its narrowest two-opposing-one
+            width fits the travel hand's aperture, else the smallest opening
+            whose aperture (BarrettHand::openGeometry()) leaves fingerClearance + openingMargin beside it on each
+            side; >= 0: that opening. Used only when approach.hand is measured (unset). */
+        double fingerOpening = -1.0;
+        /** \brief Gap (m, >= 0) per side, beyond ApproachOptions::fingerClearance, that an automatic finger opening
+            leaves between the object and the opened fingers (room for the approach jitter). */
+        double openingMargin = 0.01;
         int attemptsPerSample = 40;        ///< approach candidates tried per sampleGoal() call
         int maxFailedAttempts = 4000;      ///< with no grasp found yet, give up after this many attempts
         double slideStep = 0.004;          ///< m, step of the open-hand slide toward the object
@@ -335,7 +344,8 @@ namespace ompl_grasp
             return *checker_;
         }
 
-        /** \brief Pre-grasp pose for a grasp pose (moved back by the stand-off along -z of G). */
+        /** \brief Pre-grasp pose for a grasp pose (moved back by the stand-off along -z of G; with opened fingers also
+            by the depth of G inside the target, so that the straight travel hand is clear of it there). */
         Eigen::Isometry3d preGraspPose(const Eigen::Isometry3d &X_WG) const;
 
         /** \brief Slide the open hand (preshape \a spread) from X_WG0 along +z of G until just before it
@@ -395,7 +405,7 @@ namespace ompl_grasp
         bool attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local, bool &passedOver) const;
         /** The approach of a closed grasp: pre-grasp IK and the straight approach to q, then the lift check.
             Fills preGrasp; false with preFailed or liftFailed set. */
-        bool checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred, double spread,
+        bool checkApproach(ThreadData &td, const Eigen::Isometry3d &X_WG, bool centred,
                            const Eigen::VectorXd &preshape, const ArmVector &q, const Eigen::VectorXd &qHand,
                            GraspGoalStatistics &local, ArmVector &preGrasp, bool &preFailed,
                            bool &liftFailed) const;
@@ -427,6 +437,7 @@ namespace ompl_grasp
         PrimitivePtr primitive_;
         Eigen::Isometry3d X_WO_ = Eigen::Isometry3d::Identity();
         GraspGoalOptions options_;
+        Eigen::VectorXd travelHand_;  ///< the hand the arm travels with (HandModel::travelHand())
         ApproachRules rules_;
         ApproachRules fallbackRules_;
         /** One approach part's rules (the first is rules_ / fallbackRules_), its pose and where its rules start in

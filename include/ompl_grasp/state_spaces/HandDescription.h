@@ -55,6 +55,12 @@ namespace ompl_grasp
         std::vector<double> preshapeValues;
         /** \brief TorqueSwitch: a stopped proximal lets its distal close on alone (barrett). */
         bool breakaway = true;
+        /** \brief How far (rad, >= 0; yaml max_opening) the first joint of each finger may open beyond the open hand the
+            arm travels with (barrett only): the open hand holds that joint maxOpening inside its limit on the opening
+            side, and a preshape may open it up to the limit for objects wider than the open hand's aperture. < 0 (the
+            built-in description, defaultBarrettHand()): from the URDF, how far the proximal joints' lower limit is
+            below 0. */
+        double maxOpening = 0.0;
         /** \brief Closing speed of the fingers' motor (rad/s or m/s of the first joint). */
         double closeSpeed = 2.44;
         /** \brief Normal force range of one finger contact in the squeeze test (N). */

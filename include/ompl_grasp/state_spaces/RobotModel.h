@@ -207,8 +207,9 @@ namespace ompl_grasp
 
         /** \brief Sets every mimic joint of \a qHand from its leader (value = m * leader + offset). */
         void applyMimic(Eigen::VectorXd &qHand) const;
-        /** \brief The "open" hand: finger joints at the limit they close away from (HandDescription closeDirection),
-            other hand joints at max(lower, 0) clamped into their limits, mimic applied. */
+        /** \brief The "open" hand the arm travels with: finger joints at the limit they close away from
+            (HandDescription closeDirection) moved inward by HandDescription::maxOpening (times each joint's coupling
+            ratio), other hand joints at max(lower, 0) clamped into their limits, mimic applied. */
         Eigen::VectorXd openHand() const;
         /** \brief True when q is inside the arm limits (inclusive) and finite. */
         bool withinArmLimits(const ArmVector &q) const;

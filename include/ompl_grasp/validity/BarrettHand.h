@@ -24,11 +24,22 @@ namespace ompl_grasp
     class BarrettHand : public HandModel
     {
     public:
-        /** \param target index of the grasped object in scene->objects(). */
-        BarrettHand(CollisionScenePtr scene, int target);
+        /** \param target index of the grasped object in scene->objects().
+            \param opening how far (rad) every preshape opens the proximal joints beyond the travel hand (clamped to
+            [0, HandDescription::maxOpening]; the distal joints follow at their coupling ratio). */
+        BarrettHand(CollisionScenePtr scene, int target, double opening = 0.0);
 
-        /** \brief Hand vector of the open hand at \a spread (rad, clamped into the spread joint's limits). */
+        /** \brief Hand vector of the open hand at \a spread (rad, clamped into the spread joint's limits), the
+            fingers opened by opening(). */
         Eigen::VectorXd preshape(double spread) const override;
+
+        /** \brief The open hand at spread 0 without the opening (RobotModel::openHand() with the spread at 0). */
+        Eigen::VectorXd travelHand() const override;
+
+        double opening() const override
+        {
+            return opening_;
+        }
 
         bool close(const ArmVector &qArm, double spread, const HandCloseOptions &options, HandCloseData &data,
                    HandCloseResult &result) const override;
@@ -38,8 +49,11 @@ namespace ompl_grasp
         std::array<Eigen::Vector3d, 3> knuckles_G(double spread) const;
 
         /** \brief The open hand's dimensions (HandGeometry): the corners of the finger and palm links' bounding boxes
-            in G with the fingers open at spread 0, and at \a circleSpread (rad) for HandGeometry::circleAperture.
-            Throws Error when the fingers do not straddle the palm axis at spread 0. */
+            in G with the fingers open (by opening()) at spread 0, and at \a circleSpread (rad) for
+            HandGeometry::circleAperture. The aperture is the gap between the distal links of F3 and of F1/F2 (with
+            straight fingers the gap of the whole fingers; opened fingers diverge, so it is the gap at the distal
+            joints, where an object wider than the knuckles' gap meets them). Throws Error when the fingers do not
+            straddle the palm axis at spread 0. */
         HandGeometry openGeometry(double circleSpread = 1.0471975511965976) const override;
 
         /** \brief The circumcentre of the knuckles at \a spread (in G, z = 0). */
@@ -71,6 +85,7 @@ namespace ompl_grasp
 
         int spreadIndex_ = -1;
         std::array<Finger, 3> fingers_;
+        double opening_ = 0.0;
     };
 }  // namespace ompl_grasp
 

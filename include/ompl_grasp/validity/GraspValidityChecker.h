@@ -17,6 +17,9 @@ namespace ompl_grasp
     struct GraspValidityOptions
     {
         int minContacts = 3;                ///< at least this many hand links touch the target
+        /** \brief Finger opening (rad, >= 0) of the preshapes beyond the travel hand (createHandModel(); barrett
+            only). GraspGoalRegion sets it from the target's size (GraspGoalOptions::fingerOpening). */
+        double fingerOpening = 0.0;
         double minScore = 0.0;              ///< the scorer's value must be > minScore (strictly)
         /** \brief rank(G) = 6 and LP2 d* > 0 (frictional form closure with soft fingers) must hold. */
         bool requireForceClosure = true;

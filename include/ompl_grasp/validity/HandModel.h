@@ -100,6 +100,20 @@ namespace ompl_grasp
             hands without a preshape ignore it). */
         virtual Eigen::VectorXd preshape(double spread) const = 0;
 
+        /** \brief Hand vector the arm travels with (the planner's validity checker's): the open hand at the first
+            preshape without the finger opening a wide object adds (BarrettHand with opening() > 0: the fingers open
+            at the pre-grasp, where the spread turns); the others: preshape(0). */
+        virtual Eigen::VectorXd travelHand() const
+        {
+            return preshape(0.0);
+        }
+
+        /** \brief How far (rad, >= 0) the preshapes open the fingers beyond travelHand() (see createHandModel()). */
+        virtual double opening() const
+        {
+            return 0.0;
+        }
+
         /** \brief Close the hand with the arm at \a qArm from preshape \a spread. Returns true when the hand closed
             normally (it may still have too few contacts); false when it started in penetration or was
             interrupted. */
@@ -166,9 +180,12 @@ namespace ompl_grasp
 
     OMPL_CLASS_FORWARD(HandModel);
 
-    /** \brief The closing model of the robot's hand family (HandDescription::family) on \a scene. Throws
-        ompl_grasp::Error when the robot has no hand description (no hand file and not the bundled BH8-280). */
-    HandModelPtr createHandModel(CollisionScenePtr scene, int target);
+    /** \brief The closing model of the robot's hand family (HandDescription::family) on \a scene. \a opening (rad,
+        >= 0; barrett only, clamped to HandDescription::maxOpening, ignored by the other families) opens every
+        preshape's proximal joints that much beyond the travel hand, for objects wider than its aperture. Throws
+        ompl_grasp::Error when the robot has no hand description (no hand file and not the bundled BH8-280) or
+        \a opening is negative or not finite. */
+    HandModelPtr createHandModel(CollisionScenePtr scene, int target, double opening = 0.0);
 }  // namespace ompl_grasp
 
 #endif
