@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include <ompl/util/Console.h>
+
 #include "ompl_grasp/Error.h"
 
 namespace ompl_grasp
@@ -79,8 +81,15 @@ namespace ompl_grasp
         // a target wider than the travel hand's aperture: the fingers open at the pre-grasp, so the grasp state is
         // valid with the opened hand (the straight fingers would be inside the object there)
         if (goal_->graspChecker().hand().opening() > 0.0)
+        {
             goal_->setGraspStateChecker(
                 std::make_shared<ArmValidityChecker>(si, collision_, goal_->graspChecker().hand().preshape(0.0)));
+            OMPL_INFORM("GraspProblem: target '%s' is wider than the straight fingers' aperture: the preshapes open "
+                        "them by %.3f rad at the pre-grasp, and its grasp states are valid with the opened hand only "
+                        "(GraspRRT and BiGraspRRT plan it; stock OMPL planners need a goal state valid for the "
+                        "planner's checker and do not)",
+                        config_.target.c_str(), goal_->graspChecker().hand().opening());
+        }
         ss_->setStateValidityChecker(checker_);
         ss_->setGoal(goal_);
 
@@ -168,6 +177,7 @@ namespace ompl_grasp
         r.preGraspState = g.preGrasp;
         r.X_WG = g.X_WG;
         r.spread = g.spread;
+        r.fingerOpening = goal_->graspChecker().hand().opening();
         r.preshape = g.preshape;
         r.handJoints = g.handClosed;
         r.contacts = g.contacts;

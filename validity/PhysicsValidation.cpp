@@ -334,6 +334,16 @@ namespace ompl_grasp
             handQ[k] = m->jnt_qposadr[jid];
             handV[k] = m->jnt_dofadr[jid];
             handAct[k] = requireId(m.get(), mjOBJ_ACTUATOR, "act:" + j.name);
+            // a finger cannot be pushed open past its preshape (the BH8-280's worm drives are not backdrivable;
+            // the URDF's range below it is the room the planner's opened preshapes use): the range starts there
+            if (layout.role[k] != HandRole::Held && m->jnt_limited[jid])
+            {
+                mjtNum *range = m->jnt_range + 2 * jid;
+                if (closedHand[k] >= preshape[k])
+                    range[0] = std::max<mjtNum>(range[0], preshape[k]);
+                else
+                    range[1] = std::min<mjtNum>(range[1], preshape[k]);
+            }
         }
         const int objBody = requireId(m.get(), mjOBJ_BODY, "object:" + target);
         const int objFree = requireId(m.get(), mjOBJ_JOINT, "object_free");

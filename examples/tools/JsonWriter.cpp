@@ -76,6 +76,7 @@ namespace ompl_grasp
             j["form_closure_margin"] = haveGrasp ? Json(r.grasp.formClosureMargin) : Json();
             j["internal_force_margin"] = haveGrasp ? Json(r.grasp.internalForceMargin) : Json();
             j["spread"] = haveGrasp ? Json(r.grasp.spread) : Json();
+            j["finger_opening"] = haveGrasp ? Json(r.grasp.fingerOpening) : Json();
             // arm vectors carry kArmDof entries; the robot's arm has armJointNames.size() of them
             const Eigen::Index armDof = r.armJointNames.empty() ? kArmDof : static_cast<Eigen::Index>(r.armJointNames.size());
             auto arm = [armDof](const ArmVector &q) { return vec(q.head(armDof)); };

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <thread>
@@ -645,4 +646,36 @@ TEST(PhysicsValidation, NarrowShelfGraspReplayedOutOfTheShelf)
     // the can ends in front of the shelf (front edge x = 0.4), held above its board (top z = 1.02)
     EXPECT_LT(r.X_WO.translation().x() + 0.03, 0.4) << r.shakeNote;
     EXPECT_GT(r.X_WO.translation().z() - 0.07, 1.02) << r.shakeNote;
+}
+
+TEST(PhysicsValidation, OpenedFingersHoldAWideCanAndAreNotPushedOpen)
+{
+    // a 0.12 m can (wider than the straight fingers' 0.081 m gap), planned by BiGraspRRT with opened fingers and
+    // replayed with the planned post-grasp motion: it holds, and no finger ends below its (negative) preshape angle
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    std::string yaml = ompl_grasp_test::readFile(ompl_grasp_test::sourcePath("scenes/shape_cylinder.yaml"));
+    yaml.replace(yaml.find("dimensions: [0.12, 0.03]"), 24, "dimensions: [0.12, 0.06]");
+    const std::string path = (ompl_grasp_test::processTempDir("ompl_grasp_test") / "wide_can.yaml").string();
+    std::ofstream(path) << yaml;
+    GraspProblem::Config cfg;
+    cfg.robot = ompl_grasp_test::robotUrdf();
+    cfg.scene = path;
+    ompl::RNG::setSeed(1);
+    GraspProblem problem(cfg);
+    problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+    ASSERT_EQ(problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(5000)),
+              ompl::base::PlannerStatus::EXACT_SOLUTION);
+    const GraspResult g = problem.graspResult();
+    ASSERT_TRUE(g.valid) << g.reason;
+    EXPECT_GT(g.fingerOpening, 0.0);
+    const RobotModel &model = *problem.robotModel();
+    const PhysicsResult r = validateGraspPhysics(model, problem.scene().objects, problem.config().target,
+                                                 g.preGraspState, g.graspState, g.preshape, g.handJoints);
+    EXPECT_TRUE(r.pass) << r.reason;
+    for (const char *j : {"bh_j12", "bh_j22", "bh_j32"})
+    {
+        const int k = model.handJointIndex(j);
+        EXPECT_NEAR(g.preshape[k], -g.fingerOpening, 1e-12) << j;
+        EXPECT_GE(r.closedHand[k], g.preshape[k] - 1e-9) << j;
+    }
 }

@@ -27,6 +27,7 @@ namespace ompl_grasp
         ArmVector preGraspState = ArmVector::Zero();
         Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
         double spread = 0.0;
+        double fingerOpening = 0.0;      ///< rad the preshape opens the fingers beyond the travel hand (wide target)
         Eigen::VectorXd preshape;        ///< open hand vector
         Eigen::VectorXd handJoints;      ///< closed hand vector
         std::vector<Contact> contacts;   ///< world frame
