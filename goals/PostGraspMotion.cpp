@@ -197,11 +197,33 @@ namespace ompl_grasp
         const Eigen::Isometry3d X_WG0 = framePose(robot, model.graspFrame());
         const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
 
+        // free height (m, up to liftClearance) above the grasp frame at X_end (arm at q_end, \a height over the grasp):
+        // a lift or a raise ends liftClearance below what is above it (in a cupboard the full lift or raise may
+        // otherwise end just under the top board, where the simulated object, a few mm off its planned pose, touches)
+        auto freeAbove = [&](const Eigen::Isometry3d &X_end, const ArmVector &q_end, double height) {
+            if (!(options.liftClearance > 0.0))
+                return 0.0;
+            std::vector<ArmVector> probe{q_end};
+            std::vector<double> ph{height};
+            return w.walk(X_end, up, options.liftClearance, height, 1.0, probe, ph);
+        };
+
         // lift: as high as is free, at most liftHeight, keeping liftClearance below what stopped it
         std::vector<ArmVector> chain{qGrasp};
         std::vector<double> heights{0.0};
-        const double reached = w.walk(X_WG0, up, options.liftHeight, 0.0, 1.0, chain, heights);
-        const bool fullLift = reached >= options.liftHeight - 1e-9;
+        double reached = w.walk(X_WG0, up, options.liftHeight, 0.0, 1.0, chain, heights);
+        bool fullLift = reached >= options.liftHeight - 1e-9;
+        if (fullLift)
+        {
+            Eigen::Isometry3d X_top = X_WG0;
+            X_top.translation() += up * options.liftHeight;
+            const double above = freeAbove(X_top, chain.back(), options.liftHeight);
+            if (above < options.liftClearance - 1e-9)
+            {
+                fullLift = false;
+                reached = options.liftHeight + above;
+            }
+        }
         double lift = fullLift ? options.liftHeight : reached - options.liftClearance;
         if (!fullLift)
             while (chain.size() > 1 && heights.back() > lift + 1e-9)
@@ -243,6 +265,9 @@ namespace ompl_grasp
         std::vector<ArmVector> back{chain.back()};
         std::vector<double> travelled{0.0};
         std::string raiseBlocked;
+        auto clearAbove = [&](const Eigen::Isometry3d &X_end, const ArmVector &q_end, double height) {
+            return freeAbove(X_end, q_end, height) >= options.liftClearance - 1e-9;
+        };
         for (double s = 0.0; s < options.maxRetreat - 1e-9;)
         {
             const double target = std::min(options.maxRetreat, s + options.retreatStep);
@@ -278,7 +303,9 @@ namespace ompl_grasp
             std::vector<ArmVector> rise{back.back()};
             std::vector<double> rh{lift};
             const double up2 = w.walk(X_r, up, raiseLength, lift, 1.0, rise, rh);  // rh: distances, >= lift anyway
-            if (up2 >= raiseLength - 1e-9)
+            Eigen::Isometry3d X_top = X_r;
+            X_top.translation() += up * raiseLength;
+            if (up2 >= raiseLength - 1e-9 && clearAbove(X_top, rise.back(), lift + raiseLength))
             {
                 // the first free raise grazes what blocked the one before: retreat raiseClearance further when that
                 // and the raise from there are free too (the simulated object sits a few mm off the planned pose)
@@ -295,7 +322,10 @@ namespace ompl_grasp
                     if (w.walk(X_r, d, extra, lift, 0.0, part, local) >= extra - 1e-9 && raise2 > 1e-9)
                     {
                         rise2.push_back(part.back());
-                        if (w.walk(X_e, up, raise2, lift, 1.0, rise2, rh2) >= raise2 - 1e-9)
+                        Eigen::Isometry3d X_top2 = X_e;
+                        X_top2.translation() += up * raise2;
+                        if (w.walk(X_e, up, raise2, lift, 1.0, rise2, rh2) >= raise2 - 1e-9 &&
+                            clearAbove(X_top2, rise2.back(), lift + raise2))
                         {
                             for (std::size_t k = 1; k < part.size(); ++k)
                                 back.push_back(part[k]);

@@ -193,3 +193,35 @@ TEST(AttachedObject, CollisionsOfTheHeldObjectAreReportedAsSuch)
         << report.describe(*held.scene);
     EXPECT_ERROR_MATCHES(attachObject(*held.scene, cd, 99, 0, g.q, g.handClosed), "attachObject: object index 99");
 }
+
+TEST(PostGraspMotion, ARaiseEndsLiftClearanceBelowTheBoardAbove)
+{
+    // the board's underside exactly liftHeight (0.1 m) above the can's top: a raise to the full height inside the
+    // shelf would end touching it, so the motion either ends outside the shelf or 1 cm (liftClearance) below it
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    int planned = 0;
+    for (int seed = 1; seed <= 4; ++seed)
+    {
+        ompl::RNG::setSeed(seed);
+        GraspProblem::Config cfg = shelfConfig(0.10);
+        cfg.scene = ompl_grasp_test::shelfScene(0.10, 0.6);
+        GraspProblem problem(cfg);
+        Grasp g;
+        bool found = false;
+        for (int i = 0; i < 50 && !found; ++i)
+            found = problem.goalRegion()->findGrasp(g);
+        if (!found)
+            continue;
+        const Held held = attachAt(problem, g);
+        PostGraspMotion m;
+        ASSERT_TRUE(plan(problem, held, g, m)) << m.reason;
+        ++planned;
+        const Eigen::Vector3d end = denseCheck(held, g, m);  // the can's centre
+        const double boardUnderside = 1.16 + 0.10, canTop = end.z() + 0.07;
+        const bool outside = end.x() < 0.4 - 0.03;
+        EXPECT_TRUE(outside || canTop <= boardUnderside - PostGraspOptions().liftClearance + 1e-6)
+            << "seed " << seed << ": can at " << end.transpose() << ", its top " << boardUnderside - canTop
+            << " m below the board";
+    }
+    EXPECT_GE(planned, 2);
+}
