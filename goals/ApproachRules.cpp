@@ -61,11 +61,17 @@ namespace ompl_grasp
 
         /* The share (m) of one of \a jitters kinds of jitter that move the open spread-0 fingers across an object of
            \a width (offset across, tilt, roll) in the gap each finger has beyond ApproachOptions::fingerClearance on
-           both sides of it. Negative when the object is too wide for the fingers to pass it with that clearance:
-           then the first finger that touches it ends the slide, and the jitter is not limited. */
+           both sides of it; 0 when the object leaves less than that clearance but at least kStraddleGap (it is
+           approached along the rule's nominal frame: with the full jitter a finger usually landed on it,
+           bench/size_sweep). Negative when the object leaves less than kStraddleGap: then the first finger that
+           touches it ends the slide, and the jitter is not limited. */
         double jitterBudget(double width, int jitters, const ApproachOptions &o)
         {
-            return (0.5 * (o.hand->aperture - width) - o.fingerClearance) / jitters;
+            // below 1 mm (the IK tolerance) per side the straddling fingers graze the object between the checked
+            // states of the joint-space approach
+            constexpr double kStraddleGap = 1e-3;
+            const double b = (0.5 * (o.hand->aperture - width) - o.fingerClearance) / jitters;
+            return b < 0.0 && width <= o.hand->aperture - 2.0 * kStraddleGap ? 0.0 : b;
         }
 
         /* Largest offset across the closing direction (G x) of a target point on an object of \a width, one of

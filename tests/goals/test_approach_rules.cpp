@@ -891,7 +891,11 @@ TEST(ApproachRulesSizes, JitterShrinksWithTheClearance)
         const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * c.X_OG.linear().col(2);
         EXPECT_NEAR(target.x(), 0.0, 1e-9) << "no offset across the 'w' side";
     }
-    // wider than that (up to the aperture) the fingers cannot pass with the clearance: the full jitter again
+    // wider, leaving 1-3 mm per side: approached exactly too (the full jitter landed a finger on it)
+    EXPECT_GT(sideSamples(0.5 * hand.aperture - 0.002, tilt, roll), 1000);
+    EXPECT_LT(tilt, 1e-9);
+    EXPECT_LT(roll, 1e-6);
+    // within 1 mm of the aperture the straddling fingers would graze it: the full jitter again
     EXPECT_GT(sideSamples(0.5 * hand.aperture - 1e-4, tilt, roll), 1000);
     EXPECT_GT(tilt, 0.9 * o.maxTilt);
 }

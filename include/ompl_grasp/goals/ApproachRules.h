@@ -50,8 +50,9 @@ namespace ompl_grasp
         across, the tilt and the roll on box faces and the ellipsoid's axes; the tilt and the roll on the sides of
         solids of revolution and the ellipsoid's normals; the offset and the tilt on a cap pinch (any roll); the
         tilt alone for the ball. So the open fingers pass the object on both sides however close its width is to
-        hand.aperture - 2 fingerClearance. A wider object (up to hand.aperture) keeps the full jitter: the first
-        finger that touches it ends the slide, the fingertips near its widest section.
+        hand.aperture - 2 fingerClearance. A wider object that leaves at least 1 mm per side (the IK tolerance) gets
+        none of these (it is approached along the rule's nominal frame); a still wider one keeps the full jitter: the
+        first finger that touches it ends the slide, the fingertips near its widest section.
         The origin of G is then placed \a standoff metres before the target point along the tilted G z. */
     struct ApproachOptions
     {
