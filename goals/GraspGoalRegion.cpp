@@ -65,9 +65,7 @@ namespace ompl_grasp
         /* GraspGoalOptions::fingerOpening < 0: no opening when the target's narrowest pinch fits between the travel
            hand's (\a straight) fingers; else the smallest opening (bisection to 0.005 rad) whose
            aperture (the gap between the opened distal links, BarrettHand::openGeometry()) leaves fingerClearance +
-           openingMargin beside the widest pinch that the hand's largest opening (HandDescription::maxOpening) fits.
-           (Measured in MuJoCo, bench/size_sweep: sizing the gap at the depth of the object's half width instead,
-           which opens the fingers further, held fewer of the 0.08-0.13 m objects.) */
+           openingMargin beside the widest pinch that the hand's largest opening (HandDescription::maxOpening) fits. */
         Opening automaticOpening(const GraspGoalOptions &o, const HandGeometry &straight, const CollisionScenePtr &scene,
                                  int target, const GraspTarget &gt)
         {
