@@ -95,6 +95,7 @@ class PlanResult:
             "form_closure_margin": d["form_closure_margin"],
             "internal_force_margin": d["internal_force_margin"],
             "spread": d["spread"],
+            "finger_opening": d.get("finger_opening", 0.0),
             "X_WG": {"position": _np.asarray(d["X_WG"]["position"], dtype=float),
                      "quaternion_xyzw": _np.asarray(d["X_WG"]["quaternion_xyzw"], dtype=float)},
             "hand_joints": dict(d["hand_joints"]),

@@ -25,6 +25,7 @@ def test_plan_result_fields():
     assert np.allclose(np.linalg.norm(g["contacts"]["normal"], axis=1), 1.0)
     assert g["contacts"]["mu"].shape == (k,)
     assert g["quality"] > 0 and g["force_closure"] is True
+    assert g["finger_opening"] == 0.0  # the 0.06 m can fits the straight fingers
     assert set(g["hand_joints"]) == set(r.hand_joint_names) == set(g["hand_joint_names"])
     assert g["X_WG"]["position"].shape == (3,) and g["X_WG"]["quaternion_xyzw"].shape == (4,)
     assert r.grasp_state.shape == (7,) and r.pre_grasp_state.shape == (7,)
