@@ -121,6 +121,22 @@ PY
 expect 2 "Config::start: expected 6 values, got 7 \(robot 'ur5e' has 6 arm joints\)" \
   "${ur[@]}" --start 0 0 0 0 0 0 0
 
+# a ball wider than the straight fingers' gap (0.14 m): planned with opened fingers (JSON finger_opening), the
+# trajectory opens them at the pre-grasp (hand values below the travel hand's 0) and is certified
+sed 's/type: cylinder/type: sphere/; s/dimensions: \[0.12, 0.03\]/dimensions: [0.07]/' \
+  "$src/scenes/shape_cylinder.yaml" > "$work/wide_ball.yaml"
+expect 0 "success: yes" --robot "$robot" --scene "$work/wide_ball.yaml" --planner BiGraspRRT --time 5 --seed 1 \
+  --json "$work/wide.json" --trajectory "$work/wide.csv"
+"$py" - "$work/wide.json" "$work/wide.csv" <<'PY' || fail "wide ball JSON / CSV"
+import csv, json, sys
+j = json.load(open(sys.argv[1]))
+assert 0.3 < j["finger_opening"] <= 0.8, j["finger_opening"]
+assert abs(j["preshape"]["bh_j12"] + j["finger_opening"]) < 1e-9, j["preshape"]
+assert j["certified"] is True, j.get("certify_note")
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert float(rows[0]["bh_j12"]) == 0.0 and min(float(r["bh_j12"]) for r in rows) < -0.3
+PY
+
 # physics validation (MuJoCo lift and shake): JSON block, summary line, exit 0 on pass / 3 on failure
 phys=(--robot "$robot" --scene "$src/scenes/shape_cylinder.yaml" --planner BiGraspRRT --time 5 --seed 1
       --validate-physics)
