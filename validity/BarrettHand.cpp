@@ -38,7 +38,7 @@ namespace ompl_grasp
         opening_ = std::min(opening, hand.maxOpening);
     }
 
-    Eigen::VectorXd BarrettHand::preshape(double spread) const
+    Eigen::VectorXd BarrettHand::openHand(double spread, double opening) const
     {
         const RobotModel &model = *scene_->robot();
         Eigen::VectorXd q = model.openHand();
@@ -46,22 +46,21 @@ namespace ompl_grasp
         q[spreadIndex_] = std::min(std::max(spread, sj.lower), sj.upper);
         for (const Finger &f : fingers_)
         {
-            q[f.proximalIndex] = std::max(q[f.proximalIndex] - opening_, model.joints()[f.proximalJoint].lower);
-            q[f.distalIndex] =
-                std::max(q[f.distalIndex] - opening_ * f.distalRatio, model.joints()[f.distalJoint].lower);
+            q[f.proximalIndex] = std::max(q[f.proximalIndex] - opening, model.joints()[f.proximalJoint].lower);
+            q[f.distalIndex] = std::max(q[f.distalIndex] - opening * f.distalRatio, model.joints()[f.distalJoint].lower);
         }
         model.applyMimic(q);
         return q;
     }
 
+    Eigen::VectorXd BarrettHand::preshape(double spread) const
+    {
+        return openHand(spread, opening_);
+    }
 
     Eigen::VectorXd BarrettHand::travelHand() const
     {
-        Eigen::VectorXd q = scene_->robot()->openHand();
-        const RobotJoint &sj = scene_->robot()->joints()[scene_->robot()->handJoints()[spreadIndex_]];
-        q[spreadIndex_] = std::min(std::max(0.0, sj.lower), sj.upper);
-        scene_->robot()->applyMimic(q);
-        return q;
+        return openHand(0.0, 0.0);
     }
 
     std::array<Eigen::Vector3d, 3> BarrettHand::knuckles_G(double spread) const

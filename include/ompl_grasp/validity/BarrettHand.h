@@ -80,6 +80,8 @@ namespace ompl_grasp
             double distalRatio = 1.0 / 3.0;               ///< distal rate per proximal rate before breakaway
         };
 
+        /** The open hand at \a spread with the fingers opened by \a opening (rad). */
+        Eigen::VectorXd openHand(double spread, double opening) const;
         void placeFinger(const Finger &f, const Eigen::VectorXd &qHand, HandCloseData &data) const;
         void placeGeoms(const std::vector<int> &geoms, CollisionData &data) const;
 
