@@ -98,8 +98,10 @@ set(OMPL_GRASP_SOURCES
   validity/MultiFingerHand.cpp
   validity/GraspScorer.cpp
   validity/GraspValidityChecker.cpp
+  goals/ConvexPolyhedron.cpp
   goals/Primitive.cpp
   goals/ApproachRules.cpp
+  goals/PolyhedronApproachRules.cpp
   goals/GraspTarget.cpp
   goals/GraspGoalRegion.cpp
   goals/GraspGoalSlide.cpp

@@ -52,6 +52,7 @@ install(TARGETS ompl_grasp_plan ompl_grasp_benchmark ompl_grasp_abstract ompl_gr
 
 # Short examples: one per primitive shape, a mesh object, and adding GraspGoalRegion to an existing SimpleSetup.
 foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone shape_truncated_cone
+                shape_convex_polyhedron
                 mesh_object embed_in_existing_app)
   add_executable(example_${example} ${example}.cpp)
   target_link_libraries(example_${example} PRIVATE ompl_grasp::ompl_grasp)

@@ -93,8 +93,8 @@ namespace
         return os.str();
     }
 
-    /** A scene YAML collision object (scenes/README.md) holding the primitive parts; polyhedra are listed as a
-        comment (the scene format has no polyhedron primitive). */
+    /** A scene YAML collision object (scenes/README.md) holding the parts (a polyhedron as type convex_polyhedron,
+        its vertices in the file's frame). */
     std::string sceneSnippet(const Abstraction &a, const std::string &source)
     {
         std::ostringstream os;
@@ -108,7 +108,10 @@ namespace
         {
             if (p.convexPolyhedron)
             {
-                os << "    # a convex polyhedron of " << p.vertices.size() << " vertices (not expressible here)\n";
+                os << "    - type: convex_polyhedron\n      vertices:\n";
+                for (const Eigen::Vector3d &v : p.vertices)
+                    os << "        - [" << v.x() << ", " << v.y() << ", " << v.z() << "]\n";
+                poses << "    - position: [0, 0, 0]\n      orientation: [0, 0, 0, 1]\n";
                 continue;
             }
             os << "    - type: " << shapeTypeName(p.shape.type) << "\n      dimensions: [";

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "ompl_grasp/Error.h"
+#include "ApproachRulesInternal.h"
 
 namespace ompl_grasp
 {
@@ -13,17 +14,6 @@ namespace ompl_grasp
     {
         constexpr double kPi = 3.14159265358979323846;
         constexpr double kTwoPi = 2.0 * kPi;
-
-        /* Rotation with columns (x, y, z): z given (unit), x = xHint made orthogonal to z, y = z cross x. */
-        Eigen::Matrix3d frameFromZX(const Eigen::Vector3d &z, const Eigen::Vector3d &xHint)
-        {
-            const Eigen::Vector3d x = (xHint - xHint.dot(z) * z).normalized();
-            Eigen::Matrix3d R;
-            R.col(0) = x;
-            R.col(1) = z.cross(x);
-            R.col(2) = z;
-            return R;
-        }
 
         /* The coordinate axis least aligned with d (lowest index on ties): never parallel to d. */
         Eigen::Vector3d leastAlignedAxis(const Eigen::Vector3d &d)
@@ -35,51 +25,11 @@ namespace ompl_grasp
             return Eigen::Vector3d::Unit(best);
         }
 
-        /* Unit directions of the 3x3x3 lattice: faces (one non-zero coordinate), edges (two), corners (three). */
-        std::vector<Eigen::Vector3d> directionSet(int count)
-        {
-            std::vector<Eigen::Vector3d> dirs;
-            for (int nonZero = 1; nonZero <= 3; ++nonZero)
-            {
-                if ((nonZero == 2 && count < 26) || (nonZero == 3 && count < 14))
-                    continue;
-                for (int i = -1; i <= 1; ++i)
-                    for (int j = -1; j <= 1; ++j)
-                        for (int k = -1; k <= 1; ++k)
-                            if ((i != 0) + (j != 0) + (k != 0) == nonZero)
-                                dirs.push_back(Eigen::Vector3d(i, j, k).normalized());
-            }
-            return dirs;
-        }
-
         /* The axis (other than \a axis) with the smaller semi-axis (lower index on ties). */
         int shorterOtherAxis(const Eigen::Vector3d &semiAxes, int axis)
         {
             const int j = std::min((axis + 1) % 3, (axis + 2) % 3), k = std::max((axis + 1) % 3, (axis + 2) % 3);
             return semiAxes[k] < semiAxes[j] ? k : j;
-        }
-
-        /* The share (m) of one of \a jitters kinds of jitter that move the open spread-0 fingers across an object of
-           \a width (offset across, tilt, roll) in the gap each finger has beyond ApproachOptions::fingerClearance on
-           both sides of it; 0 when the object leaves less than that clearance but at least kStraddleGap (it is
-           approached along the rule's nominal frame: with the full jitter a finger usually landed on it,
-           bench/size_sweep). Negative when the object leaves less than kStraddleGap: then the first finger that
-           touches it ends the slide, and the jitter is not limited. */
-        double jitterBudget(double width, int jitters, const ApproachOptions &o)
-        {
-            // below 1 mm (the IK tolerance) per side the straddling fingers graze the object between the checked
-            // states of the joint-space approach
-            constexpr double kStraddleGap = 1e-3;
-            const double b = (0.5 * (o.hand->aperture - width) - o.fingerClearance) / jitters;
-            return b < 0.0 && width <= o.hand->aperture - 2.0 * kStraddleGap ? 0.0 : b;
-        }
-
-        /* Largest offset across the closing direction (G x) of a target point on an object of \a width, one of
-           \a jitters kinds. */
-        double acrossOffsetLimit(double width, int jitters, const ApproachOptions &o)
-        {
-            const double b = jitterBudget(width, jitters, o);
-            return b >= 0.0 ? std::min(o.maxSurfaceOffset, b) : o.maxSurfaceOffset;
         }
 
         void checkFinite(const char *field, double value, double lower, bool lowerInclusive)
@@ -90,79 +40,13 @@ namespace ompl_grasp
         }
     }  // namespace
 
+    using detail::acrossOffsetLimit;
+    using detail::directionSet;
+    using detail::frameFromZX;
+    using detail::jitterBudget;
+
     namespace detail
     {
-        /** \brief Target point p_OT on the surface and orientation R_OG of the grasp frame before jitter, and what the
-            open spread-0 fingers straddle there (for the jitter limits, see ApproachRules::sample()). */
-        struct NominalFrame
-        {
-            Eigen::Vector3d p_OT;
-            Eigen::Matrix3d R_OG;
-            /** Width (m) of the object across G x between the fingers; <= 0: nothing straddled (circle preshape). */
-            double width{0.0};
-            /** Depth (m) along G z from the target point to where the object is widest: a tilt by a shifts the fingers
-                by about lever sin(a) against it. */
-            double lever{0.0};
-            /** Extent (m) of the object along G y at the target (infinity: longer than the fingers' band), which a roll
-                about G z turns into the closing direction; 0: a roll does not change the width (a ball, a cap). */
-            double rollSpan{0.0};
-            /** Kinds of jitter (1-3) that share the gap: the tilt, the roll unless rollSpan is 0, the offset across
-                where the rule has one. */
-            int jitters{1};
-        };
-
-        /** \brief One approach rule: a deterministic base set and a sampler of its continuous parameters. */
-        class ApproachRule
-        {
-        public:
-            ApproachRule(std::string name, double weight, double spread, bool anyRoll)
-              : name_(std::move(name)), weight_(weight), spread_(spread), anyRoll_(anyRoll)
-            {
-            }
-            virtual ~ApproachRule() = default;
-
-            /** \brief Draw a nominal frame (only called on feasible rules). */
-            virtual void sample(ompl::RNG &rng, NominalFrame &frame) const = 0;
-
-            const std::vector<NominalFrame> &baseFrames() const
-            {
-                return base_;
-            }
-            bool feasible() const
-            {
-                return !base_.empty();
-            }
-            const std::string &name() const
-            {
-                return name_;
-            }
-            double defaultWeight() const
-            {
-                return weight_;
-            }
-            double spread() const
-            {
-                return spread_;
-            }
-            bool anyRoll() const
-            {
-                return anyRoll_;
-            }
-
-        protected:
-            static bool flip(ompl::RNG &rng)
-            {
-                return rng.uniform01() < 0.5;
-            }
-
-            std::vector<NominalFrame> base_;
-
-        private:
-            std::string name_;
-            double weight_, spread_;
-            bool anyRoll_;
-        };
-
         /** \brief Through the centre of a sphere of radius r; with separation s > 0, the two hemispheres of a
             capsule end centred at (0, 0, +-s), each for the directions pointing out of it. */
         class SphereDirectionsRule final : public ApproachRule
@@ -667,6 +551,14 @@ namespace ompl_grasp
                                                                1.0, pinchOffset, w <= aperture, spread::twoOpposingOne,
                                                                w, lever));
                 }
+                break;
+            }
+            case ShapeType::ConvexPolyhedron:
+            {
+                auto polyhedron = std::dynamic_pointer_cast<const ConvexPolyhedronPrimitive>(primitive_);
+                if (!polyhedron)
+                    throwError("ApproachRules: convex polyhedron primitive is not a ConvexPolyhedronPrimitive");
+                addPolyhedronRules(rules_, polyhedron, o, aperture, circleAperture);
                 break;
             }
         }

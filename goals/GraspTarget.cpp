@@ -36,6 +36,34 @@ namespace ompl_grasp
             return u;
         }
 
+        /** At most about 300 of \a vertices spanning their hull: the extreme one along each of 300 directions spread
+            evenly over the sphere (a Fibonacci lattice); all of them when there are few. The hull of the result lies
+            inside theirs, within a few percent of its size. */
+        std::vector<Eigen::Vector3d> coarseHull(const std::vector<Eigen::Vector3d> &vertices)
+        {
+            constexpr int kDirections = 300;
+            if (vertices.size() <= static_cast<std::size_t>(kDirections))
+                return vertices;
+            std::vector<std::size_t> picked;
+            const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+            for (int k = 0; k < kDirections; ++k)
+            {
+                const double z = 1.0 - (2.0 * k + 1.0) / kDirections, r = std::sqrt(std::max(0.0, 1.0 - z * z));
+                const Eigen::Vector3d d(r * std::cos(golden * k), r * std::sin(golden * k), z);
+                std::size_t best = 0;
+                for (std::size_t i = 1; i < vertices.size(); ++i)
+                    if (d.dot(vertices[i]) > d.dot(vertices[best]))
+                        best = i;
+                picked.push_back(best);
+            }
+            std::sort(picked.begin(), picked.end());
+            picked.erase(std::unique(picked.begin(), picked.end()), picked.end());
+            std::vector<Eigen::Vector3d> out;
+            for (std::size_t i : picked)
+                out.push_back(vertices[i]);
+            return out;
+        }
+
         /** Whether every edge of \a mesh is shared by exactly two triangles (a closed surface). */
         bool isClosed(const TriangleMesh &mesh)
         {
@@ -80,11 +108,6 @@ namespace ompl_grasp
             if (isClosed(mesh) && std::abs(volume) > 1e-6 * ext.prod())
                 return o + vc / volume;
             return o + ac / area;
-        }
-
-        std::string describeSpec(const ShapeSpec &s)
-        {
-            return Primitive::create(s)->describe();
         }
     }  // namespace
 
@@ -154,15 +177,12 @@ namespace ompl_grasp
             }
             else
             {
-                // a part no primitive fits: approached as its best box (the hand still closes on the real surface)
-                const std::vector<PrimitiveFitResult> &c = part.candidates.empty() ? ab.candidates : part.candidates;
-                if (c.empty())
-                    throwError(who, ": target '", object.id, "': abstraction part ", k, " has no box fit");
-                const PrimitiveFitResult &box = c[static_cast<std::size_t>(ShapeType::Box)];
-                ap.primitive = Primitive::create(box.shape);
-                ap.X_WP = X_WM * box.X_OP;
-                src << " (hull; box fit)";
-                desc << (k ? ";" : "") << " hull approached as " << describeSpec(box.shape);
+                // a part no primitive fits: approached as its hull (coarsened: the rules need its shape, the hand
+                // closes on the real surface)
+                ap.primitive = std::make_shared<ConvexPolyhedronPrimitive>(coarseHull(part.vertices));
+                ap.X_WP = X_WM;
+                src << " (convex polyhedron)";
+                desc << (k ? ";" : "") << " " << ap.primitive->describe();
             }
             ap.source = src.str();
             t->parts_.push_back(std::move(ap));

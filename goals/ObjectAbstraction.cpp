@@ -245,6 +245,9 @@ namespace ompl_grasp
             {
                 part.convexPolyhedron = true;
                 part.vertices = node.hull.vertices;
+                part.shape.type = ShapeType::ConvexPolyhedron;
+                part.shape.dimensions.clear();
+                part.shape.vertices = node.hull.vertices;
             }
             part.fitRms = node.rms;
             part.fitP95 = node.p95;

@@ -263,6 +263,8 @@ namespace ompl_grasp
                 return std::make_shared<ConePrimitive>(d[0], d[1]);
             case ShapeType::TruncatedCone:
                 return std::make_shared<TruncatedConePrimitive>(d[0], d[1], d[2]);
+            case ShapeType::ConvexPolyhedron:
+                return std::make_shared<ConvexPolyhedronPrimitive>(spec.vertices);
         }
         throwError("Primitive::create: unknown shape type ", static_cast<int>(spec.type));
     }

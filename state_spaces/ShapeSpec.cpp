@@ -19,8 +19,46 @@ namespace ompl_grasp
             {ShapeType::Box, "box", 3},           {ShapeType::Sphere, "sphere", 1},
             {ShapeType::Cylinder, "cylinder", 2}, {ShapeType::Cone, "cone", 2},
             {ShapeType::Ellipsoid, "ellipsoid", 3}, {ShapeType::Capsule, "capsule", 2},
-            {ShapeType::TruncatedCone, "truncated_cone", 3},
+            {ShapeType::TruncatedCone, "truncated_cone", 3}, {ShapeType::ConvexPolyhedron, "convex_polyhedron", 0},
         };
+
+        /* Throws unless the vertices of a convex polyhedron spec span a volume (4 affinely independent points,
+           relative to the spread of the points). */
+        void validateVertices(const std::vector<Eigen::Vector3d> &v, const std::string &context)
+        {
+            if (v.size() < 4 || v.size() > kMaxPolyhedronVertices)
+                throwError(context, ": convex_polyhedron needs 4 to ", kMaxPolyhedronVertices, " vertices, got ",
+                           v.size());
+            for (std::size_t i = 0; i < v.size(); ++i)
+                if (!v[i].allFinite())
+                    throwError(context, ": convex_polyhedron vertex [", i, "] is not finite");
+            // the farthest point from v[0], then the farthest from that line, then from that plane
+            std::size_t a = 0;
+            for (std::size_t i = 1; i < v.size(); ++i)
+                if ((v[i] - v[0]).squaredNorm() > (v[a] - v[0]).squaredNorm())
+                    a = i;
+            const Eigen::Vector3d e = v[a] - v[0];
+            const double size = e.norm();
+            if (!(size > 0.0))
+                throwError(context, ": convex_polyhedron vertices are all the same point");
+            const Eigen::Vector3d u = e / size;
+            std::size_t b = 0;
+            double offLine = 0.0;
+            for (std::size_t i = 0; i < v.size(); ++i)
+            {
+                const double d = (v[i] - v[0]).cross(u).norm();
+                if (d > offLine)
+                    offLine = d, b = i;
+            }
+            if (offLine <= 1e-9 * size)
+                throwError(context, ": convex_polyhedron vertices are collinear (they span no volume)");
+            const Eigen::Vector3d n = u.cross(v[b] - v[0]).normalized();
+            double depth = 0.0;
+            for (const Eigen::Vector3d &p : v)
+                depth = std::max(depth, std::abs(n.dot(p - v[0])));
+            if (depth <= 1e-9 * size)
+                throwError(context, ": convex_polyhedron vertices are coplanar (they span no volume)");
+        }
 
         const ShapeInfo &info(ShapeType type)
         {
@@ -55,6 +93,16 @@ namespace ompl_grasp
     void ShapeSpec::validate(const std::string &context) const
     {
         const std::size_t expected = shapeDimensionCount(type);
+        if (type == ShapeType::ConvexPolyhedron)
+        {
+            if (!dimensions.empty())
+                throwError(context, ": convex_polyhedron takes vertices, not dimensions (got ", dimensions.size(),
+                           ")");
+            validateVertices(vertices, context);
+            return;
+        }
+        if (!vertices.empty())
+            throwError(context, ": ", shapeTypeName(type), " takes dimensions, not vertices");
         if (dimensions.size() != expected)
             throwError(context, ": ", shapeTypeName(type), " expects ", expected, " dimensions, got ",
                        dimensions.size());
@@ -87,6 +135,13 @@ namespace ompl_grasp
                 return 0.5 * d[0] + d[1];
             case ShapeType::TruncatedCone:
                 return std::hypot(0.5 * d[0], std::max(d[1], d[2]));
+            case ShapeType::ConvexPolyhedron:
+            {
+                double r = 0.0;
+                for (const Eigen::Vector3d &v : shape.vertices)
+                    r = std::max(r, v.norm());
+                return r;
+            }
         }
         return 0.0;
     }
@@ -112,6 +167,13 @@ namespace ompl_grasp
             {
                 const double r = std::max(d[1], d[2]);
                 return Eigen::Vector3d(r, r, 0.5 * d[0]);
+            }
+            case ShapeType::ConvexPolyhedron:
+            {
+                Eigen::Vector3d e = Eigen::Vector3d::Zero();
+                for (const Eigen::Vector3d &v : shape.vertices)
+                    e = e.cwiseMax(v.cwiseAbs());
+                return e;
             }
         }
         return Eigen::Vector3d::Constant(boundingRadius(shape));

@@ -46,7 +46,8 @@ else()
     goals/test_approach_rules.cpp
     goals/test_goal_region.cpp
     goals/test_post_grasp.cpp
-    goals/test_object_abstraction.cpp)
+    goals/test_object_abstraction.cpp
+    goals/test_polyhedron_rules.cpp)
   ompl_grasp_add_test(test_ompl_plugins
     ompl_plugins/test_time_parameterization.cpp
     ompl_plugins/test_time_optimal.cpp
@@ -55,6 +56,7 @@ else()
     ompl_plugins/test_problem_start.cpp
     ompl_plugins/test_mesh_planning.cpp
     ompl_plugins/test_mesh_targets.cpp
+    ompl_plugins/test_polyhedron_targets.cpp
     ompl_plugins/test_robots.cpp
     ompl_plugins/test_interception.cpp)
 endif()
@@ -109,7 +111,7 @@ if(TARGET ompl_grasp_tools)
   set_tests_properties(examples_plan_cli examples_benchmark_log examples_abstract_cli examples_conveyor_cli
     PROPERTIES TIMEOUT 600)
   foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone
-                  shape_truncated_cone mesh_object embed_in_existing_app)
+                  shape_truncated_cone shape_convex_polyhedron mesh_object embed_in_existing_app)
     add_test(NAME example_${example} COMMAND example_${example} ${PROJECT_SOURCE_DIR})
     set_tests_properties(example_${example} PROPERTIES TIMEOUT 120)
   endforeach()

@@ -19,6 +19,10 @@ namespace ompl_grasp_test
         "shape_cylinder",           "shape_capsule",          "shape_cone",
         "shape_truncated_cone"};
 
+    /** The convex-polyhedron scenes (scripts/make_polyhedron_scenes.py), planned by their own tests. */
+    inline const char *const kPolyhedronScenes[] = {"shape_hex_prism", "shape_wedge", "shape_pyramid_frustum",
+                                                    "shape_random_hull"};
+
     /** GraspProblem configuration for the bundled robot and scenes/<scene>.yaml (defaults otherwise). */
     inline ompl_grasp::GraspProblem::Config sceneConfig(const std::string &scene)
     {

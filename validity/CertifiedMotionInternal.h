@@ -65,6 +65,8 @@ namespace ompl_grasp
                 }
                 case ShapeType::Ellipsoid:
                     return n.cwiseProduct(s.e).norm();
+                case ShapeType::ConvexPolyhedron:  // always given by its vertices
+                    break;
             }
             return kInf;
         }

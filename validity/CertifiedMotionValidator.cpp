@@ -54,6 +54,8 @@ namespace ompl_grasp
                     out.r = d[1];
                     out.rTop = d[2];
                     break;
+                case ShapeType::ConvexPolyhedron:  // the vertices of its fcl::Convex, set by the caller
+                    break;
             }
             return out;
         }

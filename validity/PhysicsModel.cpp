@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/validity/Mesh.h"
 #include "PhysicsInternal.h"
 
 namespace ompl_grasp
@@ -94,6 +95,8 @@ namespace ompl_grasp
                         return M_PI * d[1] * d[1] * d[0] + 4.0 / 3.0 * M_PI * d[1] * d[1] * d[1];
                     case ShapeType::TruncatedCone:
                         return M_PI * d[0] / 3.0 * (d[1] * d[1] + d[1] * d[2] + d[2] * d[2]);
+                    case ShapeType::ConvexPolyhedron:
+                        return meshSignedVolume(convexHullMesh(s.vertices, "shapeVolume"));
                 }
                 return 0.0;
             }
@@ -132,6 +135,9 @@ namespace ompl_grasp
                             break;
                         case ShapeType::TruncatedCone:
                             typeAndSize = "type=\"mesh\" mesh=\"" + frustumMesh(d[0], d[1], d[2]) + "\"";
+                            break;
+                        case ShapeType::ConvexPolyhedron:
+                            typeAndSize = "type=\"mesh\" mesh=\"" + pointsMesh(shape.vertices) + "\"";
                             break;
                     }
                     return "<geom name=\"" + xmlEscape(name) + "\" " + typeAndSize + " " + poseAttrs(X) + " " + extra +
@@ -191,6 +197,17 @@ namespace ompl_grasp
                             v << num(r * std::cos(a)) << " " << num(r * std::sin(a)) << " " << num(z) << " ";
                         }
                     }
+                    assets_ += "    <mesh name=\"" + name + "\" vertex=\"" + v.str() + "\"/>\n";
+                    return name;
+                }
+
+                /** A mesh of \a points (MuJoCo takes their convex hull). Returns the mesh name. */
+                std::string pointsMesh(const std::vector<Eigen::Vector3d> &points)
+                {
+                    const std::string name = "mesh" + std::to_string(meshCount_++);
+                    std::ostringstream v;
+                    for (const Eigen::Vector3d &p : points)
+                        v << num(p.x()) << " " << num(p.y()) << " " << num(p.z()) << " ";
                     assets_ += "    <mesh name=\"" + name + "\" vertex=\"" + v.str() + "\"/>\n";
                     return name;
                 }

@@ -17,6 +17,7 @@
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/state_spaces/IkSolver.h"
+#include "ompl_grasp/validity/Mesh.h"
 #include "PhysicsInternal.h"
 
 namespace ompl_grasp
@@ -102,6 +103,27 @@ namespace ompl_grasp
                     for (std::size_t i = 1; i < d.size(); ++i)
                         d[i] += c;
                     break;
+                case ShapeType::ConvexPolyhedron:
+                {
+                    // scaled about the vertices' mean so that every face plane moves out by at least c
+                    const TriangleMesh hull = convexHullMesh(shape.vertices, "inflated");
+                    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+                    for (const Eigen::Vector3d &v : hull.vertices)
+                        mean += v;
+                    mean /= static_cast<double>(hull.vertices.size());
+                    double inradius = std::numeric_limits<double>::infinity();
+                    for (const Eigen::Vector3i &t : hull.triangles)
+                    {
+                        const Eigen::Vector3d &a = hull.vertices[t[0]];
+                        const Eigen::Vector3d n = (hull.vertices[t[1]] - a).cross(hull.vertices[t[2]] - a);
+                        if (n.norm() > 0.0)
+                            inradius = std::min(inradius, n.normalized().dot(a - mean));
+                    }
+                    const double s = 1.0 + c / std::max(inradius, 1e-6);
+                    for (Eigen::Vector3d &v : shape.vertices)
+                        v = mean + s * (v - mean);
+                    break;
+                }
             }
             return shape;
         }

@@ -306,11 +306,33 @@ namespace ompl_grasp
             ScenePrimitive readPrimitive(const YAML::Node &node, const std::string &path) const
             {
                 requireMap(node, path);
-                checkKeys(node, path, {"type", "dimensions"});
+                checkKeys(node, path, {"type", "dimensions", "vertices"});
                 ScenePrimitive primitive;
                 const std::string typeName = readString(node["type"], path + ".type");
                 if (!shapeTypeFromName(typeName, primitive.shape.type))
                     fail(path + ".type", "unknown primitive type '", typeName, "' (known: ", knownShapeNames(), ")");
+                if (primitive.shape.type == ShapeType::ConvexPolyhedron)
+                {
+                    // our extension: the points whose convex hull is the object ([x, y, z] or {x, y, z} each)
+                    const std::string vPath = path + ".vertices";
+                    if (present(node["dimensions"]))
+                        fail(path + ".dimensions", "a convex_polyhedron takes vertices, not dimensions");
+                    const YAML::Node vertices = node["vertices"];
+                    requireSequence(vertices, vPath, "a sequence of [x, y, z] points");
+                    if (vertices.size() > kMaxPolyhedronVertices)
+                        fail(vPath, vertices.size(), " vertices, more than the limit of ", kMaxPolyhedronVertices);
+                    for (std::size_t i = 0; i < vertices.size(); ++i)
+                    {
+                        const std::vector<double> c =
+                            readComponents(vertices[i], indexed(vPath, i), {"x", "y", "z"}, "[x, y, z]");
+                        primitive.shape.vertices.emplace_back(c[0], c[1], c[2]);
+                    }
+                    primitive.shape.validate(source_ + ": " + vPath);
+                    return primitive;
+                }
+                if (present(node["vertices"]))
+                    fail(path + ".vertices", "only a convex_polyhedron takes vertices (a ", typeName,
+                         " takes dimensions)");
                 const std::string dimsPath = path + ".dimensions";
                 primitive.shape.dimensions = readNumbers(node["dimensions"], dimsPath);
                 primitive.shape.validate(source_ + ": " + dimsPath);
@@ -722,8 +744,18 @@ namespace ompl_grasp
             for (const auto &p : object.primitives)
             {
                 out << YAML::BeginMap << YAML::Key << "type" << YAML::Value << shapeTypeName(p.shape.type);
-                out << YAML::Key << "dimensions" << YAML::Value;
-                emitNumbers(out, p.shape.dimensions);
+                if (p.shape.type == ShapeType::ConvexPolyhedron)
+                {
+                    out << YAML::Key << "vertices" << YAML::Value << YAML::BeginSeq;
+                    for (const Eigen::Vector3d &v : p.shape.vertices)
+                        emitNumbers(out, std::vector<double>{v.x(), v.y(), v.z()});
+                    out << YAML::EndSeq;
+                }
+                else
+                {
+                    out << YAML::Key << "dimensions" << YAML::Value;
+                    emitNumbers(out, p.shape.dimensions);
+                }
                 out << YAML::EndMap;
             }
             out << YAML::EndSeq;

@@ -86,6 +86,8 @@ namespace ompl_grasp
                 }
                 return std::make_shared<fcl::Convexd>(vertices, numFaces, faces);
             }
+            case ShapeType::ConvexPolyhedron:
+                return createConvexGeometry(convexHullMesh(shape.vertices, "createCollisionGeometry"));
         }
         throwError("createCollisionGeometry: unknown shape type");
     }

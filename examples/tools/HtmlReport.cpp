@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include <ompl_grasp/Error.h>
+#include <ompl_grasp/validity/Mesh.h>
 
 namespace ompl_grasp
 {
@@ -170,6 +171,20 @@ namespace ompl_grasp
 
             std::string jsonShape(const ShapeSpec &shape)
             {
+                if (shape.type == ShapeType::ConvexPolyhedron)
+                {
+                    // drawn as the triangles of its hull
+                    const TriangleMesh hull = convexHullMesh(shape.vertices, "writeHtmlReport");
+                    std::string out = "\"t\":\"mesh\",\"v\":[";
+                    for (std::size_t i = 0; i < hull.vertices.size(); ++i)
+                        for (int k = 0; k < 3; ++k)
+                            out += (i || k ? "," : "") + jsonNumber(hull.vertices[i][k]);
+                    out += "],\"f\":[";
+                    for (std::size_t i = 0; i < hull.triangles.size(); ++i)
+                        for (int k = 0; k < 3; ++k)
+                            out += (i || k ? "," : "") + std::to_string(hull.triangles[i][k]);
+                    return out + "]";
+                }
                 std::string out = "\"t\":";
                 out += jsonString(shapeTypeName(shape.type));
                 out += ",\"d\":[";
@@ -751,7 +766,8 @@ window.onerror = function (message) {
 
     // a mesh target's abstraction: the primitives its approach rules come from, translucent over the mesh
     D.abstraction.forEach(function (p) {
-        var mesh = new THREE.Mesh(geometryFor(p.t, p.d), material(0x3aa7e8, 0.3));
+        var mesh = new THREE.Mesh(p.t === 'mesh' ? triangleGeometry(p.v, p.f) : geometryFor(p.t, p.d),
+                                  material(0x3aa7e8, 0.3));
         mesh.position.fromArray(p.X.p);
         mesh.quaternion.fromArray(p.X.q);
         mesh.name = D.target + ' (abstraction)';

@@ -76,6 +76,8 @@ namespace ompl_grasp_test
                 s.dimensions = {rb * rng.uniformReal(1.0, 4.0), rb, rb * rng.uniformReal(0.3, 0.7)};
                 break;
             }
+            case ShapeType::ConvexPolyhedron:  // not a fitted category
+                break;
         }
         return s;
     }

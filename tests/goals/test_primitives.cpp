@@ -14,6 +14,7 @@
 
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/goals/Primitive.h"
+#include "../polyhedra.h"
 #include "../test_common.h"
 
 using namespace ompl_grasp;
@@ -27,6 +28,7 @@ namespace
         std::string name;
         ShapeType type;
         std::vector<double> dimensions;
+        std::vector<Eigen::Vector3d> vertices;  ///< convex polyhedra
     };
 
     std::ostream &operator<<(std::ostream &os, const PrimitiveCase &c)
@@ -37,19 +39,25 @@ namespace
     const std::vector<PrimitiveCase> &primitiveCases()
     {
         static const std::vector<PrimitiveCase> cases = {
-            {"sphere", ShapeType::Sphere, {0.05}},
-            {"ellipsoid", ShapeType::Ellipsoid, {0.06, 0.04, 0.03}},
-            {"ellipsoid_oblate", ShapeType::Ellipsoid, {0.05, 0.05, 0.02}},
-            {"ellipsoid_prolate_y", ShapeType::Ellipsoid, {0.03, 0.08, 0.03}},
-            {"box", ShapeType::Box, {0.07, 0.05, 0.12}},
-            {"cube", ShapeType::Box, {0.07, 0.07, 0.07}},
-            {"cylinder_can", ShapeType::Cylinder, {0.12, 0.03}},
-            {"cylinder_disc", ShapeType::Cylinder, {0.01, 0.05}},
-            {"capsule", ShapeType::Capsule, {0.1, 0.03}},
-            {"cone", ShapeType::Cone, {0.1, 0.04}},
-            {"truncated_cone", ShapeType::TruncatedCone, {0.1, 0.04, 0.02}},
-            {"truncated_cone_inverted", ShapeType::TruncatedCone, {0.08, 0.02, 0.05}},
-            {"truncated_cone_apex", ShapeType::TruncatedCone, {0.1, 0.04, 0.0}},
+            {"sphere", ShapeType::Sphere, {0.05}, {}},
+            {"ellipsoid", ShapeType::Ellipsoid, {0.06, 0.04, 0.03}, {}},
+            {"ellipsoid_oblate", ShapeType::Ellipsoid, {0.05, 0.05, 0.02}, {}},
+            {"ellipsoid_prolate_y", ShapeType::Ellipsoid, {0.03, 0.08, 0.03}, {}},
+            {"box", ShapeType::Box, {0.07, 0.05, 0.12}, {}},
+            {"cube", ShapeType::Box, {0.07, 0.07, 0.07}, {}},
+            {"cylinder_can", ShapeType::Cylinder, {0.12, 0.03}, {}},
+            {"cylinder_disc", ShapeType::Cylinder, {0.01, 0.05}, {}},
+            {"capsule", ShapeType::Capsule, {0.1, 0.03}, {}},
+            {"cone", ShapeType::Cone, {0.1, 0.04}, {}},
+            {"truncated_cone", ShapeType::TruncatedCone, {0.1, 0.04, 0.02}, {}},
+            {"truncated_cone_inverted", ShapeType::TruncatedCone, {0.08, 0.02, 0.05}, {}},
+            {"truncated_cone_apex", ShapeType::TruncatedCone, {0.1, 0.04, 0.0}, {}},
+            {"polyhedron_box", ShapeType::ConvexPolyhedron, {}, ompl_grasp_test::boxCorners(0.07, 0.05, 0.12)},
+            {"polyhedron_hex_prism", ShapeType::ConvexPolyhedron, {}, ompl_grasp_test::prismVertices(6, 0.035, 0.12)},
+            {"polyhedron_wedge", ShapeType::ConvexPolyhedron, {}, ompl_grasp_test::wedgeVertices(0.06, 0.1, 0.1)},
+            {"polyhedron_pyramid_frustum", ShapeType::ConvexPolyhedron, {},
+             ompl_grasp_test::frustumVertices(0.07, 0.04, 0.1)},
+            {"polyhedron_random_hull", ShapeType::ConvexPolyhedron, {}, ompl_grasp_test::randomHullPoints(40, 0.05, 3)},
         };
         return cases;
     }
@@ -59,6 +67,7 @@ namespace
         ShapeSpec spec;
         spec.type = c.type;
         spec.dimensions = c.dimensions;
+        spec.vertices = c.vertices;
         return Primitive::create(spec);
     }
 
@@ -125,7 +134,7 @@ namespace
         EXPECT_EQ(p->spec().dimensions, GetParam().dimensions);
         ASSERT_TRUE(p->collisionGeometry() != nullptr);
         const fcl::NODE_TYPE expected[] = {fcl::GEOM_BOX,       fcl::GEOM_SPHERE,  fcl::GEOM_CYLINDER, fcl::GEOM_CONE,
-                                           fcl::GEOM_ELLIPSOID, fcl::GEOM_CAPSULE, fcl::GEOM_CONVEX};
+                                           fcl::GEOM_ELLIPSOID, fcl::GEOM_CAPSULE, fcl::GEOM_CONVEX, fcl::GEOM_CONVEX};
         EXPECT_EQ(p->collisionGeometry()->getNodeType(), expected[static_cast<int>(p->type())]);
         EXPECT_EQ(p->describe().rfind(shapeTypeName(p->type()), 0), 0u) << p->describe();
         EXPECT_GT(p->volume(), 0.0);
@@ -158,8 +167,10 @@ namespace
             const Eigen::Vector3d &x = points[i], &n = normals[i];
             EXPECT_LT(p->signedDistance(x - 1e-6 * n), 0.0);
             EXPECT_GT(p->signedDistance(x + 1e-6 * n), 0.0);
-            // outside a convex body the distance is C^1 and its gradient is the normal of the closest point
-            const Eigen::Vector3d g = numericGradient(*p, x + 1e-3 * n, 1e-6);
+            // outside a convex body the distance is C^1 and its gradient is the normal of the closest point (a
+            // polyhedron's small faces put samples within a micrometre of an edge: a finer step there)
+            const double step = p->type() == ShapeType::ConvexPolyhedron ? 1e-9 : 1e-6;
+            const Eigen::Vector3d g = numericGradient(*p, x + 1e-3 * n, step);
             EXPECT_LT((g - n).norm(), 1e-5) << "at " << x.transpose() << " n " << n.transpose();
         }
     }
@@ -271,6 +282,23 @@ namespace
                                    kPi * (rm + rt) * 0.5 * slant / A});
                 break;
             }
+            case ShapeType::ConvexPolyhedron:
+            {
+                // each of the largest faces (up to 4) by its normal
+                const auto &poly = static_cast<const ConvexPolyhedronPrimitive &>(p);
+                double sum = 0.0;
+                for (const auto &f : poly.faces())
+                    sum += f.area;
+                EXPECT_NEAR(sum, A, 1e-12 * A);
+                for (std::size_t i = 0; i < std::min<std::size_t>(4, poly.faces().size()); ++i)
+                {
+                    const Eigen::Vector3d m = poly.faces()[i].normal;
+                    regions.push_back({"face" + std::to_string(i),
+                                       [m](const auto &, const auto &n) { return n.dot(m) > 1.0 - 1e-9; },
+                                       poly.faces()[i].area / A});
+                }
+                break;
+            }
             case ShapeType::Ellipsoid:
             {
                 double total, cap;
@@ -367,8 +395,9 @@ namespace
                 request.distance_tolerance = 1e-9;
                 fcl::DistanceResultd result;
                 fcl::distance(&sphere, &shape, request, result);
-                // FCL's GJK distance for curved shapes is accurate to ~1e-4 relative
-                const double gjk = 1e-6 + 1e-4 * sd;
+                // FCL's GJK distance for curved shapes is accurate to ~1e-4 relative, for polytopes with many small
+                // faces to ~3e-4 (it stops early)
+                const double gjk = 1e-6 + (p->type() == ShapeType::ConvexPolyhedron ? 3e-4 : 1e-4) * sd;
                 EXPECT_GE(result.min_distance + probe, sd - gjk) << x.transpose();
                 EXPECT_LE(result.min_distance + probe, sd + slack + gjk) << x.transpose();
             }
@@ -683,4 +712,105 @@ TEST(Primitive, DistanceLowerBoundNeverExceedsTheSignedDistance)
     const PrimitivePtr f = Primitive::create(spec);
     const Eigen::Vector3d abovePlate(0.005, 0.0, 0.08);  // above the top face
     EXPECT_NEAR(f->distanceLowerBound(abovePlate), f->signedDistance(abovePlate), 1e-12);
+}
+
+TEST(ConvexPolyhedron, MatchesTheBoxItsCornersSpan)
+{
+    // the hull of a box's corners (plus points inside it) answers every query as BoxPrimitive does, on faces,
+    // edges and corners alike
+    std::vector<Eigen::Vector3d> v = ompl_grasp_test::boxCorners(0.07, 0.05, 0.12);
+    v.emplace_back(0.01, -0.01, 0.02);  // inside: not a hull vertex
+    v.push_back(v.front());             // a duplicate
+    const ConvexPolyhedronPrimitive poly(v);
+    const BoxPrimitive box(0.07, 0.05, 0.12);
+    EXPECT_EQ(poly.hullVertices().size(), 8u);
+    ASSERT_EQ(poly.faces().size(), 6u);
+    for (const auto &f : poly.faces())
+        EXPECT_EQ(f.polygon.size(), 4u);
+    EXPECT_NEAR(poly.volume(), box.volume(), 1e-15);
+    EXPECT_NEAR(poly.surfaceArea(), box.surfaceArea(), 1e-15);
+    EXPECT_LT(poly.centerOfMass().norm(), 1e-15);
+    EXPECT_NEAR(poly.characteristicLength(), box.characteristicLength(), 1e-15);
+    ompl::RNG rng(5);
+    std::vector<Eigen::Vector3d> queries;
+    for (int i = 0; i < 3000; ++i)
+        queries.emplace_back(rng.uniformReal(-0.1, 0.1), rng.uniformReal(-0.1, 0.1), rng.uniformReal(-0.1, 0.1));
+    for (double x : {-0.035, 0.035})  // on the edges and corners
+        for (double y : {-0.025, 0.0, 0.025})
+            for (double z : {-0.06, 0.06})
+                queries.emplace_back(x, y, z);
+    for (const Eigen::Vector3d &q : queries)
+    {
+        Eigen::Vector3d np, nb;
+        const Eigen::Vector3d cp = poly.closestSurfacePoint(q, &np), cb = box.closestSurfacePoint(q, &nb);
+        EXPECT_NEAR(poly.signedDistance(q), box.signedDistance(q), 1e-12) << q.transpose();
+        EXPECT_NEAR((cp - q).norm(), (cb - q).norm(), 1e-12) << q.transpose();
+        if (box.signedDistance(q) > 0.0 || std::abs(box.signedDistance(q)) < 1e-12)
+        {
+            EXPECT_LT((cp - cb).norm(), 1e-12) << q.transpose();  // unique outside
+            EXPECT_LT((np - nb).norm(), 1e-9) << q.transpose();
+        }
+        EXPECT_LE(poly.distanceLowerBound(q), poly.signedDistance(q) + 1e-15);
+    }
+}
+
+TEST(ConvexPolyhedron, MergesCoplanarTrianglesIntoConvexFaces)
+{
+    const ConvexPolyhedronPrimitive hex(ompl_grasp_test::prismVertices(6, 0.035, 0.12));
+    ASSERT_EQ(hex.faces().size(), 8u);
+    int hexagons = 0;
+    for (const auto &f : hex.faces())
+    {
+        hexagons += f.polygon.size() == 6 ? 1 : 0;
+        // counter-clockwise about the outward normal, on the plane
+        for (std::size_t i = 0; i < f.polygon.size(); ++i)
+        {
+            const Eigen::Vector3d &a = f.polygon[i], &b = f.polygon[(i + 1) % f.polygon.size()];
+            EXPECT_GT((a - f.centroid).cross(b - f.centroid).dot(f.normal), 0.0);
+            EXPECT_NEAR(f.normal.dot(a) + f.offset, 0.0, 1e-15);
+        }
+    }
+    EXPECT_EQ(hexagons, 2);
+    EXPECT_GE(hex.faces()[0].area, hex.faces().back().area);  // largest first
+    EXPECT_NEAR(hex.volume(), 1.5 * std::sqrt(3.0) * 0.035 * 0.035 * 0.12, 1e-15);
+    // a ray from outside enters through the face it crosses
+    double t = 0.0;
+    Eigen::Vector3d n;
+    ASSERT_TRUE(hex.rayEntry(Eigen::Vector3d(1.0, 0.0, 0.0), -Eigen::Vector3d::UnitX(), t, &n));
+    EXPECT_NEAR(t, 1.0 - 0.035, 1e-12);  // a corner on +x
+    ASSERT_TRUE(hex.rayEntry(Eigen::Vector3d(0.0, 0.0, 1.0), -Eigen::Vector3d::UnitZ(), t, &n));
+    EXPECT_NEAR(t, 1.0 - 0.06, 1e-12);
+    EXPECT_LT((n - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+    EXPECT_FALSE(hex.rayEntry(Eigen::Vector3d(0.0, 1.0, 1.0), -Eigen::Vector3d::UnitZ(), t));
+    EXPECT_FALSE(hex.rayEntry(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), t));  // from inside
+    EXPECT_NEAR(hex.support(Eigen::Vector3d::UnitY()), 0.035 * std::sqrt(3.0) / 2.0, 1e-15);
+    EXPECT_EQ(hex.describe().rfind("convex_polyhedron of 12 vertices, 8 faces", 0), 0u) << hex.describe();
+}
+
+TEST(ConvexPolyhedron, BadVerticesAreRejectedWithTheReason)
+{
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    auto make = [](std::vector<Eigen::Vector3d> v) { return ConvexPolyhedronPrimitive(std::move(v)); };
+    EXPECT_ERROR_MATCHES(make({}), "ConvexPolyhedronPrimitive: convex_polyhedron needs 4 to 20000 vertices, got 0");
+    EXPECT_ERROR_MATCHES(make({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}),
+                         "needs 4 to 20000 vertices, got 3");
+    std::vector<Eigen::Vector3d> v = ompl_grasp_test::boxCorners(0.1, 0.1, 0.1);
+    v[3].y() = nan;
+    EXPECT_ERROR_MATCHES(make(v), "convex_polyhedron vertex \\[3\\] is not finite");
+    EXPECT_ERROR_MATCHES(make(std::vector<Eigen::Vector3d>(5, Eigen::Vector3d(0.1, 0.2, 0.3))),
+                         "vertices are all the same point");
+    EXPECT_ERROR_MATCHES(make({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 2.0 * Eigen::Vector3d::UnitX(),
+                               3.0 * Eigen::Vector3d::UnitX()}),
+                         "vertices are collinear");
+    EXPECT_ERROR_MATCHES(make({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                               Eigen::Vector3d(1.0, 1.0, 0.0), Eigen::Vector3d(0.5, 0.2, 0.0)}),
+                         "vertices are coplanar");
+    EXPECT_ERROR_MATCHES(make(std::vector<Eigen::Vector3d>(kMaxPolyhedronVertices + 1, Eigen::Vector3d::Zero())),
+                         "needs 4 to 20000 vertices, got 20001");
+    ShapeSpec withDims(ShapeType::ConvexPolyhedron, {0.1});
+    withDims.vertices = ompl_grasp_test::boxCorners(0.1, 0.1, 0.1);
+    EXPECT_ERROR_MATCHES(Primitive::create(withDims), "convex_polyhedron takes vertices, not dimensions");
+    ShapeSpec boxWithVertices(ShapeType::Box, {0.1, 0.1, 0.1});
+    boxWithVertices.vertices = ompl_grasp_test::boxCorners(0.1, 0.1, 0.1);
+    EXPECT_ERROR_MATCHES(Primitive::create(boxWithVertices), "box takes dimensions, not vertices");
 }

@@ -113,6 +113,7 @@ namespace
                 const ScenePrimitive &pa = oa.primitives[j], &pb = ob.primitives[j];
                 EXPECT_EQ(pa.shape.type, pb.shape.type) << oa.id;
                 EXPECT_EQ(pa.shape.dimensions, pb.shape.dimensions) << oa.id;
+                EXPECT_EQ(pa.shape.vertices, pb.shape.vertices) << oa.id;
                 EXPECT_LE((pa.X_WS.matrix() - pb.X_WS.matrix()).cwiseAbs().maxCoeff(), 1e-12) << oa.id;
             }
         }
@@ -224,6 +225,46 @@ TEST(Scene, SeveralPrimitivesAndAllShapeTypes)
         EXPECT_EQ(prims[j].shape.type, types[j]);
         EXPECT_DOUBLE_EQ(prims[j].X_WS.translation().x(), static_cast<double>(j));
     }
+}
+
+TEST(Scene, ConvexPolyhedronTakesVerticesAndRoundTrips)
+{
+    const Scene s = parseScene(document({object(
+        "Wedge",
+        "[{type: convex_polyhedron, vertices: [[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], {x: 0, y: 0, z: 0.1},"
+        " [0.01, 0.01, 0.01]]}]",
+        "[{position: [1, 0, 0], orientation: [0, 0, 0, 1]}]")}));
+    const ShapeSpec &shape = s.objects[0].primitives[0].shape;
+    EXPECT_EQ(shape.type, ShapeType::ConvexPolyhedron);
+    EXPECT_TRUE(shape.dimensions.empty());
+    ASSERT_EQ(shape.vertices.size(), 5u);
+    EXPECT_EQ(shape.vertices[3], Eigen::Vector3d(0, 0, 0.1));
+    expectSameScene(s, parseScene(sceneToYaml(s)));
+}
+
+TEST(SceneErrors, BadConvexPolyhedra)
+{
+    auto with = [](const std::string &primitive)
+    {
+        return document({object("P", "[" + primitive + "]", "[{position: [0, 0, 0], orientation: [0, 0, 0, 1]}]")});
+    };
+    const char *const field = "collision_objects[0].primitives[0]";
+    expectError([&] { parseScene(with("{type: convex_polyhedron}")); },
+                {std::string(field) + ".vertices", "missing"});
+    expectError([&] { parseScene(with("{type: convex_polyhedron, dimensions: [1], vertices: []}")); },
+                {std::string(field) + ".dimensions", "takes vertices, not dimensions"});
+    expectError([&] { parseScene(with("{type: box, dimensions: [1, 1, 1], vertices: [[0, 0, 0]]}")); },
+                {std::string(field) + ".vertices", "only a convex_polyhedron takes vertices"});
+    expectError([&] { parseScene(with("{type: convex_polyhedron, vertices: [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}")); },
+                {std::string(field) + ".vertices", "needs 4 to 20000 vertices, got 3"});
+    expectError([&]
+                { parseScene(with("{type: convex_polyhedron, vertices: [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]]}")); },
+                {std::string(field) + ".vertices", "coplanar"});
+    expectError([&]
+                { parseScene(with("{type: convex_polyhedron, vertices: [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, .nan, 1]]}")); },
+                {std::string(field) + ".vertices[3]", "finite"});
+    expectError([&] { parseScene(with("{type: convex_polyhedron, vertices: [[0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]}")); },
+                {std::string(field) + ".vertices[0]", "expected 3 values"});
 }
 
 TEST(Scene, AcceptsRosMessageStylePosesAndObjectPose)
@@ -368,7 +409,9 @@ TEST(BundledScenes, ShapeScenesHaveTheirShape)
     const std::pair<const char *, ShapeType> shapes[] = {
         {"sphere", ShapeType::Sphere},     {"ellipsoid", ShapeType::Ellipsoid}, {"box", ShapeType::Box},
         {"cylinder", ShapeType::Cylinder}, {"capsule", ShapeType::Capsule},     {"cone", ShapeType::Cone},
-        {"truncated_cone", ShapeType::TruncatedCone}};
+        {"truncated_cone", ShapeType::TruncatedCone}, {"hex_prism", ShapeType::ConvexPolyhedron},
+        {"wedge", ShapeType::ConvexPolyhedron},       {"pyramid_frustum", ShapeType::ConvexPolyhedron},
+        {"random_hull", ShapeType::ConvexPolyhedron}};
     for (const auto &[name, type] : shapes)
     {
         SCOPED_TRACE(name);

@@ -242,9 +242,26 @@ namespace ompl_grasp
           side blends into the ends); 1 "capsule_ends" [1]: through the centre of either hemisphere along the
           direction-set directions pointing out of that end (z > 0 top, z < 0 bottom), circle preshape, any
           roll (sample(): uniform direction); width = diameter.
+        - convex polyhedron (its faces: coplanar hull triangles merged, those of at least 1 cm^2 and 1 % of the
+          surface): 0 "polyhedron_face" [1]: along each face's normal onto its centroid, G x along the direction
+          in the face (its principal axes, its edges' normals, opposite face pairs' normals) that needs the
+          narrowest grip, both signs, spread 0; width = the object's extent across G x about the approach line
+          over the fingers' length (exact for a polyhedron: its vertices and edge crossings), sample(): the target
+          slides over the face as on a box face. 1 "polyhedron_face_long_side" [0.25]: the same hand rolled by
+          90 deg where that is a different grip that fits. 2 "polyhedron_opposite_faces" [1]: side grasps across
+          two opposite faces (normals within 10 deg of anti-parallel, the line between their centroids' midpoint
+          along the normal crossing both): G x along their normal, approaching perpendicular to it from
+          sideAzimuths directions onto where the ray toward the pair's middle enters the object (an edge or a
+          face; sample(): any azimuth, the aim slid along the faces). 3 "polyhedron_directions" [0.25]: onto where
+          the ray toward the centre of mass enters, along each direction of the direction set (sample(): a uniform
+          direction), G x at the narrowest of 4 rolls 45 deg apart, spread 0: for hulls of rounded parts without
+          big faces, and edges and corners. 4 "polyhedron_round_face" [0.5]: onto faces with 6 or more corners
+          whose inscribed / circumscribed radius is >= 0.85 (a hexagonal cap), circle preshape, any roll; width =
+          the circumscribed diameter.
 
-        Every candidate approaches along the surface normal of its target point (so the signed distance of the
-        origin of X_OG equals the stand-off); sample() adds the jitter documented in ApproachOptions, after
+        Every candidate except the polyhedron's opposite-face and direction rules approaches along the surface
+        normal of its target point (so the signed distance of the origin of X_OG equals the stand-off; for those
+        two the ray from it meets the surface after the stand-off); sample() adds the jitter documented in ApproachOptions, after
         which the ray from the origin still meets the surface at the stand-off distance (the tilt is below
         90 deg from the normal of a convex shape). The object is immutable and sample() is const and
         allocation-free: safe from several threads, each with its own ompl::RNG. */

@@ -23,7 +23,7 @@ namespace ompl_grasp
         PrimitivePtr primitive;                                   ///< in its frame P
         Eigen::Isometry3d X_WP{Eigen::Isometry3d::Identity()};    ///< world pose of P
         double weight{1.0};                                       ///< sampling weight (> 0)
-        std::string source;  ///< "primitive", "abstraction part 0", "abstraction part 1 (hull; box fit)"
+        std::string source;  ///< "primitive", "abstraction part 0", "abstraction part 1 (convex polyhedron)"
     };
 
     class GraspTarget;
@@ -33,7 +33,7 @@ namespace ompl_grasp
     /** \brief What the goal region needs of the object to grasp (an exact primitive or a triangle mesh).
 
         The approach rules come from approachParts(): the primitive itself, or for a mesh the parts of its
-        abstraction (ObjectAbstractor; a part that fits no primitive approached as its best box fit). Everything
+        abstraction (ObjectAbstractor; a part that fits no primitive approached as its convex hull). Everything
         about contact is computed on the real geometry: the hand closes against the scene's collision geometry of the
         object (the mesh's BVH), contacts and normals are FCL's nearest points on it, and the bounds below are
         conservative for it. Immutable: share between threads. Frames: world W. Units: m. */

@@ -111,9 +111,10 @@ namespace ompl_grasp
     /** \brief One part of an abstraction: a primitive, or a convex polyhedron when no primitive fits. */
     struct AbstractionPart
     {
-        /** \brief True: the part is the convex polyhedron \a vertices (shape is unused); false: a primitive. */
+        /** \brief True: the part is the convex polyhedron \a vertices (shape is then of type ConvexPolyhedron with
+            the same vertices); false: a primitive. */
         bool convexPolyhedron{false};
-        /** \brief The primitive (type and dimensions in m, frame P), for a primitive part. */
+        /** \brief The primitive (type and dimensions in m, frame P), or the polyhedron. */
         ShapeSpec shape;
         /** \brief Pose of P in the object frame O (identity for a polyhedron, whose vertices are in O). */
         Eigen::Isometry3d X_OP{Eigen::Isometry3d::Identity()};

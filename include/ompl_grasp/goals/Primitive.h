@@ -4,6 +4,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -400,6 +402,90 @@ namespace ompl_grasp
         /** \brief Frustum with \a height, \a bottomRadius (finite, > 0) and \a topRadius (finite, >= 0) (m). */
         TruncatedConePrimitive(double height, double bottomRadius, double topRadius);
         std::string describe() const override;
+    };
+
+    /** \brief The convex hull of a set of points (qhull), a target of its own rather than an approximation: a
+        real object's hull when no primitive fits it (ObjectAbstraction), or a polyhedral object given as vertices
+        (scene YAML type convex_polyhedron).
+
+        The hull is triangulated; coplanar triangles are merged into faces (planar convex polygons, the faces
+        the approach rules use). Queries are exact: inside, the nearest face plane (the projection onto it lies on
+        that face); outside, the nearest point over the triangles facing the point. On an edge or a vertex the
+        surface normal is the normalised mean of the normals of the faces through the point (as for the other
+        primitives). Sampling is area-uniform over the triangles. Every query costs O(triangles) at most and
+        allocates nothing. */
+    class ConvexPolyhedronPrimitive final : public Primitive
+    {
+    public:
+        /** \brief A maximal planar face of the hull. */
+        struct Face
+        {
+            /** Outward unit normal and offset: n . x + offset = 0 on the face, < 0 inside. */
+            Eigen::Vector3d normal;
+            double offset{0.0};
+            /** The face's corners, counter-clockwise about the normal (m, in O). */
+            std::vector<Eigen::Vector3d> polygon;
+            /** Area centroid (m) and area (m^2). */
+            Eigen::Vector3d centroid;
+            double area{0.0};
+        };
+
+        /** \brief The hull of \a vertices (in O, m). Throws ompl_grasp::Error (naming the problem: fewer than 4
+            or too many points, a non-finite one, points that span no volume) as ShapeSpec::validate. */
+        explicit ConvexPolyhedronPrimitive(std::vector<Eigen::Vector3d> vertices);
+
+        /** \brief The hull's vertices (a subset of the input points, m). */
+        const std::vector<Eigen::Vector3d> &hullVertices() const
+        {
+            return hullVertices_;
+        }
+
+        /** \brief The hull's triangles (indices into hullVertices(), counter-clockwise seen from outside). */
+        const std::vector<Eigen::Vector3i> &triangles() const
+        {
+            return triangles_;
+        }
+
+        /** \brief The faces (coplanar triangles merged), largest first. */
+        const std::vector<Face> &faces() const
+        {
+            return faces_;
+        }
+
+        /** \brief The edges of the triangulation (pairs of indices into hullVertices(), each once); they include
+            the diagonals inside the faces, which lie on the surface too. */
+        const std::vector<std::pair<int, int>> &edges() const
+        {
+            return edges_;
+        }
+
+        /** \brief max over the shape of n . x (n need not be unit). */
+        double support(const Eigen::Vector3d &n) const;
+
+        /** \brief Where the ray o + t u (t >= 0, u unit) enters the shape: false if it misses it or \a o is
+            inside. \param[out] t distance along u; \param[out] normal_O (optional) normal of the face entered. */
+        bool rayEntry(const Eigen::Vector3d &o, const Eigen::Vector3d &u, double &t,
+                      Eigen::Vector3d *normal_O = nullptr) const;
+
+        double signedDistance(const Eigen::Vector3d &p_O) const override;
+        /** \brief The largest face-plane value: exact inside, a separating-plane bound outside. */
+        double distanceLowerBound(const Eigen::Vector3d &p_O) const override;
+        Eigen::Vector3d closestSurfacePoint(const Eigen::Vector3d &p_O,
+                                            Eigen::Vector3d *normal_O = nullptr) const override;
+        Eigen::Vector3d sampleSurface(ompl::RNG &rng, Eigen::Vector3d *normal_O = nullptr) const override;
+        /** \brief e.g. "convex_polyhedron of 12 vertices, 8 faces, 0.1 x 0.08 x 0.12" (the extents along O). */
+        std::string describe() const override;
+
+    private:
+        /* Normal at a surface point q: the mean of the normals of the face planes through it. */
+        Eigen::Vector3d surfaceNormal(const Eigen::Vector3d &q, int nearestFace) const;
+
+        std::vector<Eigen::Vector3d> hullVertices_;
+        std::vector<Eigen::Vector3i> triangles_;
+        std::vector<int> triangleFace_;         ///< face of each triangle
+        std::vector<double> cumulativeArea_;    ///< triangle areas, accumulated
+        std::vector<Face> faces_;
+        std::vector<std::pair<int, int>> edges_;
     };
 }  // namespace ompl_grasp
 

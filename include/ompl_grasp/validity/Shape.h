@@ -19,7 +19,8 @@ namespace fcl
 namespace ompl_grasp
 {
     /** \brief FCL geometry for a shape, in the shape's frame S. The frustum is an fcl::Convex with
-        \a frustumSegments side faces. Throws ompl_grasp::Error for invalid specs. */
+        \a frustumSegments side faces, a convex polyhedron the fcl::Convex of its hull. Throws ompl_grasp::Error for
+        invalid specs. */
     std::shared_ptr<fcl::CollisionGeometry<double>> createCollisionGeometry(const ShapeSpec &shape,
                                                                              int frustumSegments = 32);
 
