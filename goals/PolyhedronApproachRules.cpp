@@ -149,11 +149,16 @@ namespace ompl_grasp
                     for (int fi : usableFaces(*poly_))
                     {
                         const Poly::Face &f = poly_->faces()[static_cast<std::size_t>(fi)];
+                        // the grip is centred where the centre of mass projects onto the face when that is on it
+                        // (a grip far from it lets the object turn in the hand), else on the face's centroid
+                        const Eigen::Vector3d com = poly_->centerOfMass();
+                        const Eigen::Vector3d below = com - (f.normal.dot(com) + f.offset) * f.normal;
+                        const Eigen::Vector3d centre = insideFace(f, below, o.edgeMargin) ? below : f.centroid;
                         double best = kInf;
                         Eigen::Vector3d bestX = Eigen::Vector3d::Zero();
                         for (const Eigen::Vector3d &x : closingDirections(*poly_, f))
                         {
-                            const double w = straddle(*poly_, f.centroid, frameFromZX(-f.normal, x), band).width;
+                            const double w = straddle(*poly_, centre, frameFromZX(-f.normal, x), band).width;
                             if (w < best - 1e-9)
                                 best = w, bestX = x;
                         }
@@ -161,9 +166,10 @@ namespace ompl_grasp
                             continue;
                         Site s;
                         s.face = fi;
+                        s.centre = centre;
                         s.x = longSide ? Eigen::Vector3d(f.normal.cross(bestX)) : bestX;
                         const Eigen::Matrix3d R = frameFromZX(-f.normal, s.x);
-                        const Straddle st = straddle(*poly_, f.centroid, R, band);
+                        const Straddle st = straddle(*poly_, centre, R, band);
                         if (st.width > aperture || (longSide && st.width <= best + 1e-9))
                             continue;  // the long side only where it is another grip
                         s.width = st.width;
@@ -171,11 +177,11 @@ namespace ompl_grasp
                         s.rollSpan = st.rollSpan;
                         s.xOffset = std::min(acrossOffsetLimit(st.width, 3, o),
                                              std::max(0.0, halfExtent(f, s.x) - o.edgeMargin));
-                        s.yOffset = std::max(0.0, halfExtent(f, R.col(1)) - o.edgeMargin);
+                        s.yOffset = std::min(o.maxSurfaceOffset, std::max(0.0, halfExtent(f, R.col(1)) - o.edgeMargin));
                         s.margin = o.edgeMargin;
                         sites_.push_back(s);
                         for (bool flipped : {false, true})
-                            base_.push_back(frameFor(s, f.centroid, flipped));
+                            base_.push_back(frameFor(s, centre, flipped));
                     }
                 }
 
@@ -185,10 +191,10 @@ namespace ompl_grasp
                     const Poly::Face &f = poly_->faces()[static_cast<std::size_t>(s.face)];
                     const bool flipped = flip(rng);
                     const Eigen::Vector3d y = f.normal.cross(s.x);  // G y of the unflipped frame, up to sign
-                    Eigen::Vector3d p = f.centroid;
+                    Eigen::Vector3d p = s.centre;
                     for (int attempt = 0; attempt < 8; ++attempt)
                     {
-                        const Eigen::Vector3d q = f.centroid + rng.uniformReal(-s.xOffset, s.xOffset) * s.x +
+                        const Eigen::Vector3d q = s.centre + rng.uniformReal(-s.xOffset, s.xOffset) * s.x +
                                                   rng.uniformReal(-s.yOffset, s.yOffset) * y;
                         if (insideFace(f, q, std::min(s.margin, 0.5 * s.yOffset)))
                         {
@@ -203,7 +209,7 @@ namespace ompl_grasp
                 struct Site
                 {
                     int face{0};
-                    Eigen::Vector3d x;
+                    Eigen::Vector3d centre, x;
                     double width{0.0}, lever{0.0}, rollSpan{0.0}, xOffset{0.0}, yOffset{0.0}, margin{0.0};
                 };
 
@@ -251,6 +257,11 @@ namespace ompl_grasp
                             };
                             if (!onFace(fa) || !onFace(fb))
                                 continue;
+                            // aimed at the centre of mass where the line through it crosses both faces too
+                            const Eigen::Vector3d mid = pair.centre;
+                            pair.centre = poly_->centerOfMass();
+                            if (!onFace(fa) || !onFace(fb))
+                                pair.centre = mid;
                             const Poly::Face &small = fa.area <= fb.area ? fa : fb;
                             Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
                             for (const Eigen::Vector3d &q : small.polygon)
@@ -261,6 +272,7 @@ namespace ompl_grasp
                             pair.ref = ref;
                             pair.small = small;
                             pair.margin = o.edgeMargin;
+                            pair.maxOffset = o.maxSurfaceOffset;
                             const std::size_t before = base_.size();
                             for (int k = 0; k < azimuths; ++k)
                                 for (bool flipped : {false, true})
@@ -283,7 +295,7 @@ namespace ompl_grasp
                         // slide along the pair's faces, perpendicular to the approach, within the smaller face
                         const Eigen::Vector3d d = std::cos(phi) * p.ref + std::sin(phi) * p.m.cross(p.ref);
                         const Eigen::Vector3d side = p.m.cross(d);
-                        const double reach = std::max(0.0, halfExtent(p.small, side) - p.margin);
+                        const double reach = std::min(p.maxOffset, std::max(0.0, halfExtent(p.small, side) - p.margin));
                         if (frameFor(p, phi, rng.uniformReal(-reach, reach), flip(rng), frame))
                             return;
                     }
@@ -295,7 +307,7 @@ namespace ompl_grasp
                 {
                     Eigen::Vector3d m, centre, ref;
                     Poly::Face small;
-                    double margin{0.0};
+                    double margin{0.0}, maxOffset{0.0};
                 };
 
                 /* Approach from direction d(phi) (toward the pair's centre shifted by \a offset along m x d). */
@@ -449,7 +461,7 @@ namespace ompl_grasp
             rules.push_back(std::make_shared<PolyFaceRule>("polyhedron_face", 1.0, polyhedron, false, o, aperture));
             rules.push_back(
                 std::make_shared<PolyFaceRule>("polyhedron_face_long_side", 0.25, polyhedron, true, o, aperture));
-            rules.push_back(std::make_shared<OppositeFacesRule>("polyhedron_opposite_faces", 1.0, polyhedron,
+            rules.push_back(std::make_shared<OppositeFacesRule>("polyhedron_opposite_faces", 0.25, polyhedron,
                                                                 o.sideAzimuths, o, aperture));
             rules.push_back(std::make_shared<PolyDirectionsRule>("polyhedron_directions", 0.25, polyhedron,
                                                                  directionSet(o.directionCount), o, aperture));

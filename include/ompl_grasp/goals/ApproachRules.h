@@ -243,16 +243,19 @@ namespace ompl_grasp
           direction-set directions pointing out of that end (z > 0 top, z < 0 bottom), circle preshape, any
           roll (sample(): uniform direction); width = diameter.
         - convex polyhedron (its faces: coplanar hull triangles merged, those of at least 1 cm^2 and 1 % of the
-          surface): 0 "polyhedron_face" [1]: along each face's normal onto its centroid, G x along the direction
+          surface): 0 "polyhedron_face" [1]: along each face's normal onto the centre of mass's projection on it
+          (the face's centroid when that is off the face: a grip far from the centre of mass lets the object
+          turn in the hand), G x along the direction
           in the face (its principal axes, its edges' normals, opposite face pairs' normals) that needs the
           narrowest grip, both signs, spread 0; width = the object's extent across G x about the approach line
           over the fingers' length (exact for a polyhedron: its vertices and edge crossings), sample(): the target
-          slides over the face as on a box face. 1 "polyhedron_face_long_side" [0.25]: the same hand rolled by
-          90 deg where that is a different grip that fits. 2 "polyhedron_opposite_faces" [1]: side grasps across
-          two opposite faces (normals within 10 deg of anti-parallel, the line between their centroids' midpoint
-          along the normal crossing both): G x along their normal, approaching perpendicular to it from
-          sideAzimuths directions onto where the ray toward the pair's middle enters the object (an edge or a
-          face; sample(): any azimuth, the aim slid along the faces). 3 "polyhedron_directions" [0.25]: onto where
+          moves across as on a box face and at most maxSurfaceOffset along G y. 1 "polyhedron_face_long_side"
+          [0.25]: the same hand rolled by 90 deg where that is a different grip that fits.
+          2 "polyhedron_opposite_faces" [0.25]: side grasps across two opposite faces (normals within 10 deg of
+          anti-parallel, the line along their normal through the centre of mass, else through their centroids'
+          midpoint, crossing both): G x along their normal, approaching perpendicular to it from sideAzimuths
+          directions onto where the ray toward that point enters the object (an edge or a face; sample(): any
+          azimuth, the aim slid at most maxSurfaceOffset along the faces). 3 "polyhedron_directions" [0.25]: onto where
           the ray toward the centre of mass enters, along each direction of the direction set (sample(): a uniform
           direction), G x at the narrowest of 4 rolls 45 deg apart, spread 0: for hulls of rounded parts without
           big faces, and edges and corners. 4 "polyhedron_round_face" [0.5]: onto faces with 6 or more corners
