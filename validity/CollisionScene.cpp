@@ -161,6 +161,21 @@ namespace ompl_grasp
                 const Eigen::Vector3d centre = (lo + hi) / 2.0;
                 // a flat mesh (a single quad) has a zero extent: keep the box valid
                 const Eigen::Vector3d size = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-9));
+                if (m.convexHull)
+                {
+                    // a convex hull collides as the convex polyhedron of its vertices (in S, as for the BVH)
+                    ObjectGeometry g;
+                    g.kind = ObjectGeometryKind::Primitive;
+                    g.part = static_cast<int>(k);
+                    g.shape.type = ShapeType::ConvexPolyhedron;
+                    g.shape.dimensions.clear();
+                    for (const Eigen::Vector3d &v : m.mesh->vertices)
+                        g.shape.vertices.push_back(v - centre);
+                    g.X_WS = m.X_WM * Eigen::Translation3d(centre);
+                    g.geometry = createCollisionGeometry(g.shape);
+                    parts.push_back(g);
+                    continue;
+                }
                 ObjectGeometry g;
                 g.kind = ObjectGeometryKind::Mesh;
                 g.part = static_cast<int>(k);

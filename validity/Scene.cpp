@@ -463,6 +463,7 @@ namespace ompl_grasp
                                 q = q.cwiseProduct(out.scale);
                             out.mesh = std::make_shared<const TriangleMesh>(
                                 cleanMesh(convexHullMesh(cloud.points, out.sourceFile), out.sourceFile));
+                            out.convexHull = true;
                         }
                         else
                             out.mesh = std::make_shared<const TriangleMesh>(loadMeshFile(out.sourceFile, out.scale));

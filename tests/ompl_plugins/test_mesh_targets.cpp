@@ -99,6 +99,32 @@ INSTANTIATE_TEST_SUITE_P(MeshTargets, BundledMeshTarget,
                          ::testing::Values("mug", "bottle", "soap", "scanned_can", "juice_box_points", "box_mug",
                                            "shelf_bottle"));
 
+TEST(MeshTargets, APointCloudCollidesAsTheConvexPolyhedronOfItsHull)
+{
+    // the hull of a points_file is convex: FCL's convex GJK instead of a triangle BVH (plan time, docs/BENCHMARKS.md)
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    GraspProblem cloud(ompl_grasp_test::sceneConfig("mesh_targets/juice_box_points"));
+    const int target = cloud.goalRegion()->targetIndex();
+    int parts = 0;
+    for (const ObjectGeometry &g : cloud.collisionScene()->objectGeometries())
+        if (g.object == target)
+        {
+            ++parts;
+            EXPECT_EQ(g.kind, ObjectGeometryKind::Primitive);
+            EXPECT_EQ(g.shape.type, ShapeType::ConvexPolyhedron);
+        }
+    EXPECT_EQ(parts, 1);
+    // a mesh file keeps its exact triangles
+    GraspProblem mug(ompl_grasp_test::sceneConfig("mesh_targets/mug"));
+    for (const ObjectGeometry &g : mug.collisionScene()->objectGeometries())
+    {
+        if (g.object == mug.goalRegion()->targetIndex())
+        {
+            EXPECT_EQ(g.kind, ObjectGeometryKind::Mesh);
+        }
+    }
+}
+
 TEST(MeshTargets, DistanceBoundIsBelowTheTrueDistance)
 {
     Scene scene = loadScene(ompl_grasp_test::sourcePath("scenes/mesh_targets/mug.yaml"));

@@ -712,6 +712,7 @@ TEST(PointCloudHull, SceneTakesAPointsFileAsItsHull)
     ASSERT_EQ(s.objects[0].meshes.size(), 1u);
     EXPECT_NEAR(meshSignedVolume(*s.objects[0].meshes[0].mesh), 0.12 * 0.04 * 0.1, 1e-12);
     EXPECT_NE(s.objects[0].meshes[0].sourceFile.find("box.xyz"), std::string::npos);
+    EXPECT_TRUE(s.objects[0].meshes[0].convexHull);  // collides as a convex polyhedron (CollisionScene)
     EXPECT_ERROR_MATCHES(loadScene(write(dir, "flat.yaml", scene("{points_file: flat.xyz}"))),
                          "flat\\.yaml.*meshes\\[0\\]\\.points_file.*span no volume");
     EXPECT_ERROR_MATCHES(loadScene(write(dir, "none.yaml", scene("{points_file: absent.ply}"))),

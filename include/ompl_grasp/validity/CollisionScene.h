@@ -81,7 +81,8 @@ namespace ompl_grasp
     /** \brief What an ObjectGeometry stands for. */
     enum class ObjectGeometryKind
     {
-        Primitive,  ///< SceneObject::primitives[part]: \a shape is the primitive, \a geometry its FCL shape
+        Primitive,  ///< SceneObject::primitives[part] (or a SceneMesh::convexHull mesh, meshes[part], as a convex_polyhedron
+                    ///< in S, the hull's bounding-box centre): \a shape is the primitive, \a geometry its FCL shape
         Mesh,       ///< SceneObject::meshes[part]: \a geometry an fcl::BVHModel<OBBRSS> (exact triangles), \a shape
                     ///< the box (in S) that bounds the mesh; S is the mesh frame moved to that box's centre. FCL 0.7's
                     ///< collide() and distance() against a BVHModel allocate (2 blocks per call, inside FCL), so
@@ -103,7 +104,7 @@ namespace ompl_grasp
     {
         int object = -1;  ///< index into CollisionScene::objects()
         ObjectGeometryKind kind = ObjectGeometryKind::Primitive;
-        int part = 0;     ///< index into the object's primitives, meshes or planes (by \a kind)
+        int part = 0;     ///< index into the object's primitives, meshes or planes (by \a kind; a convex-hull mesh: meshes)
         /** \brief The primitive (kind Primitive), else a box in S that contains the geometry (kind Mesh: the mesh's
             bounding box; kind Plane: the slab itself), so convex bounds (support functions, oriented boxes) taken
             from it hold for the real geometry. */

@@ -31,6 +31,9 @@ namespace ompl_grasp
         Eigen::Isometry3d X_WM = Eigen::Isometry3d::Identity();
         std::string sourceFile;            ///< the mesh_file as resolved (absolute or relative to the cwd); empty inline
         Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< the scale applied to the file's vertices
+        /** \brief The mesh is a convex hull (a points_file's): CollisionScene gives it the exact fcl::Convex of a
+            convex polyhedron, whose queries are cheaper than a triangle BVH's. */
+        bool convexHull = false;
     };
 
     /** \brief One plane of a scene object, MoveIt's shape_msgs/Plane a x + b y + c z + d = 0 in its frame P, taken
