@@ -7,7 +7,8 @@ import numpy as np
 import ompl_grasp
 from conftest import ROBOT, TABLE
 
-LIMIT = 0.8  # s: RRTstar optimises path length and plans for the whole time limit
+LIMIT = 1.2  # s: RRTstar optimises path length and plans for the whole time limit (enough to find a grasp when
+# the two threads share a loaded 2-core machine with other tests)
 
 
 def test_two_threads_plan_in_parallel():
