@@ -12,7 +12,7 @@
                        [--circle-weight W] [--fallbacks PINCH,CIRCLE] [--fallback-pinches N]
                        [--vertical-lift] [--fixed-shake] [--verbose]
    A scene name is a file under scenes/ without .yaml (shape_box, confined_cupboard) or under
-   scenes/motion_bench_maker/ (box, bookshelf_small).
+   scenes/motion_bench_maker/ (box, bookshelf_small), or a path ending in .yaml.
    --vertical-lift validates with a plain 0.1 m vertical lift instead of the planned post-grasp motion, and
    --fixed-shake shakes along world z by 0.05 m unchecked (PhysicsOptions::adaptShake = false): the validation of
    before issue 20, for comparison.
@@ -126,9 +126,12 @@ namespace
         std::map<std::string, int> outcomes;  // toString(PhysicsOutcome) of the failures
     };
 
-    /** scenes/<name>.yaml, else scenes/motion_bench_maker/<name>.yaml when that exists. */
+    /** A path ending in .yaml as given; else scenes/<name>.yaml, or scenes/motion_bench_maker/<name>.yaml when only
+        that exists. */
     std::string scenePath(const std::string &root, const std::string &name)
     {
+        if (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0)
+            return name;
         const std::string direct = root + "/scenes/" + name + ".yaml";
         const std::string mbm = root + "/scenes/motion_bench_maker/" + name + ".yaml";
         return !std::filesystem::exists(direct) && std::filesystem::exists(mbm) ? mbm : direct;

@@ -6,7 +6,11 @@ its target replaced by a convex polyhedron (scene type convex_polyhedron) standi
 - pyramid_frustum: a square frustum, 0.07 m base, 0.04 m top, 0.10 m tall.
 - random_hull: the hull of 14 random points (seed 5) in a 0.07 x 0.06 x 0.11 m region over a random
   quadrilateral base on the table.
-Vertices are in the object frame (the centre of the vertices' bounding box). Usage: make_polyhedron_scenes.py [DIR]
+Vertices are in the object frame (the centre of the vertices' bounding box).
+
+With --random N, writes instead N scenes random_hull_<k>.yaml of unseen test objects (seeded by --seed): each the hull
+of 8-30 random points over a random quadrilateral base, 0.04-0.10 m wide, 0.06-0.15 m tall, turned by a random yaw.
+Usage: make_polyhedron_scenes.py [DIR] | make_polyhedron_scenes.py --random N [--seed S] DIR
 """
 import math
 import os
@@ -45,6 +49,19 @@ def random_hull():
     return base + pts
 
 
+def random_object(rng):
+    wx, wy, h = rng.uniform(0.04, 0.10), rng.uniform(0.04, 0.10), rng.uniform(0.06, 0.15)
+    yaw = rng.uniform(0, math.pi)
+    base = []
+    for k in range(4):
+        a = math.pi / 4 + math.pi / 2 * k + rng.uniform(-0.3, 0.3)
+        base.append((wx / 2 * math.cos(a) * math.sqrt(2) * 0.9, wy / 2 * math.sin(a) * math.sqrt(2) * 0.9, -h / 2))
+    pts = [(rng.uniform(-wx / 2, wx / 2), rng.uniform(-wy / 2, wy / 2), rng.uniform(-h / 2 + 0.01, h / 2))
+           for _ in range(rng.randint(8, 30))]
+    c, s_ = math.cos(yaw), math.sin(yaw)
+    return [(c * x - s_ * y, s_ * x + c * y, z) for (x, y, z) in base + pts]
+
+
 def centred(vertices):
     lo = [min(v[i] for v in vertices) for i in range(3)]
     hi = [max(v[i] for v in vertices) for i in range(3)]
@@ -66,9 +83,11 @@ def box_object(name, dims, pos):
             f"        - position: [{pos[0]}, {pos[1]}, {pos[2]}]\n          orientation: [0, 0, 0, 1]\n")
 
 
-def scene(name):
-    what, make = SHAPES[name]
-    vertices, half_height = centred(make())
+def scene(name, what=None, vertices=None):
+    if vertices is None:
+        what, make = SHAPES[name]
+        vertices = make()
+    vertices, half_height = centred(vertices)
     out = [f"# ompl_grasp test scene (written by scripts/make_polyhedron_scenes.py): {what}, standing on a table,\n"
            "# plus a small distractor box. Table and robot placement as scenes/shape_box.yaml.\n",
            "world:\n  collision_objects:\n",
@@ -89,6 +108,20 @@ def scene(name):
 
 
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--random":
+        args = sys.argv[2:]
+        count = int(args.pop(0))
+        seed = 1
+        if args and args[0] == "--seed":
+            seed = int(args[1])
+            args = args[2:]
+        if count < 1 or len(args) != 1:
+            sys.exit("usage: make_polyhedron_scenes.py --random N [--seed S] DIR")
+        rng = random.Random(seed)
+        for k in range(count):
+            with open(os.path.join(args[0], f"random_hull_{k}.yaml"), "w") as f:
+                f.write(scene(None, f"random convex hull {k} (seed {seed})", random_object(rng)))
+        return
     out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "scenes")
     for name in SHAPES:
         with open(os.path.join(out_dir, f"shape_{name}.yaml"), "w") as f:
