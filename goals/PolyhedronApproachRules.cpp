@@ -94,8 +94,8 @@ namespace ompl_grasp
                 return std::max(0.0, std::min(lo, hi));
             }
 
-            /* Faces the rules use: big enough to put the palm on (1 cm^2 and 1 % of the surface; 3 % helped random hulls
-               and hurt the mug's hull, docs/BENCHMARKS.md). */
+            /* Faces the rules use: big enough to put the palm on (1 cm^2 and 1 % of the surface; docs/BENCHMARKS.md has
+               the A/B of a larger threshold). */
             std::vector<int> usableFaces(const Poly &poly)
             {
                 std::vector<int> out;
