@@ -75,17 +75,18 @@ namespace ompl_grasp
                 return true;
             }
 
-            /* Half of the face's extent along the unit in-plane \a u through its centroid (the smaller side). */
-            double halfExtent(const Poly::Face &f, const Eigen::Vector3d &u)
+            /* Half of the face's extent along the unit in-plane \a u through \a c, a point on the face (the smaller
+               side). */
+            double halfExtent(const Poly::Face &f, const Eigen::Vector3d &c, const Eigen::Vector3d &u)
             {
                 double lo = kInf, hi = kInf;
                 const std::size_t n = f.polygon.size();
                 for (std::size_t i = 0; i < n; ++i)
                 {
-                    // where the ray centroid + s u crosses the edge's line (s > 0) or centroid - s u (s < 0)
+                    // where the ray c + s u crosses the edge's line (s > 0) or c - s u (s < 0)
                     const Eigen::Vector3d &a = f.polygon[i], &b = f.polygon[(i + 1) % n];
                     const Eigen::Vector3d inward = f.normal.cross(b - a).normalized();
-                    const double rate = inward.dot(u), gap = inward.dot(f.centroid - a);
+                    const double rate = inward.dot(u), gap = inward.dot(c - a);
                     if (rate < -1e-12)
                         hi = std::min(hi, gap / -rate);
                     else if (rate > 1e-12)
@@ -177,8 +178,8 @@ namespace ompl_grasp
                         s.lever = st.lever;
                         s.rollSpan = st.rollSpan;
                         s.xOffset = std::min(acrossOffsetLimit(st.width, 3, o),
-                                             std::max(0.0, halfExtent(f, s.x) - o.edgeMargin));
-                        s.yOffset = std::min(o.maxSurfaceOffset, std::max(0.0, halfExtent(f, R.col(1)) - o.edgeMargin));
+                                             std::max(0.0, halfExtent(f, centre, s.x) - o.edgeMargin));
+                        s.yOffset = std::min(o.maxSurfaceOffset, std::max(0.0, halfExtent(f, centre, R.col(1)) - o.edgeMargin));
                         s.margin = o.edgeMargin;
                         sites_.push_back(s);
                         for (bool flipped : {false, true})
@@ -272,6 +273,8 @@ namespace ompl_grasp
                             ref = (ref - ref.dot(pair.m) * pair.m).normalized();
                             pair.ref = ref;
                             pair.small = small;
+                            pair.onSmall = pair.centre - (small.normal.dot(pair.centre) + small.offset) /
+                                                             small.normal.dot(pair.m) * pair.m;
                             pair.margin = o.edgeMargin;
                             pair.maxOffset = o.maxSurfaceOffset;
                             const std::size_t before = base_.size();
@@ -296,7 +299,7 @@ namespace ompl_grasp
                         // slide along the pair's faces, perpendicular to the approach, within the smaller face
                         const Eigen::Vector3d d = std::cos(phi) * p.ref + std::sin(phi) * p.m.cross(p.ref);
                         const Eigen::Vector3d side = p.m.cross(d);
-                        const double reach = std::min(p.maxOffset, std::max(0.0, halfExtent(p.small, side) - p.margin));
+                        const double reach = std::min(p.maxOffset, std::max(0.0, halfExtent(p.small, p.onSmall, side) - p.margin));
                         if (frameFor(p, phi, rng.uniformReal(-reach, reach), flip(rng), frame))
                             return;
                     }
@@ -308,6 +311,7 @@ namespace ompl_grasp
                 {
                     Eigen::Vector3d m, centre, ref;
                     Poly::Face small;
+                    Eigen::Vector3d onSmall;  ///< the aim projected onto the smaller face
                     double margin{0.0}, maxOffset{0.0};
                 };
 
