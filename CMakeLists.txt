@@ -198,7 +198,8 @@ if(OMPL_GRASP_WITH_MUJOCO)
   endif()
 endif()
 if(OMPL_GRASP_WITH_MUJOCO)
-  add_library(ompl_grasp_physics SHARED validity/PhysicsValidation.cpp validity/PhysicsModel.cpp validity/PhysicsMotion.cpp)
+  add_library(ompl_grasp_physics SHARED validity/PhysicsValidation.cpp validity/PhysicsModel.cpp validity/PhysicsMotion.cpp
+    validity/PhysicsHand.cpp validity/PhysicsReplay.cpp)
   add_library(ompl_grasp::ompl_grasp_physics ALIAS ompl_grasp_physics)
   set_target_properties(ompl_grasp_physics PROPERTIES VERSION ${PROJECT_VERSION}
     SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR} EXPORT_NAME ompl_grasp_physics)

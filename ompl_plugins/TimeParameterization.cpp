@@ -554,6 +554,13 @@ namespace ompl_grasp
         limits_.validate();
         if (!std::isfinite(dt_) || !(dt_ > 0.0))
             throwError("TrajectoryBuilder: dt: expected a finite sampling period > 0 (s), got ", dt_);
+        boundVelocity_ = limits_.maxVelocity;
+    }
+
+    void TrajectoryBuilder::setLimits(const TrajectoryLimits &limits)
+    {
+        limits.validate();
+        limits_ = limits;
     }
 
     void TrajectoryBuilder::addArmPath(const std::vector<ArmVector> &waypoints, const Eigen::VectorXd &hand,
@@ -599,7 +606,7 @@ namespace ompl_grasp
 
         double lowerBound = 0.0;
         for (std::size_t i = 0; i + 1 < path.size(); ++i)
-            lowerBound += (path[i + 1] - path[i]).cwiseAbs().cwiseQuotient(limits_.maxVelocity).maxCoeff();
+            lowerBound += (path[i + 1] - path[i]).cwiseAbs().cwiseQuotient(boundVelocity_).maxCoeff();
 
         const double start = time_;
         const std::size_t before = pieces_.size();

@@ -90,6 +90,30 @@ for v in sorted(runs):
     print("| %g | %s | %s |" % (v, ", ".join("%s %d/%d" % (k, a, b) for k, (a, b) in sorted(c.items())),
                                 "%.2f" % (arm / lb) if lb else "-"))
 print("(objects the arm was busy for when they passed are left out of the per-category counts)")
+if any(j.get("physics") for js in runs.values() for j in js):
+    # --validate-physics (CONVEYOR_ARGS): every pick replayed in MuJoCo; "sorted" above is then the physics count
+    print()
+    print("| belt (m/s) | picked | physics: sorted | misplaced | dropped | not picked up | robot hit | unstable | per category sorted / picked | replay wall (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for v in sorted(runs):
+        c = collections.Counter(); cat = collections.defaultdict(lambda: [0, 0]); why = collections.Counter()
+        wall = sum(j.get("physics_wall_time") or 0 for j in runs[v])
+        for j in runs[v]:
+            for o in j["objects"]:
+                p = o.get("physics")
+                if not p:
+                    continue
+                c[p["outcome"]] += 1
+                k = o["shape_true"].get("mesh") or o["category_true"]
+                cat[k][1] += 1; cat[k][0] += p["outcome"] == "sorted"
+                if p["outcome"] != "sorted":
+                    why["%s (%s): %s" % (p["outcome"], k, p["reason"][:120])] += 1
+        pk = sum(c.values())
+        print("| %g | %d | %d (%.0f %%) | %d | %d | %d | %d | %d | %s | %.1f |" % (
+            v, pk, c["sorted"], 100.0 * c["sorted"] / max(1, pk), c["misplaced"], c["dropped"], c["not picked up"],
+            c["robot hit"], c["unstable"], ", ".join("%s %d/%d" % (k, a, b) for k, (a, b) in sorted(cat.items())), wall))
+        for r, n in why.most_common(5):
+            print("  %g m/s, %dx %s" % (v, n, r))
 for v, rs in reasons.items():
     for r, n in rs:
         print("  %g m/s, %dx %s" % (v, n, r))

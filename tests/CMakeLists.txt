@@ -103,11 +103,21 @@ if(TARGET ompl_grasp_tools)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_abstract_cli.sh $<TARGET_FILE:ompl_grasp_abstract>
             ${CMAKE_CURRENT_BINARY_DIR}/examples_abstract_cli)
   ompl_grasp_add_test(test_conveyor examples/test_conveyor_stream.cpp ${PROJECT_SOURCE_DIR}/examples/tools/Conveyor.cpp
-    ${PROJECT_SOURCE_DIR}/examples/tools/ConveyorStream.cpp)
+    ${PROJECT_SOURCE_DIR}/examples/tools/ConveyorStream.cpp ${PROJECT_SOURCE_DIR}/examples/tools/ConveyorPhysics.cpp
+    ${PROJECT_SOURCE_DIR}/examples/tools/ConveyorHtml.cpp)
   target_link_libraries(test_conveyor PRIVATE ompl_grasp_tools nlohmann_json::nlohmann_json)
   add_test(NAME examples_conveyor_cli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_conveyor.sh $<TARGET_FILE:ompl_grasp_conveyor>
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/examples_conveyor_cli)
+  # the animated page of a short run (replayed in MuJoCo where built), rendered in headless Chromium
+  set(conveyor_html_physics "")
+  if(OMPL_GRASP_WITH_MUJOCO)
+    set(conveyor_html_physics "--validate-physics")
+  endif()
+  set(conveyor_html_dir ${CMAKE_CURRENT_BINARY_DIR}/examples_conveyor_html)
+  add_test(NAME examples_conveyor_html
+    COMMAND bash -c "mkdir -p ${conveyor_html_dir} && $<TARGET_FILE:ompl_grasp_conveyor> --robot ${PROJECT_SOURCE_DIR}/robots/wam7_bh280.urdf --scene ${PROJECT_SOURCE_DIR}/scenes/conveyor.yaml --belt-speed 0.1 --objects 2 --seed 2 --modelled-attempt-time 0.25 ${conveyor_html_physics} --html ${conveyor_html_dir}/conveyor.html > ${conveyor_html_dir}/run.txt && grep -q 'object:object_1' ${conveyor_html_dir}/conveyor.html && bash ${CMAKE_CURRENT_SOURCE_DIR}/html/check_html_chromium.sh --page ${conveyor_html_dir}/conveyor.html ${conveyor_html_dir}/chromium")
+  set_tests_properties(examples_conveyor_html PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   set_tests_properties(examples_plan_cli examples_benchmark_log examples_abstract_cli examples_conveyor_cli
     PROPERTIES TIMEOUT 600)
   foreach(example shape_sphere shape_ellipsoid shape_box shape_cylinder shape_capsule shape_cone

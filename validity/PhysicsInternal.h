@@ -4,6 +4,7 @@
 #ifndef OMPL_GRASP_VALIDITY_PHYSICS_INTERNAL_H
 #define OMPL_GRASP_VALIDITY_PHYSICS_INTERNAL_H
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,9 +113,23 @@ namespace ompl_grasp
         const SceneObject &findTarget(const std::vector<SceneObject> &objects, const std::string &target,
                                       std::size_t &index);
 
+        /** What replayPickAndPlace() changes in the model: one scene object moves (a belt: its geoms on a body
+            with a slide joint "kinematic_slide" along \a kinematicAxis, driven kinematically), and no support pad
+            (the target rides on that object). */
+        struct ModelExtras
+        {
+            std::string kinematicObject;  // scene id, "" for none
+            Eigen::Vector3d kinematicAxis = Eigen::Vector3d::UnitX();  // world, unit
+            bool supportPad = true;
+        };
+
+        /** MJCF name of the body of the kinematic object. */
+        std::string kinematicBodyName(const std::string &id);
+
         /** The MJCF text of the model (validates options, target and shapes first). */
         std::string buildXml(const RobotModel &model, const std::vector<SceneObject> &objects,
-                             const std::string &target, const PhysicsOptions &options);
+                             const std::string &target, const PhysicsOptions &options,
+                             const ModelExtras &extras = ModelExtras());
 
         struct ModelDeleter
         {
@@ -136,6 +151,75 @@ namespace ompl_grasp
         /** Compile MJCF text (serialised: MuJoCo 2.x's parser has global state). Throws Error with MuJoCo's
             message when it rejects the model. */
         ModelPtr compileXml(const std::string &xml);
+
+        /** Throws std::logic_error when the generated model lacks \a name (a bug, not bad input). */
+        int requireId(const mjModel *m, int type, const std::string &name);
+        /** World pose of MuJoCo body \a body (after mj_forward / mj_step1). */
+        Eigen::Isometry3d bodyPose(const mjData *d, int body);
+
+        /** Where the robot and the scene are in a compiled model. */
+        struct ModelIndex
+        {
+            std::vector<int> armQ, armV;        // qpos / dof address per arm joint
+            std::vector<int> bodyLink;          // MuJoCo body -> robot link (-1: not a robot body)
+            std::vector<char> handBody;         // MuJoCo body -> 1 for a hand link
+            std::map<int, std::string> owner;   // geom of a scene object other than the target -> its id
+        };
+        ModelIndex indexModel(const RobotModel &model, const mjModel *m, const std::vector<SceneObject> &objects,
+                              std::size_t targetIndex);
+
+        // ---- hand servos (PhysicsHand.cpp) ----
+
+        /** The simulated hand: PD servos on every hand joint and the torque-limited close (proximal joints ramp
+            toward their closing limit at the closing speed, clamped to the finger force; a Barrett distal follows
+            its proximal's mimic coupling until the proximal stalls, then closes on its own: the TorqueSwitch
+            breakaway). One per simulation; prepareClose() before close(). */
+        class HandDriver
+        {
+        public:
+            HandDriver(const RobotModel &model, const mjModel *m, const PhysicsOptions &options);
+
+            /** Close from \a preshape toward \a closedHand (its side of the preshape sets each joint's direction,
+                the URDF limit on that side the target); resets the breakaway state. */
+            void prepareClose(const Eigen::VectorXd &preshape, const Eigen::VectorXd &closedHand);
+            /** s the slowest driven finger needs from the preshape to its closing limit (distal included). */
+            double travelTime() const;
+            /** A finger cannot be pushed open past its preshape (the BH8-280's worm drives are not backdrivable):
+                the joint ranges of the driven fingers start there. restoreRanges() undoes it (to open the hand). */
+            void limitOpening(mjModel *m);
+            void restoreRanges(mjModel *m) const;
+
+            /** Servo hand joint \a h to position \a ref (rad or m) with velocity feed-forward \a vref. */
+            void servo(mjData *d, int h, double ref, double vref) const;
+            /** Every hand joint to \a ref (hand vector, model order), at rest. */
+            void hold(mjData *d, const Eigen::VectorXd &ref) const;
+            /** One control step of the close at time \a t (s), \a tc s after it started (tc < 0: the hand is held
+                at the preshape). */
+            void close(mjModel *m, mjData *d, double t, double tc);
+            /** The simulated hand vector. */
+            Eigen::VectorXd position(const mjData *d) const;
+
+            int qAddress(int h) const
+            {
+                return handQ_[h];
+            }
+            int actuator(int h) const
+            {
+                return handAct_[h];
+            }
+
+        private:
+            const RobotModel &model_;
+            PhysicsOptions options_;
+            HandLayout layout_;
+            int nh_ = 0;
+            std::vector<int> handQ_, handV_, handAct_, handJnt_;
+            Eigen::VectorXd preshape_, closedHand_;
+            std::vector<double> closeDir_, closeLimit_;
+            std::vector<char> brokenAway_;
+            std::vector<double> distalStart_, distalStartTime_, distalRef_, lockRef_;
+            std::vector<double> savedRange_, savedForceRange_;
+        };
 
         // ---- kinematic script (PhysicsMotion.cpp) ----
 

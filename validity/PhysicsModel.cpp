@@ -540,8 +540,13 @@ namespace ompl_grasp
             return true;
         }
 
+        std::string kinematicBodyName(const std::string &id)
+        {
+            return "kinematic:" + id;
+        }
+
         std::string buildXml(const RobotModel &model, const std::vector<SceneObject> &objects,
-                             const std::string &target, const PhysicsOptions &options)
+                             const std::string &target, const PhysicsOptions &options, const ModelExtras &extras)
         {
             validateOptions(options);
             std::size_t targetIndex = 0;
@@ -571,18 +576,28 @@ namespace ompl_grasp
             const std::string robotGeom = contact + " contype=\"2\" conaffinity=\"1\" rgba=\"0.3 0.3 0.35 1\"";
             const std::string objectGeom = contact + " contype=\"1\" conaffinity=\"1\"";
 
-            std::ostringstream world;
-            // static objects: primitives, convex meshes (else an error: MuJoCo would collide with the hull), planes
+            std::ostringstream world, moving;
+            bool kinematicFound = extras.kinematicObject.empty();
+            // static objects: primitives, convex meshes (else an error: MuJoCo would collide with the hull), planes;
+            // the kinematic object's geoms go on its own body (world poses: the body starts at the origin)
             for (std::size_t i = 0; i < objects.size(); ++i)
             {
                 if (i == targetIndex)
                     continue;
+                const bool kinematic = !extras.kinematicObject.empty() && objects[i].id == extras.kinematicObject;
+                if (kinematic)
+                {
+                    kinematicFound = true;
+                    if (!objects[i].planes.empty())
+                        throwError("physics: the moving object '", objects[i].id, "' cannot be a plane");
+                }
+                std::ostringstream &out = kinematic ? moving : world;
                 for (std::size_t p = 0; p < objects[i].primitives.size(); ++p)
                 {
                     const auto &prim = objects[i].primitives[p];
-                    world << "    "
-                          << w.geom(staticGeomName(i, objects[i], p),
-                                    prim.shape, prim.X_WS, objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
+                    out << (kinematic ? "      " : "    ")
+                        << w.geom(staticGeomName(i, objects[i], p), prim.shape, prim.X_WS,
+                                  objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
                 }
                 for (std::size_t k = 0; k < objects[i].meshes.size(); ++k)
                 {
@@ -591,16 +606,27 @@ namespace ompl_grasp
                         throwError("validateGraspPhysics: physics check: mesh obstacle '", objects[i].id, "' (mesh ", k,
                                    ") is not convex; MuJoCo collides with a mesh's convex hull, so non-convex mesh "
                                    "obstacles (a convex decomposition) are not supported yet (issue 14)");
-                    world << "    "
-                          << w.meshGeom(staticMeshGeomName(i, objects[i], k), *m.mesh, m.X_WM,
-                                        objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
+                    out << (kinematic ? "      " : "    ")
+                        << w.meshGeom(staticMeshGeomName(i, objects[i], k), *m.mesh, m.X_WM,
+                                      objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
                 }
                 for (std::size_t k = 0; k < objects[i].planes.size(); ++k)
-                    world << "    "
-                          << w.planeGeom(staticPlaneGeomName(i, objects[i], k), planeFrame(objects[i].planes[k]), 5.0,
-                                         objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
+                    out << (kinematic ? "      " : "    ")
+                        << w.planeGeom(staticPlaneGeomName(i, objects[i], k), planeFrame(objects[i].planes[k]), 5.0,
+                                       objectGeom + " rgba=\"0.6 0.5 0.4 1\"");
             }
-            const SupportPad pad = supportPad(objects, targetIndex);
+            if (!kinematicFound)
+                throwError("physics: unknown moving object '", extras.kinematicObject, "'");
+            if (!extras.kinematicObject.empty())
+            {
+                world << "    <body name=\"" << xmlEscape(kinematicBodyName(extras.kinematicObject)) << "\">\n"
+                      << "      <joint name=\"kinematic_slide\" type=\"slide\" limited=\"false\" axis=\""
+                      << vec3(extras.kinematicAxis.normalized()) << "\"/>\n"
+                      << "      <inertial pos=\"0 0 0\" mass=\"100\" diaginertia=\"10 10 10\"/>\n"
+                      << moving.str() << "    </body>\n";
+            }
+
+            const SupportPad pad = extras.supportPad ? supportPad(objects, targetIndex) : SupportPad();
             if (pad.present)
             {
                 ShapeSpec box;
@@ -736,6 +762,9 @@ namespace ompl_grasp
                 xml << "  <asset>\n" << w.assets() << "  </asset>\n";
             xml << "  <worldbody>\n" << world.str() << "  </worldbody>\n";
             xml << "  <actuator>\n" << act.str() << "  </actuator>\n";
+            if (!extras.kinematicObject.empty())  // the moving object slides along static ones (belt and frame)
+                xml << "  <contact>\n    <exclude body1=\"world\" body2=\""
+                    << xmlEscape(kinematicBodyName(extras.kinematicObject)) << "\"/>\n  </contact>\n";
             xml << "</mujoco>\n";
             return xml.str();
         }

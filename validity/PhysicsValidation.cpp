@@ -26,7 +26,6 @@ namespace ompl_grasp
     {
         using namespace physics_detail;
 
-        constexpr double kStallSpeed = 0.2;     // rad/s: a saturated proximal slower than this has stalled
         constexpr double kLiftOffRise = 0.002;  // m the object must rise (off its support) to count as lifted off
         constexpr double kCameDown = 0.005;     // m the hand must have come back down for a support touch to be a hit
         // self-collision samples of the shake check's collision scene: 2 ms, and the same pairs as 10,000 on the WAM
@@ -56,24 +55,6 @@ namespace ompl_grasp
                 if (q[i] < model.armLower()[i] - 1e-9 || q[i] > model.armUpper()[i] + 1e-9)
                     throwError("validateGraspPhysics: ", field, "[", i, "] (", model.armJointNames()[i], ") = ", q[i],
                                " not in [", model.armLower()[i], ", ", model.armUpper()[i], "]");
-        }
-
-        Eigen::Isometry3d bodyPose(const mjData *d, int body)
-        {
-            Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-            for (int r = 0; r < 3; ++r)
-                for (int c = 0; c < 3; ++c)
-                    X.linear()(r, c) = d->xmat[9 * body + 3 * r + c];
-            X.translation() << d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2];
-            return X;
-        }
-
-        int requireId(const mjModel *m, int type, const std::string &name)
-        {
-            const int id = mj_name2id(m, type, name.c_str());
-            if (id < 0)
-                throw std::logic_error("validateGraspPhysics: generated model lacks '" + name + "'");
-            return id;
         }
 
         /** \a shape grown by about \a c (m) on every side. */
@@ -208,7 +189,6 @@ namespace ompl_grasp
 
         PhysicsResult result;
         const double dt = options.timestep;
-        const HandLayout layout = handLayout(model);
         const int nh = model.handDof();
 
         // ---- kinematic plan: approach (joint space), post-grasp replay or vertical lift, shake ----
@@ -268,29 +248,19 @@ namespace ompl_grasp
         result.shakeNote = shake.note;
         result.postGraspRuns = static_cast<int>(runs.size());
 
+        // ---- MuJoCo model and data, the simulated hand ----
+        const ModelPtr m = compileXml(xml);
+        const DataPtr dPtr(mj_makeData(m.get()));
+        mjData *d = dPtr.get();
+        HandDriver hand(model, m.get(), options);
+        hand.prepareClose(preshape, closedHand);
+        hand.limitOpening(m.get());
+
         // timeline (s)
         const double T0 = options.settleTime;
         const double Ta = std::max(0.3, (X_WG0.translation() - X_WGpre.translation()).norm() / options.approachSpeed);
         const double T1 = T0 + Ta;
-        std::vector<double> closeDir(nh, 1.0), closeLimit(nh, 0.0);
-        double travel = 0.0;
-        for (int k = 0; k < nh; ++k)
-        {
-            const RobotJoint &j = model.joints()[model.handJoints()[k]];
-            closeDir[k] = closedHand[k] >= preshape[k] ? 1.0 : -1.0;
-            const bool limited = j.type == JointType::Revolute || j.type == JointType::Prismatic;
-            closeLimit[k] = limited ? (closeDir[k] > 0 ? j.upper : j.lower) : preshape[k] + closeDir[k] * M_PI;
-        }
-        for (int k = 0; k < nh; ++k)
-            if (layout.role[k] == HandRole::Proximal)
-            {
-                const RobotJoint &j = model.joints()[model.handJoints()[k]];
-                double t = std::abs(closeLimit[k] - preshape[k]);
-                const int dk = layout.distalOf[k];
-                if (dk >= 0)
-                    t += std::abs(closeLimit[dk] - preshape[dk]);
-                travel = std::max(travel, t / fingerSpeed(model, j, options.closeSpeed));  // s
-            }
+        const double travel = hand.travelTime();
         const double T2 = T1 + travel + options.holdTime;
         std::vector<double> runStart;
         double T3 = T2;
@@ -337,58 +307,14 @@ namespace ompl_grasp
             return "shake";
         };
 
-        // ---- MuJoCo model and data ----
-        const ModelPtr m = compileXml(xml);
-        const DataPtr dPtr(mj_makeData(m.get()));
-        mjData *d = dPtr.get();
         const int na = model.armDof();
-        std::vector<int> armQ(na), armV(na), handQ(nh), handV(nh), handAct(nh);
-        for (int i = 0; i < na; ++i)
-        {
-            const int jid = requireId(m.get(), mjOBJ_JOINT, jointName(model.joints()[model.armJoints()[i]]));
-            armQ[i] = m->jnt_qposadr[jid];
-            armV[i] = m->jnt_dofadr[jid];
-        }
-        for (int k = 0; k < nh; ++k)
-        {
-            const RobotJoint &j = model.joints()[model.handJoints()[k]];
-            const int jid = requireId(m.get(), mjOBJ_JOINT, jointName(j));
-            handQ[k] = m->jnt_qposadr[jid];
-            handV[k] = m->jnt_dofadr[jid];
-            handAct[k] = requireId(m.get(), mjOBJ_ACTUATOR, "act:" + j.name);
-            // a finger cannot be pushed open past its preshape (the BH8-280's worm drives are not backdrivable;
-            // the URDF's range below it is the room the planner's opened preshapes use): the range starts there
-            if (layout.role[k] != HandRole::Held && m->jnt_limited[jid])
-            {
-                mjtNum *range = m->jnt_range + 2 * jid;
-                if (closedHand[k] >= preshape[k])
-                    range[0] = std::max<mjtNum>(range[0], preshape[k]);
-                else
-                    range[1] = std::min<mjtNum>(range[1], preshape[k]);
-            }
-        }
+        const ModelIndex index = indexModel(model, m.get(), objects, targetIndex);
+        const std::vector<int> &armQ = index.armQ, &armV = index.armV, &bodyLink = index.bodyLink;
+        const std::vector<char> &handBody = index.handBody;
         const int objBody = requireId(m.get(), mjOBJ_BODY, "object:" + target);
         const int objFree = requireId(m.get(), mjOBJ_JOINT, "object_free");
         const int gfBody = requireId(m.get(), mjOBJ_BODY, linkName(model.links()[model.graspFrame()]));
-        std::vector<char> handBody(static_cast<std::size_t>(m->nbody), 0);
-        std::vector<int> bodyLink(static_cast<std::size_t>(m->nbody), -1);  // MuJoCo body -> robot link
-        for (std::size_t l = 0; l < model.links().size(); ++l)
-        {
-            const int b = requireId(m.get(), mjOBJ_BODY, linkName(model.links()[l]));
-            bodyLink[static_cast<std::size_t>(b)] = static_cast<int>(l);
-            handBody[static_cast<std::size_t>(b)] = model.links()[l].isHand ? 1 : 0;
-        }
-        std::map<int, std::string> staticOwner;  // static geom id -> scene object id
-        for (std::size_t i = 0; i < objects.size(); ++i)
-            if (i != targetIndex)
-            {
-                for (std::size_t p = 0; p < objects[i].primitives.size(); ++p)
-                    staticOwner[requireId(m.get(), mjOBJ_GEOM, staticGeomName(i, objects[i], p))] = objects[i].id;
-                for (std::size_t k = 0; k < objects[i].meshes.size(); ++k)
-                    staticOwner[requireId(m.get(), mjOBJ_GEOM, staticMeshGeomName(i, objects[i], k))] = objects[i].id;
-                for (std::size_t k = 0; k < objects[i].planes.size(); ++k)
-                    staticOwner[requireId(m.get(), mjOBJ_GEOM, staticPlaneGeomName(i, objects[i], k))] = objects[i].id;
-            }
+        std::map<int, std::string> staticOwner = index.owner;  // static geom id -> scene object id (and the pad)
         const SupportPad pad = supportPad(objects, targetIndex);
         if (pad.present)
             staticOwner[requireId(m.get(), mjOBJ_GEOM, pad.geomName)] = objects[pad.object].id;
@@ -407,8 +333,8 @@ namespace ompl_grasp
             d->qpos[armQ[i]] = preGrasp[i];
         for (int k = 0; k < nh; ++k)
         {
-            d->qpos[handQ[k]] = preshape[k];
-            d->ctrl[handAct[k]] = preshape[k];
+            d->qpos[hand.qAddress(k)] = preshape[k];
+            d->ctrl[hand.actuator(k)] = preshape[k];
         }
         mj_forward(m.get(), d);
         {
@@ -442,15 +368,6 @@ namespace ompl_grasp
 
         // ---- simulate ----
         std::vector<mjtNum> acc(static_cast<std::size_t>(m->nv), 0.0), macc(static_cast<std::size_t>(m->nv), 0.0);
-        std::vector<char> brokenAway(nh, 0);
-        std::vector<double> distalStart(nh, 0.0), distalStartTime(nh, 0.0), distalRef(nh, 0.0), lockRef(nh, 0.0);
-        for (int h = 0; h < nh; ++h)
-            distalRef[h] = preshape[h];
-        // PD servo reference (position, velocity) -> ctrl of the affine actuator
-        auto setServo = [&](int h, double ref, double vref) {
-            const RobotJoint &j = model.joints()[model.handJoints()[h]];
-            d->ctrl[handAct[h]] = ref + handKv(j) / handKp(j) * vref;
-        };
         bool referenceSet = false, liftedOff = false, retouched = false, robotHit = false;
         bool unstable = false, lost = false, overflow = false;
         Eigen::Isometry3d X_GOref = Eigen::Isometry3d::Identity();
@@ -526,9 +443,7 @@ namespace ompl_grasp
                 X_GOref = X_WG.inverse() * X_WO;
                 zRef = X_WO.translation().z();
                 result.handContacts = static_cast<int>(handTouch.size());
-                result.closedHand.resize(nh);
-                for (int h = 0; h < nh; ++h)
-                    result.closedHand[h] = d->qpos[handQ[h]];
+                result.closedHand = hand.position(d);
             }
             if (referenceSet)
             {
@@ -578,84 +493,7 @@ namespace ompl_grasp
             std::fill(d->qfrc_applied, d->qfrc_applied + m->nv, 0.0);
             for (int i = 0; i < na; ++i)
                 d->qfrc_applied[armV[i]] = d->qfrc_bias[armV[i]] + macc[armV[i]];
-            const double tc = t - T1;  // time since the close started
-            for (int h = 0; h < nh; ++h)
-            {
-                if (layout.role[h] == HandRole::Held || tc < 0.0)
-                {
-                    setServo(h, preshape[h], 0.0);
-                    continue;
-                }
-                if (layout.role[h] != HandRole::Proximal)
-                    continue;
-                // proximal: ramp toward the closing limit at closeSpeed; after breakaway either locked where it
-                // stalled or still pushing (options.lockProximalOnBreakaway)
-                const double lim = closeLimit[h];
-                const double q = d->qpos[handQ[h]], qd = d->qvel[handV[h]];
-                const int dh = layout.distalOf[h];
-                const RobotJoint &pj = model.joints()[model.handJoints()[h]];
-                const bool prismatic = pj.type == JointType::Prismatic;
-                const double speed = fingerSpeed(model, pj, options.closeSpeed);
-                const bool saturated =
-                    std::abs(d->actuator_force[handAct[h]]) >= 0.95 * fingerLimit(model, pj, options.fingerTorque);
-                // stall: slower than kStallSpeed rad/s (prismatic: 2.5 % of the closing speed, m/s); at the limit:
-                // within 0.01 rad (1 mm)
-                const double stall = prismatic ? 0.025 * speed : kStallSpeed, atLimit = prismatic ? 1e-3 : 0.01;
-                if (!brokenAway[h] && ((saturated && std::abs(qd) < stall) || std::abs(q - lim) < atLimit))
-                {
-                    brokenAway[h] = 1;  // TorqueSwitch: the distal goes on alone
-                    // the worm drive keeps the stall preload: hold the servo error (force ~ fingerTorque)
-                    lockRef[h] = q + d->actuator_force[handAct[h]] / handKp(pj);
-                    if (options.lockProximalOnBreakaway && !prismatic)
-                    {
-                        m->actuator_forcerange[2 * handAct[h]] = -options.spreadTorque;
-                        m->actuator_forcerange[2 * handAct[h] + 1] = options.spreadTorque;
-                    }
-                    if (dh >= 0)
-                    {
-                        distalStart[dh] = distalRef[dh];
-                        distalStartTime[dh] = t;
-                    }
-                }
-                if (brokenAway[h] && options.lockProximalOnBreakaway)
-                    setServo(h, lockRef[h], 0.0);
-                else
-                {
-                    double ref = preshape[h] + closeDir[h] * speed * tc;
-                    double vref = closeDir[h] * speed;
-                    if ((ref - lim) * closeDir[h] >= 0.0)
-                    {
-                        ref = lim;
-                        vref = 0.0;
-                    }
-                    setServo(h, ref, vref);
-                }
-                if (dh < 0)
-                    continue;
-                // distal: coupled to the proximal until breakaway, then its own ramp
-                const RobotJoint &dj = model.joints()[model.handJoints()[dh]];
-                double dref, dvref;
-                if (!brokenAway[h])
-                {
-                    dref = dj.mimicMultiplier * q + dj.mimicOffset;
-                    dvref = dj.mimicMultiplier * qd;
-                }
-                else
-                {
-                    dref = distalStart[dh] + closeDir[dh] * options.closeSpeed * (t - distalStartTime[dh]);
-                    dvref = closeDir[dh] * options.closeSpeed;
-                }
-                const double dlim = closeLimit[dh];
-                if ((dref - dlim) * closeDir[dh] >= 0.0)
-                {
-                    dref = dlim;
-                    dvref = 0.0;
-                }
-                if (dj.type == JointType::Revolute)
-                    dref = std::min(std::max(dref, dj.lower), dj.upper);
-                distalRef[dh] = dref;
-                setServo(dh, dref, dvref);
-            }
+            hand.close(m.get(), d, t, t - T1);
 
             mj_step2(m.get(), d);
             if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||

@@ -107,15 +107,20 @@ namespace ompl_grasp
                 mutable ArmVector q_ = ArmVector::Zero();
             };
 
-            /** RRTConnect from \a from to \a to under \a checker, simplified; the joint-space polyline, or empty with
-                \a reason. */
+            using MotionValidatorFactory =
+                std::function<ompl::base::MotionValidatorPtr(const ompl::base::SpaceInformationPtr &)>;
+
+            /** RRTConnect from \a from to \a to under \a checker (its segments checked by the motion validator
+                \a makeValidator returns, when given), simplified; the joint-space polyline, or empty with \a reason. */
             std::vector<ArmVector> planMotion(const GraspProblem &problem, const ompl::base::StateValidityCheckerPtr &checker,
                                               const ArmVector &from, const ArmVector &to, double timeLimit,
-                                              std::string &reason)
+                                              std::string &reason, const MotionValidatorFactory &makeValidator = {})
             {
                 const auto &base = problem.spaceInformation();
                 ompl::geometric::SimpleSetup ss(base->getStateSpace());
                 ss.setStateValidityChecker(checker);
+                if (makeValidator)
+                    ss.getSpaceInformation()->setMotionValidator(makeValidator(ss.getSpaceInformation()));
                 ss.getSpaceInformation()->setStateValidityCheckingResolution(
                     base->getStateValidityCheckingResolution());
                 ompl::base::ScopedState<> start(base->getStateSpace()), goal(base->getStateSpace());
@@ -170,6 +175,10 @@ namespace ompl_grasp
                            options.beltSpeed);
             if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit))
                 throwError("--time: expected a finite number of seconds > 0, got ", options.timeLimit);
+            for (double scale : {options.carryVelocityScale, options.carryAccelerationScale})
+                if (!(scale > 0.0) || !(scale <= 1.0))
+                    throwError("--carry-scale: expected fractions in (0, 1] of the velocity and acceleration limits, got ",
+                               options.carryVelocityScale, ",", options.carryAccelerationScale);
             if (!(options.modelledAttemptTime >= 0.0) || !std::isfinite(options.modelledAttemptTime))
                 throwError("--modelled-attempt-time: expected a finite number of seconds >= 0, got ",
                            options.modelledAttemptTime);
@@ -214,6 +223,10 @@ namespace ompl_grasp
                 }
             }
 
+            report.cell = scene->objects;
+            report.velocity = velocity;
+            report.beltEnd = beltEnd;
+            const double beltYaw = std::atan2(belt.direction.y(), belt.direction.x()) - std::acos(0.0);
             ompl::RNG streamRng;  // seeded from the global seed (--seed): the same stream for the same seed
             const std::vector<StreamObject> stream = generateStream(options.stream, options.beltSpeed, streamRng);
             ompl::RNG ikRng;
@@ -231,6 +244,10 @@ namespace ompl_grasp
                 rec.cycleStart = tStart;
                 rec.cycleEnd = tStart;
                 const double travelled = options.beltSpeed * (tStart - object.entryTime);
+                // its pose as it enters: the object's y axis along the belt, then its own yaw
+                rec.X_WOentry.translation() = belt.entry + Eigen::Vector3d(0, 0, object.height / 2);
+                rec.X_WOentry.linear() =
+                    Eigen::AngleAxisd(beltYaw + object.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
                 auto missed = [&](const std::string &why) {
                     rec.outcome = "missed";
                     rec.reason = why;
@@ -254,11 +271,8 @@ namespace ompl_grasp
                 // interception); the other objects on the belt are not modelled
                 auto cellScene = std::make_shared<Scene>(*scene);
                 cellScene->source = options.scene + " + " + object.id;
-                Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
-                X_WO.translation() = belt.entry + belt.direction * travelled + Eigen::Vector3d(0, 0, object.height / 2);
-                // the object's y axis along the belt, then its own yaw
-                const double beltYaw = std::atan2(belt.direction.y(), belt.direction.x()) - std::acos(0.0);
-                X_WO.linear() = Eigen::AngleAxisd(beltYaw + object.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+                Eigen::Isometry3d X_WO = rec.X_WOentry;
+                X_WO.translation() += belt.direction * travelled;
                 SceneObject target;
                 target.id = object.id;
                 if (rec.identified.primitive)
@@ -279,6 +293,12 @@ namespace ompl_grasp
                 problem.requireStartState();
                 const ArmVector ready = problem.startState();
                 const RobotModel &model = *problem.robotModel();
+                if (!report.robotScene)
+                {
+                    report.robotScene = problem.collisionScene();
+                    report.ready = ready;
+                    report.travelHand = problem.validityChecker()->handConfiguration();
+                }
 
                 InterceptionOptions io;
                 io.modelledAttemptTime = options.modelledAttemptTime;
@@ -412,7 +432,16 @@ namespace ompl_grasp
                 if (placeFound)
                 {
                     std::string reason;
-                    carry = planMotion(problem, holding, qLift, qPlace, options.motionPlanTime, reason);
+                    MotionValidatorFactory certified;
+                    if (options.certifyMargin >= 0.0)
+                        certified = [&](const ompl::base::SpaceInformationPtr &s) {
+                            CertifyOptions co;
+                            co.safetyMargin = options.certifyMargin;
+                            auto v = std::make_shared<CertifiedMotionValidator>(s, heldScene, closedHand, co);
+                            v->attachObject(held, true);
+                            return v;
+                        };
+                    carry = planMotion(problem, holding, qLift, qPlace, options.motionPlanTime, reason, certified);
                     if (carry.empty())
                         why = "carry to " + bin->id + ": " + reason;
                 }
@@ -423,19 +452,33 @@ namespace ompl_grasp
                 auto free = std::make_shared<ArmValidityChecker>(si, emptyScene, travel);
                 const auto returnT0 = std::chrono::steady_clock::now();
                 std::string returnWhy;
-                std::vector<ArmVector> back = planMotion(problem, free, qFrom, ready, options.motionPlanTime, returnWhy);
+                MotionValidatorFactory certifiedReturn;
+                if (options.certifyMargin >= 0.0)
+                    certifiedReturn = [&](const ompl::base::SpaceInformationPtr &s) {
+                        CertifyOptions co;
+                        co.safetyMargin = options.certifyMargin;
+                        return std::make_shared<CertifiedMotionValidator>(s, emptyScene, travel, co);
+                    };
+                std::vector<ArmVector> back =
+                    planMotion(problem, free, qFrom, ready, options.motionPlanTime, returnWhy, certifiedReturn);
                 rec.phases.returnPlan = secondsSince(returnT0);
 
                 TrajectoryLimits limits;
                 limits.maxVelocity = model.armVelocity();
                 limits.maxAcceleration = armAccelerationLimits(model);
                 TrajectoryBuilder tb(limits);
+                // the carry, with the object in the hand, at its own (lower) limits
+                TrajectoryLimits carryLimits = limits;
+                carryLimits.maxVelocity *= options.carryVelocityScale;
+                carryLimits.maxAcceleration *= options.carryAccelerationScale;
                 tb.addArmPath({qLift}, closedHand, "start");
                 const double speed = model.hand().closeSpeed;
                 const GraspResult &grasp = ir.grasp;
                 if (!carry.empty())
                 {
+                    tb.setLimits(carryLimits);
                     tb.addArmPath(carry, closedHand, "carry");
+                    tb.setLimits(limits);
                     tb.addHandMotion(closedHand, grasp.preshape, speed, "release");
                     tb.addHandMotion(grasp.preshape, travel, speed, "hand_reset");
                     // the object drops from the open hand: placed when its centre is over the bin's footprint
@@ -448,7 +491,7 @@ namespace ompl_grasp
                         rec.bin = bin->id;
                         rec.outcome = bin->category == object.trueCategory ? "sorted" : "misplaced";
                         if (rec.outcome == "sorted")
-                            ++report.sorted;
+                            ++report.sortedKinematic;
                     }
                     else
                         dropped("released outside " + bin->id);
@@ -474,9 +517,45 @@ namespace ompl_grasp
                 const double carryPlanClock = modelled ? options.modelledAttemptTime : rec.phases.carryPlan;
                 const double returnPlanClock = modelled ? options.modelledAttemptTime : rec.phases.returnPlan;
                 const double pickRun = ir.executionStart + ir.executionDuration - planClock;
-                rec.phases.wait += std::max(0.0, carryPlanClock - pickRun) +
-                                   std::max(0.0, returnPlanClock - rec.phases.carry - rec.phases.release);
+                const double carryWait = std::max(0.0, carryPlanClock - pickRun);
+                rec.phases.wait += carryWait + std::max(0.0, returnPlanClock - rec.phases.carry - rec.phases.release);
                 rec.cycleEnd = tStart + planClock + rec.phases.wait + (pick.duration) + rest.duration;
+                if (options.keepMotion)
+                {
+                    CycleMotion &mo = rec.motion;
+                    mo.kept = true;
+                    mo.pick = pick;
+                    mo.rest = rest;
+                    mo.pickStart = tStart + ir.executionStart;
+                    mo.carryWait = carryWait;
+                    mo.graspTime = mo.pickStart + tc;
+                    const TrajectoryPhase *rel = rest.findPhase("release");
+                    mo.releaseEnd = mo.pickStart + pick.duration + carryWait + (rel ? rel->end : 0.0);
+                    forwardKinematics(model, rd, pick.sample(tc), pick.sampleHand(tc));
+                    Eigen::Isometry3d X_WOclose = X_WO;
+                    X_WOclose.translation() += velocity * (ir.executionStart + tc);
+                    mo.X_GO = framePose(rd, model.graspFrame()).inverse() * X_WOclose;
+                    forwardKinematics(model, rd, carry.empty() ? qLift : qPlace, closedHand);
+                    mo.X_WOplaced = framePose(rd, model.graspFrame()) * mo.X_GO;
+                    if (rec.placed && bin)
+                        mo.X_WOplaced.translation().z() = bin->lower.z() + 0.01 + object.height / 2;
+                }
+                if (options.validatePhysics)
+                {
+                    CycleReplay cycle;
+                    cycle.model = &model;
+                    cycle.scene = scene->objects;
+                    cycle.belt = belt.belt;
+                    cycle.velocity = velocity;
+                    cycle.X_WO = X_WO;
+                    cycle.X_WO.translation() += velocity * ir.executionStart;
+                    cycle.pick = &pick;
+                    cycle.rest = &rest;
+                    cycle.carryWait = carryWait;
+                    cycle.pickStart = tStart + ir.executionStart;
+                    rec.physics = replayConveyorCycle(cycle, object, report.bins);
+                    report.physicsWallTime += rec.physics.wallTime;
+                }
                 if (back.empty())
                 {
                     // the arm cannot get back: the run stops here (every later object is missed)
@@ -489,6 +568,9 @@ namespace ompl_grasp
                 report.objects.push_back(rec);
             }
 
+            report.physics = options.validatePhysics;
+            for (const ObjectRecord &r : report.objects)
+                report.sorted += options.validatePhysics ? r.physics.outcome == "sorted" : r.outcome == "sorted";
             double cycles = 0.0;
             for (const ObjectRecord &r : report.objects)
             {
@@ -534,11 +616,22 @@ namespace ompl_grasp
                        << o.phases.back << ")";
                 if (!o.reason.empty())
                     os << ": " << o.reason;
+                if (o.physics.checked)
+                {
+                    os << "; physics: " << o.physics.outcome;
+                    if (!o.physics.bin.empty())
+                        os << " in " << o.physics.bin;
+                    if (!o.physics.reason.empty())
+                        os << " (" << o.physics.reason << ")";
+                }
                 os << "\n";
             }
             int misplaced = 0, dropped = 0;
             for (const ObjectRecord &o : r.objects)
                 misplaced += o.outcome == "misplaced", dropped += o.outcome == "dropped";
+            if (r.physics)
+                os << "physics (MuJoCo replay of every pick, " << r.physicsWallTime << " s): sorted " << r.sorted
+                   << " of " << r.picked << " picked (" << r.sortedKinematic << " released over the right bin)\n";
             os << "attempted " << r.attempted << ", picked " << r.picked << ", sorted " << r.sorted << ", missed "
                << r.attempted - r.picked << ", identification mismatches " << r.identificationMismatches;
             if (misplaced + dropped > 0)
@@ -575,6 +668,9 @@ namespace ompl_grasp
             j["attempted"] = r.attempted;
             j["picked"] = r.picked;
             j["sorted"] = r.sorted;
+            j["physics"] = r.physics;
+            j["sorted_kinematic"] = r.physics ? r.sortedKinematic : r.sorted;
+            j["physics_wall_time"] = r.physics ? nlohmann::json(r.physicsWallTime) : nullptr;
             j["identification_mismatches"] = r.identificationMismatches;
             j["missed"] = nlohmann::json::array();
             j["objects"] = nlohmann::json::array();
@@ -618,6 +714,24 @@ namespace ompl_grasp
                 x["phases"] = phasesJson(o.phases);
                 x["arm_motion"] = o.armMotion;
                 x["arm_lower_bound"] = o.armLowerBound;
+                if (o.physics.checked)
+                {
+                    const CyclePhysics &p = o.physics;
+                    x["physics"] = {{"outcome", p.outcome},
+                                    {"reason", p.reason},
+                                    {"bin", p.bin.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.bin)},
+                                    {"lifted", p.lifted},
+                                    {"at_rest", p.atRest},
+                                    {"drift", p.drift},
+                                    {"hit_while_held", p.hitWhileHeld.empty() ? nlohmann::json(nullptr)
+                                                                              : nlohmann::json(p.hitWhileHeld)},
+                                    {"robot_hit", p.robotHit.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.robotHit)},
+                                    {"final_position", {p.finalPosition.x(), p.finalPosition.y(), p.finalPosition.z()}},
+                                    {"simulated_time", p.simulatedTime},
+                                    {"wall_time", p.wallTime}};
+                }
+                else
+                    x["physics"] = nullptr;
                 j["objects"].push_back(x);
             }
             j["cycle_time_mean"] = r.cycleTimeMean;

@@ -15,6 +15,8 @@
 
 #include <ompl_grasp/ompl_grasp.h>
 
+#include "tools/PlanRecord.h"
+
 namespace ompl_grasp
 {
     namespace tools
@@ -142,6 +144,59 @@ namespace ompl_grasp
             std::string planner = "RRTConnect";
             double modelledAttemptTime = 0.0;  ///< s, > 0: the modelled planning clock (also for carry / return plans)
             double motionPlanTime = 1.0;   ///< s, time limit of each carry / return RRTConnect plan
+            /** \brief The carry and the return are certified collision-free (CertifiedMotionValidator, the held
+                object attached for the carry) with this clearance (m) from the scene; < 0: discrete checks at the
+                problem's validity resolution only. 0 by default: 2 and 5 mm found no carry for some boxes and
+                sorted no more (docs/BENCHMARKS.md "Conveyor sorting"). */
+            double certifyMargin = 0.0;
+            /** \brief Fractions (0, 1] of the URDF velocity limits and of armAccelerationLimits() the carry runs at
+                (the object in the hand; the pick and the return run at the full limits). */
+            double carryVelocityScale = 1.0, carryAccelerationScale = 1.0;
+            /** \brief Replay every pick in MuJoCo (--validate-physics; replayConveyorCycle()): an object counts as
+                sorted only when it comes to rest in the bin of its true category. */
+            bool validatePhysics = false;
+            /** \brief Keep each cycle's trajectories (ObjectRecord::motion) for conveyorAnimation() (--html). */
+            bool keepMotion = false;
+        };
+
+        /** \brief One picked object's motion on the run clock (ConveyorOptions::keepMotion). */
+        struct CycleMotion
+        {
+            bool kept = false;
+            Trajectory pick, rest;   ///< the pick (transfer ... raise) and the rest (carry ... return)
+            double pickStart = 0.0;  ///< s, run clock of the pick's t = 0
+            double carryWait = 0.0;  ///< s the arm holds between them
+            double graspTime = 0.0;  ///< s, run clock: the hand closed (the object leaves the belt)
+            double releaseEnd = 0.0; ///< s, run clock: the hand opened
+            /** \brief The true object frame O in the grasp frame while held (as at the end of the close). */
+            Eigen::Isometry3d X_GO = Eigen::Isometry3d::Identity();
+            /** \brief Where it lies after the release without physics (m, world): its pose at the release moved
+                down onto the bin's floor, or where it was released when there is no bin below. */
+            Eigen::Isometry3d X_WOplaced = Eigen::Isometry3d::Identity();
+        };
+
+        /** \brief What the MuJoCo replay of one cycle saw (replayConveyorCycle()). */
+        struct CyclePhysics
+        {
+            bool checked = false;
+            /** \brief "sorted" (in the bin of its true category at the end: its centre inside the bin's box, at rest
+                or touching the bin), "misplaced" (in another bin), "dropped" (anywhere else), "not picked up",
+                "robot hit" (it landed in the right bin but a robot link touched the scene on the way), "unstable"
+                (the simulation failed). */
+            std::string outcome;
+            std::string reason;   ///< what happened, in a sentence ("" for sorted)
+            std::string bin;      ///< the bin it came to rest in ("" when none)
+            bool lifted = false;  ///< it rose with the hand
+            bool atRest = false;
+            double drift = 0.0;   ///< m, in the grasp frame while held
+            std::string hitWhileHeld;  ///< scene object the held object touched ("" none)
+            std::string robotHit;      ///< "<link> on <object>" ("" none)
+            Eigen::Vector3d finalPosition = Eigen::Vector3d::Zero();  ///< m, world, object centre at the end
+            double simulatedTime = 0.0;  ///< s
+            double simStart = 0.0;       ///< s, run clock of the simulation's t = 0
+            double wallTime = 0.0;       ///< s
+            double traceInterval = 0.05; ///< s
+            std::vector<Eigen::Isometry3d> trace;  ///< object pose every traceInterval from simStart
         };
 
         /** \brief Seconds of one object's cycle per phase. */
@@ -177,6 +232,10 @@ namespace ompl_grasp
                 the same paths. */
             double armMotion = 0.0, armLowerBound = 0.0;
             PhaseTimes phases;
+            CyclePhysics physics;  ///< with ConveyorOptions::validatePhysics and a pick
+            /** \brief Object frame O (true shape) when its centre passes the belt's entry point (world). */
+            Eigen::Isometry3d X_WOentry = Eigen::Isometry3d::Identity();
+            CycleMotion motion;    ///< with ConveyorOptions::keepMotion and a pick
         };
 
         /** \brief The whole run. */
@@ -188,7 +247,19 @@ namespace ompl_grasp
             double modelledAttemptTime = 0.0;
             std::vector<Bin> bins;
             std::vector<ObjectRecord> objects;
+            /** \brief sorted: with validatePhysics, the objects physics saw come to rest in the right bin (the
+                released-over-the-bin count is then sortedKinematic), else those released over the right bin. */
             int attempted = 0, picked = 0, sorted = 0;
+            bool physics = false;
+            int sortedKinematic = 0;
+            double physicsWallTime = 0.0;  ///< s, of all replays
+            // for conveyorAnimation(): the cell, the robot's geometry, its rest state and the belt
+            std::vector<SceneObject> cell;
+            CollisionScenePtr robotScene;
+            ArmVector ready = ArmVector::Zero();
+            Eigen::VectorXd travelHand;
+            Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s of the belt
+            double beltEnd = 0.0;  ///< m from the entry along the belt
             double duration = 0.0;      ///< s, run clock at the end of the last cycle
             double cycleTimeMean = 0.0; ///< s, mean cycle of the picked objects
             double armMotion = 0.0, armLowerBound = 0.0;  ///< s, summed over the objects (ObjectRecord)
@@ -202,9 +273,39 @@ namespace ompl_grasp
             none. */
         std::vector<Bin> findBins(const Scene &scene);
 
+        /** \brief Everything the replay of one picked object's cycle needs. The simulation starts \a lead s
+            before the pick trajectory (the object settles on the belt), with the object at its true shape and pose
+            then; the arm follows \a pick, holds its last state for \a carryWait s, then follows \a rest (carry,
+            release, hand reset, return). */
+        struct CycleReplay
+        {
+            const RobotModel *model = nullptr;
+            std::vector<SceneObject> scene;  ///< the cell without the object
+            std::string belt;                ///< scene id of the belt
+            Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s of the belt
+            Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< object frame O at the pick's t = 0
+            const Trajectory *pick = nullptr;
+            const Trajectory *rest = nullptr;
+            double carryWait = 0.0;          ///< s
+            double lead = 0.2;               ///< s
+            double pickStart = 0.0;          ///< s, run clock of the pick's t = 0
+        };
+
+        /** \brief Replay one cycle in MuJoCo (replayPickAndPlace(), the belt moving) and judge where the object came
+            to rest against \a bins. Throws Error when the tools were built without MuJoCo. */
+        CyclePhysics replayConveyorCycle(const CycleReplay &cycle, const StreamObject &object,
+                                         const std::vector<Bin> &bins);
+
         /** \brief Run the cell. The caller seeded ompl::RNG. Throws Error for bad input (files, no conveyor block,
             no bins, bad options). */
         ConveyorReport runConveyor(const ConveyorOptions &options);
+
+        /** \brief The whole run as one animated PlanRecord for writeHtmlReport(): the robot on the run clock
+            (sampled every \a frameInterval s), the cell's objects static, every stream object as a moving part
+            named "object:<id> (<category>)": on the belt, in the hand, then where physics saw it (its trace) or, without
+            physics, on the floor of the bin it was released over; hidden (far below) before it enters and after it
+            leaves the belt. Needs a run with ConveyorOptions::keepMotion; throws Error otherwise. */
+        PlanRecord conveyorAnimation(const ConveyorReport &report, double frameInterval = 0.1);
 
         /** \brief One line per object and the totals (terminal output). */
         std::string conveyorSummary(const ConveyorReport &report);

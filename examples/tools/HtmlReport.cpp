@@ -518,6 +518,16 @@ namespace ompl_grasp
             std::string buildPanel(const PlanRecord &record, std::size_t treeShown)
             {
                 std::string out;
+                if (!record.panelRows.empty())
+                {
+                    // a run that is not one plan (a conveyor sequence): its own title and rows
+                    out += "<h1>" + htmlEscape(record.panelTitle) + "</h1>\n";
+                    out += "<div id=\"result\" class=\"result " + std::string(record.success ? "ok" : "fail") +
+                           "\">" + htmlEscape(record.reason.empty() ? "DONE" : record.reason) + "</div>\n<table>\n";
+                    for (const auto &r : record.panelRows)
+                        out += row(r.first, htmlEscape(r.second));
+                    return out + "</table>\n";
+                }
                 out += "<h1>ompl_grasp plan</h1>\n";
                 if (record.success)
                     out += "<div id=\"result\" class=\"result ok\">SUCCESS</div>\n";
@@ -776,11 +786,15 @@ window.onerror = function (message) {
 
     // robot primitives, posed per frame
     var T = D.frames.t, P = D.frames.pose, nl = D.links.length, nf = T.length;
+    // parts named "object:..." are moving objects (a conveyor run): orange, hidden while far below the scene
+    var movingObject = D.links.map(function (l) { return /^object:/.test(l.name); });
+    var drawn = D.links.map(function (l, i) { return nf > 0 && D.frames.drawn[i] === 1; });
     var links = D.links.map(function (l, i) {
         var hand = /bh|finger|palm|hand/i.test(l.name);
-        var mesh = new THREE.Mesh(geometryFor(l.t, l.d), material(hand ? 0x506f9e : 0xd5d9e0, 1));
+        var geometry = l.t === 'mesh' ? triangleGeometry(l.v, l.f) : geometryFor(l.t, l.d);
+        var mesh = new THREE.Mesh(geometry, material(movingObject[i] ? 0xe8833a : (hand ? 0x506f9e : 0xd5d9e0), 1));
         mesh.name = l.name;
-        mesh.visible = nf > 0 && D.frames.drawn[i] === 1;
+        mesh.visible = drawn[i];
         scene.add(mesh);
         return mesh;
     });
@@ -812,12 +826,18 @@ window.onerror = function (message) {
         var frame = lo, alpha = 0;
         if (nf > 1 && abs >= T[hi]) { frame = hi; }
         else if (nf > 1 && T[hi] > T[lo]) { alpha = Math.min(1, Math.max(0, (abs - T[lo]) / (T[hi] - T[lo]))); }
-        for (var i = 0; i < nl; ++i) if (links[i].visible) poseAt(frame, i, frame === nf - 1 ? 0 : alpha, links[i]);
+        for (var i = 0; i < nl; ++i) {
+            if (!drawn[i]) continue;
+            poseAt(frame, i, frame === nf - 1 ? 0 : alpha, links[i]);
+            if (movingObject[i]) links[i].visible = links[i].position.z > -50;
+        }
         timeLabel.textContent = 't = ' + abs.toFixed(2) + ' / ' + (nf ? T[nf - 1] : 0).toFixed(2) + ' s';
         phaseLabel.textContent = phaseAt(abs);
     }
     setTime(0);
-    links.forEach(function (m) { if (m.visible) { m.updateMatrixWorld(true); box.union(tmpBox.setFromObject(m)); } });
+    links.forEach(function (m, i) {
+        if (m.visible && !movingObject[i]) { m.updateMatrixWorld(true); box.union(tmpBox.setFromObject(m)); }
+    });
 
     // grasp: contacts (sphere at the contact, arrow along the normal ending at it) and the grasp frame
     var graspGroup = new THREE.Group();
@@ -1013,7 +1033,9 @@ window.onerror = function (message) {
             const std::string panel = buildPanel(record, treeShown);
 
             std::string title = "ompl_grasp plan";
-            if (!record.target.empty() || !record.planner.empty())
+            if (!record.panelTitle.empty())
+                title = record.panelTitle;
+            else if (!record.target.empty() || !record.planner.empty())
                 title += ": " + record.target + (record.planner.empty() ? "" : " / " + record.planner);
             title += record.success ? " (success)" : " (failed)";
 

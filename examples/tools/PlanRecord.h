@@ -67,6 +67,11 @@ namespace ompl_grasp
             std::vector<FoundGrasp> foundGrasps;
             static constexpr std::size_t kMaxFoundGrasps = 12;
 
+            /** \brief A page that is not one plan (e.g. a conveyor run): the panel shows panelTitle, reason (or
+                "DONE") and these rows (label, value) instead of the plan's sections. */
+            std::string panelTitle;
+            std::vector<std::pair<std::string, std::string>> panelRows;
+
             // physics validation (filled by --validate-physics)
             bool physicsRan = false;
             bool physicsPass = false;

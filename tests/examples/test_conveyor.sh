@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ctest case: ompl_grasp_conveyor end to end: a short seeded run on scenes/conveyor.yaml (3 objects at 0.1 m/s on the
-# modelled clock) and its JSON (keys, consistent counts, reasons), the same seed giving the same run, and bad input
+# modelled clock) and its JSON (keys, consistent counts, reasons), the same seed giving the same run, the same run
+# replayed in MuJoCo (--validate-physics), and bad input
 # (exit 2 naming the option or field). Never asserts wall-clock times.
 #   test_conveyor.sh CONVEYOR_TOOL SOURCE_DIR WORK_DIR
 set -uo pipefail
@@ -86,6 +87,38 @@ for o in mugs:
 assert 0 <= j["sorted"] <= j["picked"] <= j["attempted"] == 3
 PY
 
+# --validate-physics: every pick replayed in MuJoCo; sorted counts what came to rest in the right bin (a build
+# without MuJoCo refuses the option with exit 2)
+out="$("$tool" "${ok[@]}" --validate-physics --json "$work/p.json" 2>&1)"; rc=$?
+if [ "$rc" -eq 2 ] && grep -q "built without MuJoCo" <<<"$out"; then
+  echo "physics: not built (OMPL_GRASP_WITH_MUJOCO=OFF)"
+elif [ "$rc" -ne 0 ]; then
+  fail "--validate-physics run: exit $rc"; echo "$out" | tail -5
+else
+  grep -q "physics (MuJoCo replay of every pick" <<<"$out" || fail "--validate-physics: no physics line"
+  "$py" - "$work/p.json" "$work/a.json" <<'PY' || fail "--validate-physics JSON"
+import json, sys
+j, a = (json.load(open(p)) for p in sys.argv[1:3])
+assert j["physics"] is True and a["physics"] is False
+assert j["sorted_kinematic"] == a["sorted"], (j["sorted_kinematic"], a["sorted"])  # the same plans
+outcomes = {"sorted", "misplaced", "dropped", "not picked up", "robot hit", "unstable"}
+n = 0
+for o in j["objects"]:
+    p = o["physics"]
+    if not o["picked"]:
+        assert p is None, o
+        continue
+    assert p["outcome"] in outcomes, p
+    assert len(p["final_position"]) == 3 and p["simulated_time"] > 0, p
+    if p["outcome"] == "sorted":
+        n += 1
+        assert p["bin"] == "bin_" + o["category_true"] and p["lifted"], p
+    else:
+        assert p["reason"], p
+assert n == j["sorted"], (n, j["sorted"])
+PY
+fi
+
 # bad input: exit 2 naming the option or field
 base=(--robot "$robot" --scene "$scene" --objects 3 --seed 1)
 expect 2 "--belt-speed" "${base[@]}" --belt-speed nan
@@ -99,7 +132,12 @@ expect 2 "--objects" --robot "$robot" --scene "$scene" --belt-speed 0.1 --object
 expect 2 "--seed" --robot "$robot" --scene "$scene" --belt-speed 0.1 --objects 1 --seed 0
 expect 2 "--spacing" "${base[@]}" --belt-speed 0.1 --spacing 0.5
 expect 2 "--planner: unknown planner 'Nope'" "${base[@]}" --belt-speed 0.1 --planner Nope
-expect 2 "--validate-physics.*not available yet" "${base[@]}" --belt-speed 0.1 --validate-physics
+expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale 0
+expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale 1.5
+expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale 0.5,nan
+expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale slow
+expect 2 "nonexistent_dir" --robot "$robot" --scene "$scene" --belt-speed 0.1 --objects 1 --seed 2 \
+  --modelled-attempt-time 0.25 --html "$work/nonexistent_dir/run.html"
 # a scene without bins: the belt scene minus its bin_* objects
 "$py" - "$scene" "$work/no_bins.yaml" <<'PY'
 import sys, re

@@ -292,6 +292,33 @@ TEST(TimeParameterize, LongSingleSegmentMatchesBangCoastBang)
     EXPECT_NEAR(qd.cwiseAbs().cwiseQuotient(limits.maxVelocity).maxCoeff(), 1.0, 1e-12);
 }
 
+TEST(TrajectoryBuilder, SetLimitsSlowsTheFollowingPathsOnly)
+{
+    const TrajectoryLimits limits;
+    const ArmVector a = arm(0.3, -1.5, 0.2, 2.8, -0.5, 0.4, -1.0);
+    const ArmVector b = arm(-1.2, 0.6, -0.9, 0.8, 0.9, -1.0, 1.6);
+    const Eigen::VectorXd hand = Eigen::VectorXd::Zero(2);
+    TrajectoryLimits slow = limits;
+    slow.maxVelocity *= 0.5;
+    slow.maxAcceleration *= 0.25;
+    TrajectoryBuilder tb(limits);
+    tb.addArmPath({a, b}, hand, "fast");
+    tb.setLimits(slow);
+    tb.addArmPath({b, a}, hand, "slow");
+    tb.setLimits(limits);
+    tb.addArmPath({a, b}, hand, "fast again");
+    const Trajectory t = tb.build();
+    ASSERT_EQ(t.phases.size(), 3u);
+    const double fast = t.phases[0].end - t.phases[0].start, slowed = t.phases[1].end - t.phases[1].start;
+    EXPECT_NEAR(slowed, 2.0 * fast, 1e-9);  // half the speed and a quarter of the acceleration: twice the time
+    EXPECT_NEAR(t.phases[2].end - t.phases[2].start, fast, 1e-9);
+    // the lower bounds keep the construction limits
+    EXPECT_NEAR(t.phases[1].lowerBound, t.phases[0].lowerBound, 1e-12);
+    TrajectoryLimits bad = limits;
+    bad.maxVelocity[0] = 0.0;
+    EXPECT_THROW(tb.setLimits(bad), Error);
+}
+
 TEST(TimeParameterize, ShortSegmentIsATriangle)
 {
     const TrajectoryLimits limits;

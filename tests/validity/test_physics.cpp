@@ -16,6 +16,7 @@
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 #include "ompl_grasp/state_spaces/IkSolver.h"
 #include "ompl_grasp/validity/Mesh.h"
+#include "ompl_grasp/validity/PhysicsReplay.h"
 #include "ompl_grasp/validity/PhysicsValidation.h"
 #include "../test_common.h"
 
@@ -678,4 +679,140 @@ TEST(PhysicsValidation, OpenedFingersHoldAWideCanAndAreNotPushedOpen)
         EXPECT_NEAR(g.preshape[k], -g.fingerOpening, 1e-12) << j;
         EXPECT_GE(r.closedHand[k], g.preshape[k] - 1e-9) << j;
     }
+}
+
+// ---- replayPickAndPlace (the conveyor's physics check) ----
+
+namespace
+{
+    /** A piecewise-linear joint path through \a q at times \a t (clamped at the ends). */
+    std::function<ArmVector(double)> polyline(std::vector<double> t, std::vector<ArmVector> q)
+    {
+        return [t = std::move(t), q = std::move(q)](double s) {
+            if (s <= t.front())
+                return q.front();
+            for (std::size_t k = 1; k < t.size(); ++k)
+                if (s <= t[k])
+                    return ArmVector(q[k - 1] + (q[k] - q[k - 1]) * ((s - t[k - 1]) / (t[k] - t[k - 1])));
+            return q.back();
+        };
+    }
+}  // namespace
+
+TEST(PhysicsReplay, PickLiftAndReleaseOntoTheTable)
+{
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    const RobotModel &model = *p.problem->robotModel();
+    const std::vector<ArmVector> lift = straightMove(model, p.grasp.graspState, Eigen::Vector3d(0, 0, 0.1));
+    std::vector<double> t{0.0, 0.3, 0.8, 1.6};
+    std::vector<ArmVector> q{p.grasp.preGraspState, p.grasp.preGraspState, p.grasp.graspState, p.grasp.graspState};
+    for (std::size_t k = 1; k < lift.size(); ++k)
+    {
+        t.push_back(1.6 + 1.0 * static_cast<double>(k) / (lift.size() - 1));
+        q.push_back(lift[k]);
+    }
+    PickPlaceScript s;
+    s.arm = polyline(t, q);
+    s.hand = [&](double) { return Eigen::VectorXd(p.grasp.preshape); };
+    s.closeStart = 0.8;
+    s.closedHand = p.grasp.handJoints;
+    s.releaseStart = 3.0;
+    s.releaseEnd = 3.3;
+    s.duration = 3.5;
+    s.settleTime = 1.0;
+    const PickPlaceResult r = replayPickAndPlace(model, p.problem->scene().objects, "Target", s);
+    EXPECT_FALSE(r.unstable) << r.reason;
+    EXPECT_TRUE(r.lifted);
+    EXPECT_LE(r.drift, 0.02);
+    EXPECT_GE(r.handContacts, 2);
+    EXPECT_TRUE(r.hitWhileHeld.empty()) << r.hitWhileHeld;
+    // released 0.1 m up, it falls back onto the table and comes to rest there
+    EXPECT_EQ(r.restingOn, "table_top");
+    EXPECT_TRUE(r.atRest);
+    EXPECT_NEAR(r.simulatedTime, 4.5, 0.01);
+    EXPECT_NEAR(static_cast<double>(r.trace.size()), 4.5 / s.traceInterval + 1, 1.5);
+    // the same input, the same result
+    const PickPlaceResult again = replayPickAndPlace(model, p.problem->scene().objects, "Target", s);
+    EXPECT_EQ(again.X_WO.translation(), r.X_WO.translation());
+}
+
+TEST(PhysicsReplay, ObjectsRideTheMovingSupport)
+{
+    const Inputs in;
+    PickPlaceScript s;
+    s.arm = [&](double) { return in.q; };
+    s.hand = [&](double) { return Eigen::VectorXd(in.open); };
+    s.closedHand = in.open;
+    s.closeStart = 0.9;
+    s.releaseStart = s.releaseEnd = s.duration = 1.0;
+    s.settleTime = 0.0;
+    s.movingSupport = "table_top";
+    s.supportVelocity = Eigen::Vector3d(0.1, 0.0, 0.0);
+    s.targetVelocity = s.supportVelocity;
+    const Eigen::Vector3d start = in.scene.object("Target").primitives[0].X_WS.translation();
+    const PickPlaceResult r = replayPickAndPlace(*in.model, in.scene.objects, "Target", s);
+    EXPECT_FALSE(r.unstable) << r.reason;
+    EXPECT_FALSE(r.lifted);
+    EXPECT_EQ(r.restingOn, "table_top");
+    EXPECT_FALSE(r.atRest);  // it moves with the belt
+    const Eigen::Vector3d moved = r.X_WO.translation() - start;
+    EXPECT_NEAR(moved.x(), 0.1, 0.01) << moved.transpose();
+    EXPECT_NEAR(moved.y(), 0.0, 0.005);
+    EXPECT_NEAR(moved.z(), 0.0, 0.005);
+    // a still support: the object stays
+    s.movingSupport.clear();
+    s.supportVelocity.setZero();
+    s.targetVelocity.setZero();
+    const PickPlaceResult still = replayPickAndPlace(*in.model, in.scene.objects, "Target", s);
+    EXPECT_LT((still.X_WO.translation() - start).norm(), 0.003);
+    EXPECT_TRUE(still.atRest);
+}
+
+TEST(PhysicsReplay, BadScriptsAreErrorsNamingTheField)
+{
+    const Inputs in;
+    PickPlaceScript good;
+    good.arm = [&](double) { return in.q; };
+    good.hand = [&](double) { return Eigen::VectorXd(in.open); };
+    good.closedHand = in.open;
+    good.closeStart = 0.1;
+    good.releaseStart = good.releaseEnd = good.duration = 0.2;
+    auto expectError = [&](PickPlaceScript s, const std::string &needle) {
+        try
+        {
+            replayPickAndPlace(*in.model, in.scene.objects, "Target", s);
+            ADD_FAILURE() << "no error for " << needle;
+        }
+        catch (const Error &e)
+        {
+            EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+        }
+    };
+    PickPlaceScript s = good;
+    s.arm = nullptr;
+    expectError(s, "script.arm");
+    s = good;
+    s.closeStart = 0.3;
+    expectError(s, "closeStart < releaseStart");
+    s = good;
+    s.duration = std::numeric_limits<double>::quiet_NaN();
+    expectError(s, "script.duration");
+    s = good;
+    s.closedHand = Eigen::VectorXd::Zero(1);
+    expectError(s, "script.closedHand");
+    s = good;
+    s.hand = [](double) { return Eigen::VectorXd::Zero(2); };
+    expectError(s, "wrong size");
+    s = good;
+    s.movingSupport = "nope";
+    s.supportVelocity = Eigen::Vector3d(0.1, 0, 0);
+    expectError(s, "unknown moving object 'nope'");
+    s = good;
+    s.supportVelocity = Eigen::Vector3d(0.1, 0, 0);
+    expectError(s, "without script.movingSupport");
+    s = good;
+    s.targetVelocity = Eigen::Vector3d(50, 0, 0);
+    expectError(s, "10 m/s");
+    EXPECT_NO_THROW(replayPickAndPlace(*in.model, in.scene.objects, "Target", good));
 }

@@ -284,6 +284,11 @@ namespace ompl_grasp
         /** \brief The trajectory so far, sampled at dt. Throws ompl_grasp::Error if nothing was added. */
         Trajectory build() const;
 
+        /** \brief Limits of the arm paths added from now on (e.g. a slower carry with an object in the hand). The
+            phases' and the trajectory's lowerBound keep the velocity limits the builder was constructed with.
+            Throws ompl_grasp::Error for invalid limits (TrajectoryLimits::validate). */
+        void setLimits(const TrajectoryLimits &limits);
+
         /** \brief The limits in use. */
         const TrajectoryLimits &getLimits() const
         {
@@ -297,6 +302,7 @@ namespace ompl_grasp
 
     private:
         TrajectoryLimits limits_;
+        ArmVector boundVelocity_ = ArmVector::Zero();  // rad/s: the construction limits, for lowerBound
         double dt_;
         std::vector<TrajectoryPiece> pieces_;
         std::vector<TrajectoryPhase> phases_;
