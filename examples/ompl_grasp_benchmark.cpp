@@ -3,11 +3,16 @@
 //
 //   ompl_grasp_benchmark --robot URDF --scene YAML [--target ID] [--base X Y Z YAW] --planners A,B,...
 //                        --runs N --time SEC --seed N --output FILE.log [--param PLANNER.key=value ...]
-//                        [--validate-physics]
+//                        [--validate-physics] [--target-velocity VX,VY,VZ] [--modelled-attempt-time SEC]
+//
+// A moving target (the scene's ompl_grasp.target_motion or --target-velocity) is benchmarked run by run with the
+// interception loop of ompl_grasp_plan (runMovingBenchmark); its log has the same format, with the interception's
+// times as run properties.
 //
 // Planner names: those of ompl_grasp_plan plus "Oracle" (RRTConnect to a fixed grasp found beforehand with
 // BiGraspRRT: pure motion planning). Exit code 0 when the log was written, 2 on bad input. See docs/CLI.md.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -20,6 +25,8 @@
 
 #include <CLI/CLI.hpp>
 #include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/tools/benchmark/MachineSpecs.h>
+#include <ompl/util/Time.h>
 
 #include <ompl_grasp/ompl_grasp.h>
 
@@ -54,6 +61,113 @@ namespace
         return os.str();
     }
 
+    /** An ompl::tools::Benchmark whose results are filled by the caller (the moving-target runs, which OMPL's
+        benchmark loop cannot run: each is an interception of several solves), written in OMPL's log format. */
+    class RecordedBenchmark : public ompl::tools::Benchmark
+    {
+    public:
+        using ompl::tools::Benchmark::Benchmark;
+        CompleteExperiment &experiment()
+        {
+            return exp_;
+        }
+    };
+
+    /** The benchmark of a moving target: per planner \a runs interceptions (tools::runPlan(), as ompl_grasp_plan
+        plans them), each a run of the log with its plan time (all attempts), the interception's times and the
+        breakdown. Progress on stderr. */
+    void runMovingBenchmark(GraspProblem &problem, const tools::CommonOptions &common,
+                            const std::vector<std::string> &names,
+                            const std::map<std::string, std::vector<std::pair<std::string, std::string>>> &params,
+                            unsigned int runs, double memory, const std::string &output, const std::string &name)
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        RecordedBenchmark bench(problem.simpleSetup(), name);
+        auto &exp = bench.experiment();
+        exp.maxTime = common.plan.timeLimit;
+        exp.maxMem = memory;
+        exp.runCount = runs;
+        exp.startTime = ompl::time::now();
+        exp.seed = ompl::RNG::getSeed();
+        exp.host = ompl::machine::getHostname();
+        exp.cpuInfo = ompl::machine::getCPUInfo();
+        {
+            std::ostringstream setup;
+            problem.simpleSetup().print(setup);
+            exp.setupInfo = setup.str();
+        }
+        const Eigen::Vector3d v = *problem.targetVelocity();
+        exp.parameters["scene VARCHAR(512)"] = common.plan.scene;
+        exp.parameters["target VARCHAR(128)"] = problem.config().target;
+        exp.parameters["scorer VARCHAR(16)"] = common.plan.scorer.empty() ? "epsilon" : common.plan.scorer;
+        exp.parameters["target_velocity VARCHAR(64)"] = num(v.x()) + "," + num(v.y()) + "," + num(v.z());
+        exp.parameters["modelled_attempt_time REAL"] = num(common.plan.modelledAttemptTime);
+        const std::size_t total = static_cast<std::size_t>(runs) * names.size();
+        std::size_t done = 0;
+        for (const std::string &n : names)
+        {
+            ompl::tools::Benchmark::PlannerExperiment pe;
+            pe.name = "geometric_" + n;
+            for (unsigned int r = 0; r < runs; ++r)
+            {
+                tools::PlanOptions opt = common.plan;
+                opt.planner = n;
+                const auto it = params.find(n);
+                if (it != params.end())
+                    opt.params = it->second;
+                const tools::PlanRecord rec = tools::runPlan(opt, common.execution);
+                ompl::tools::Benchmark::RunProperties run;
+                double solveTime = 0.0;
+                for (const InterceptionAttempt &a : rec.interceptionAttempts)
+                    solveTime += a.planTime;
+                run["time REAL"] = num(rec.planTime);
+                run["time_solve REAL"] = num(solveTime);
+                run["time_interception REAL"] = num(rec.timeInterception);
+                run["time_rrt REAL"] = num(rec.timeRrt);
+                run["time_approach REAL"] = num(rec.timeApproach);
+                run["time_scoring REAL"] = num(rec.timeScoring);
+                run["time_ik REAL"] = num(rec.timeIk);
+                run["grasp_attempts INTEGER"] = std::to_string(rec.graspAttempts);
+                run["goal_roots INTEGER"] = std::to_string(rec.goalRoots);
+                run["interception_attempts INTEGER"] = std::to_string(rec.interceptionAttempts.size());
+                run["modelled_plan_time REAL"] = rec.modelledPlanTime > 0.0 ? num(rec.modelledPlanTime) : "";
+                run["solved BOOLEAN"] = rec.success ? "1" : "0";
+                run["approximate solution BOOLEAN"] = "0";
+                run["status ENUM"] = std::to_string(static_cast<int>(
+                    rec.success ? ompl::base::PlannerStatus::EXACT_SOLUTION : ompl::base::PlannerStatus::TIMEOUT));
+                run["grasp_valid BOOLEAN"] = rec.success && rec.grasp.valid ? "1" : "0";
+                auto ifSolved = [&](double x) { return rec.success ? num(x) : std::string(); };
+                run["grasp_quality REAL"] = rec.success ? num(rec.grasp.quality) : "";
+                run["solution length REAL"] = ifSolved(rec.pathLength);
+                run["interception_time REAL"] = ifSolved(rec.interceptionTime);
+                run["grasp_time REAL"] = ifSolved(rec.graspTime);
+                run["execution_start REAL"] = ifSolved(rec.executionStart);
+                run["transfer_duration REAL"] = ifSolved(rec.transferDuration);
+                run["execution_duration REAL"] = ifSolved(rec.executionDuration);
+                run["execution_lower_bound REAL"] = ifSolved(rec.executionLowerBound);
+                run["plan_and_execute_time REAL"] = ifSolved(rec.executionStart + rec.executionDuration);
+                run["tracking_speed_ratio REAL"] = ifSolved(rec.trackingSpeedRatio);
+                pe.runs.push_back(run);
+                ++done;
+                std::ostringstream progress;
+                progress << "[" << done << "/" << total << "] " << n << " run " << r + 1 << "/" << runs << ": "
+                         << (rec.success ? "intercepted" : "not intercepted") << " in " << std::fixed
+                         << std::setprecision(4) << rec.planTime << " s (" << rec.interceptionAttempts.size()
+                         << " attempts)";
+                if (rec.success)
+                    progress << ", interception at " << std::setprecision(3) << rec.interceptionTime << " s";
+                else
+                    progress << ": " << rec.reason.substr(0, 160);
+                std::cerr << progress.str() << "\n";
+            }
+            exp.planners.push_back(pe);
+        }
+        exp.totalDuration = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!bench.saveResultsToFile(output.c_str()))
+            throwError("--output ", output, ": could not write the benchmark log");
+        std::cerr << "wrote " << output << " (" << total << " moving-target runs)\n";
+    }
+
     std::string stem(const std::string &path)
     {
         std::string s = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
@@ -76,6 +190,7 @@ int main(int argc, char **argv)
     unsigned int runs = 10;
     double oracleTime = 30.0, memory = 4096.0;
     bool noExecution = false;
+    std::string targetVelocity;
     tools::addCommonOptions(app, common, "planner parameter PLANNER.key=value (repeatable)",
                             "lift and shake each run's grasp in MuJoCo (physics_pass, physics_drift)");
     app.add_option("--planners", plannerList, "comma-separated planner names (GraspRRT, BiGraspRRT, RRTConnect, RRT, "
@@ -86,6 +201,10 @@ int main(int argc, char **argv)
     app.add_option("--oracle-time", oracleTime, "time (s) BiGraspRRT may take to find the Oracle's grasp");
     app.add_option("--memory", memory, "memory limit per run (MB)");
     app.add_flag("--no-execution", noExecution, "skip the execution trajectory (execution_* properties empty)");
+    app.add_option("--target-velocity", targetVelocity,
+                   "VX,VY,VZ (m/s): the target moves (overrides the scene's target_motion): every run an interception");
+    app.add_option("--modelled-attempt-time", opt.modelledAttemptTime,
+                   "SEC > 0: a moving target's interception on the modelled clock (each attempt counts SEC s)");
     const int parsed = tools::parseCommandLine(app, argc, argv);
     if (parsed >= 0)
         return parsed;
@@ -131,12 +250,26 @@ int main(int argc, char **argv)
                 throwError("--output ", output, ": cannot open for writing");
         }
 
+        if (!targetVelocity.empty())
+            opt.targetVelocity = tools::parseTargetVelocity(targetVelocity);
+        if (!(opt.modelledAttemptTime >= 0.0) || !std::isfinite(opt.modelledAttemptTime))
+            throwError("--modelled-attempt-time: expected a finite number of seconds >= 0, got ",
+                       opt.modelledAttemptTime);
         GraspProblem problem(tools::makeProblemConfig(opt));
+        problem.requireStartState();
         // ompl::tools::Benchmark runs one planner on one fixed problem: a moving target needs the interception loop
         if (problem.targetVelocity())
-            throwError(opt.scene, ": the target moves (ompl_grasp.target_motion): ompl_grasp_benchmark plans static "
-                       "targets only; use ompl_grasp_plan (scripts/bench-moving-target.sh) for moving ones");
-        problem.requireStartState();
+        {
+            if (seen.count("Oracle"))
+                throwError("--planners: Oracle is not available for a moving target (its grasp would be on the "
+                           "target's pose at one time only)");
+            if (common.validatePhysics)
+                throwError("--validate-physics: not available for a moving target (the MuJoCo check replays a "
+                           "static object)");
+            runMovingBenchmark(problem, common, names, plannerParams, runs, memory, output,
+                               "ompl_grasp_" + stem(opt.scene) + "_" + problem.config().target + "_moving");
+            return 0;
+        }
         auto &ss = problem.simpleSetup();
         const GraspGoalRegionPtr &region = problem.goalRegion();
 

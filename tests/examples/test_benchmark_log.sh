@@ -97,12 +97,42 @@ for args in "--planners Foo" "--planners BiGraspRRT,BiGraspRRT" "--planners BiGr
   [ "$rc" -eq 2 ] || { echo "expected exit 2 for '$args', got $rc"; cat "$work/err.txt"; exit 1; }
   grep -q "error:" "$work/err.txt" || { echo "no message for '$args'"; exit 1; }
 done
-# a moving target (issue 16) is refused: the benchmark plans static targets only
-set +e
-"$bench" --robot "$robot" --scene "$src/scenes/conveyor_moving.yaml" --planners BiGraspRRT --runs 1 --time 1 --seed 1 \
-  --output "$work/moving.log" 2>"$work/err.txt"
-rc=$?
-set -e
-[ "$rc" -eq 2 ] || { echo "expected exit 2 for a moving target, got $rc"; cat "$work/err.txt"; exit 1; }
-grep -q "the target moves (ompl_grasp.target_motion)" "$work/err.txt" || { echo "no moving-target message"; exit 1; }
+# a moving target (issue 16): every run an interception; the log in OMPL's format with the interception's times
+"$bench" --robot "$robot" --scene "$src/scenes/conveyor_moving.yaml" --planners BiGraspRRT,RRTConnect --runs 2 \
+  --time 5 --seed 1 --modelled-attempt-time 0.25 --output "$work/moving.log" 2>"$work/err.txt" \
+  || { echo "moving-target benchmark failed"; cat "$work/err.txt"; exit 1; }
+grep -q "moving-target runs" "$work/err.txt" || { echo "no moving-target summary"; cat "$work/err.txt"; exit 1; }
+"$py" - "$work/moving.log" <<'PY' || exit 1
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+assert lines[0].startswith("OMPL version") and lines[1].startswith("Experiment "), lines[:2]
+assert "2 planners" in lines and "2 runs per planner" in lines
+assert any(l.startswith("target_velocity VARCHAR(64) = 0,-0.1,0") for l in lines)
+for planner in ("geometric_BiGraspRRT", "geometric_RRTConnect"):
+    i = lines.index(planner)
+    n = int(lines[i + 2].split()[0])  # "<n> properties for each run" after "0 common properties"
+    props = lines[i + 3:i + 3 + n]
+    for p in ("time REAL", "solved BOOLEAN", "interception_time REAL", "execution_start REAL",
+              "execution_duration REAL", "plan_and_execute_time REAL", "interception_attempts INTEGER"):
+        assert p in props, (planner, p, props)
+    runs = lines[i + 4 + n:i + 6 + n]
+    assert lines[i + 3 + n] == "2 runs", lines[i + 3 + n]
+    for r in runs:
+        v = dict(zip(props, [x.strip() for x in r.split(";")]))
+        if v["solved BOOLEAN"] == "1":
+            assert float(v["interception_time REAL"]) > 0 and float(v["execution_duration REAL"]) > 0, v
+            assert float(v["execution_start REAL"]) >= float(v["time REAL"]) - 1e-9 or v["modelled_plan_time REAL"], v
+PY
+# ... with an Oracle or the physics check: exit 2 naming them
+for args in "--planners Oracle" "--planners BiGraspRRT --validate-physics"; do
+  set +e
+  # shellcheck disable=SC2086
+  "$bench" --robot "$robot" --scene "$src/scenes/conveyor_moving.yaml" $args --runs 1 --time 1 --seed 1 \
+    --output "$work/moving_bad.log" 2>"$work/err.txt"
+  rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || { echo "expected exit 2 for a moving target with '$args', got $rc"; cat "$work/err.txt"; exit 1; }
+  grep -Eq "Oracle is not available for a moving target|validate-physics" "$work/err.txt" \
+    || { echo "no message for '$args'"; cat "$work/err.txt"; exit 1; }
+done
 echo "test_benchmark_log: OK"
