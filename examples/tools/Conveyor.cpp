@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -204,6 +205,7 @@ namespace ompl_grasp
             report.beltSpeed = options.beltSpeed;
             report.modelledAttemptTime = options.modelledAttemptTime;
             report.planner = options.planner;
+            report.returnToReady = options.returnToReady;
             report.bins = findBins(*scene);
             const Eigen::Vector3d velocity = belt.direction * options.beltSpeed;
 
@@ -231,7 +233,10 @@ namespace ompl_grasp
             const std::vector<StreamObject> stream = generateStream(options.stream, options.beltSpeed, streamRng);
             ompl::RNG ikRng;
             const bool modelled = options.modelledAttemptTime > 0.0;
-            double clock = 0.0;  // run clock (s): when the arm is next free at its ready pose
+            double clock = 0.0;  // run clock (s): when the arm is next free
+            // where the arm waits between cycles: the ready pose (the scene's start), or with the direct cycle the
+            // place pose of the last object placed
+            std::optional<ArmVector> armAt;
             for (const StreamObject &object : stream)
             {
                 ObjectRecord rec;
@@ -289,16 +294,31 @@ namespace ompl_grasp
                 cfg.scene = cellScene->source;
                 cfg.sceneData = cellScene;
                 cfg.target = object.id;
-                GraspProblem problem(cfg);
-                problem.requireStartState();
-                const ArmVector ready = problem.startState();
+                if (armAt)
+                    cfg.start = std::vector<double>(armAt->data(), armAt->data() + armAt->size());
+                std::unique_ptr<GraspProblem> problemPtr;
+                try
+                {
+                    problemPtr = std::make_unique<GraspProblem>(cfg);
+                    problemPtr->requireStartState();
+                }
+                catch (const Error &e)
+                {
+                    if (!armAt)
+                        throw;  // the scene's own start: bad input
+                    missed(std::string("the arm cannot start from where the last release left it: ") + e.what());
+                    clock = std::numeric_limits<double>::infinity();
+                    continue;
+                }
+                GraspProblem &problem = *problemPtr;
                 const RobotModel &model = *problem.robotModel();
                 if (!report.robotScene)
                 {
                     report.robotScene = problem.collisionScene();
-                    report.ready = ready;
+                    report.ready = problem.startState();
                     report.travelHand = problem.validityChecker()->handConfiguration();
                 }
+                const ArmVector ready = report.ready;
 
                 InterceptionOptions io;
                 io.modelledAttemptTime = options.modelledAttemptTime;
@@ -447,21 +467,24 @@ namespace ompl_grasp
                 }
                 rec.phases.carryPlan = secondsSince(carryT0);
 
-                // after the release (or, with no carry, from the lift's end) back to the ready pose with the travel hand
+                // after the release (or, with no carry, from the lift's end) back to the ready pose with the travel
+                // hand (with the direct cycle only when there is time for it before the next object, below)
                 const ArmVector qFrom = carry.empty() ? qLift : qPlace;
-                auto free = std::make_shared<ArmValidityChecker>(si, emptyScene, travel);
-                const auto returnT0 = std::chrono::steady_clock::now();
+                std::vector<ArmVector> back;
                 std::string returnWhy;
-                MotionValidatorFactory certifiedReturn;
-                if (options.certifyMargin >= 0.0)
-                    certifiedReturn = [&](const ompl::base::SpaceInformationPtr &s) {
-                        CertifyOptions co;
-                        co.safetyMargin = options.certifyMargin;
-                        return std::make_shared<CertifiedMotionValidator>(s, emptyScene, travel, co);
-                    };
-                std::vector<ArmVector> back =
-                    planMotion(problem, free, qFrom, ready, options.motionPlanTime, returnWhy, certifiedReturn);
-                rec.phases.returnPlan = secondsSince(returnT0);
+                {
+                    auto free = std::make_shared<ArmValidityChecker>(si, emptyScene, travel);
+                    const auto returnT0 = std::chrono::steady_clock::now();
+                    MotionValidatorFactory certifiedReturn;
+                    if (options.certifyMargin >= 0.0)
+                        certifiedReturn = [&](const ompl::base::SpaceInformationPtr &s) {
+                            CertifyOptions co;
+                            co.safetyMargin = options.certifyMargin;
+                            return std::make_shared<CertifiedMotionValidator>(s, emptyScene, travel, co);
+                        };
+                    back = planMotion(problem, free, qFrom, ready, options.motionPlanTime, returnWhy, certifiedReturn);
+                    rec.phases.returnPlan = secondsSince(returnT0);
+                }
 
                 TrajectoryLimits limits;
                 limits.maxVelocity = model.armVelocity();
@@ -503,7 +526,18 @@ namespace ompl_grasp
                     tb.addHandMotion(grasp.preshape, travel, speed, "hand_reset");
                     dropped(why);
                 }
-                if (!back.empty())
+                // the direct cycle: when the next object is on the belt by the time the release ends (or there is no
+                // way back), a placed object's arm stays over the bin and the next pick starts there; otherwise the
+                // arm returns to its ready pose, which the interception starts from better (measured: starting from
+                // the bin whenever the object enters during the return lost 6 of 60 at 0.2 m/s, docs/BENCHMARKS.md)
+                bool direct = false;
+                if (!options.returnToReady && !carry.empty())
+                {
+                    const double releaseEnd = tStart + ir.executionStart + pick.duration + tb.build().duration;
+                    const auto next = static_cast<std::size_t>(object.index) + 1;
+                    direct = back.empty() || (next < stream.size() && stream[next].entryTime <= releaseEnd);
+                }
+                if (!back.empty() && !direct)
                     tb.addArmPath(back, travel, "return");
                 const Trajectory rest = tb.build();
                 rec.phases.carry = phaseLength(rest, "carry");
@@ -515,7 +549,10 @@ namespace ompl_grasp
                             rec.armMotion += p.end - p.start, rec.armLowerBound += p.lowerBound;
                 // the carry and return are planned while the pick executes; the arm waits if they take longer
                 const double carryPlanClock = modelled ? options.modelledAttemptTime : rec.phases.carryPlan;
-                const double returnPlanClock = modelled ? options.modelledAttemptTime : rec.phases.returnPlan;
+                const double returnPlanClock =
+                    direct ? 0.0 : (modelled ? options.modelledAttemptTime : rec.phases.returnPlan);
+                if (direct)
+                    rec.phases.returnPlan = 0.0;
                 const double pickRun = ir.executionStart + ir.executionDuration - planClock;
                 const double carryWait = std::max(0.0, carryPlanClock - pickRun);
                 rec.phases.wait += carryWait + std::max(0.0, returnPlanClock - rec.phases.carry - rec.phases.release);
@@ -556,6 +593,14 @@ namespace ompl_grasp
                     rec.physics = replayConveyorCycle(cycle, object, report.bins);
                     report.physicsWallTime += rec.physics.wallTime;
                 }
+                if (direct)
+                {
+                    armAt = qPlace;
+                    clock = rec.cycleEnd;
+                    report.objects.push_back(rec);
+                    continue;
+                }
+                armAt.reset();  // back at the ready pose
                 if (back.empty())
                 {
                     // the arm cannot get back: the run stops here (every later object is missed)
@@ -664,6 +709,7 @@ namespace ompl_grasp
             j["seed"] = r.seed;
             j["belt_speed"] = r.beltSpeed;
             j["planner"] = r.planner;
+            j["return_to_ready"] = r.returnToReady;
             j["modelled_attempt_time"] = r.modelledAttemptTime > 0.0 ? nlohmann::json(r.modelledAttemptTime) : nullptr;
             j["attempted"] = r.attempted;
             j["picked"] = r.picked;

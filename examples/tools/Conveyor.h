@@ -155,6 +155,11 @@ namespace ompl_grasp
             /** \brief Replay every pick in MuJoCo (--validate-physics; replayConveyorCycle()): an object counts as
                 sorted only when it comes to rest in the bin of its true category. */
             bool validatePhysics = false;
+            /** \brief After every release the arm returns to its ready pose (--return-to-ready). Default false, the
+                direct cycle: when the next object is already on the belt as the release ends (or there is no path
+                back), the next pick starts where the release left the arm, over the bin; otherwise it returns (an
+                object that could not be placed always gets the return). */
+            bool returnToReady = false;
             /** \brief Keep each cycle's trajectories (ObjectRecord::motion) for conveyorAnimation() (--html). */
             bool keepMotion = false;
         };
@@ -243,6 +248,7 @@ namespace ompl_grasp
         {
             std::string robot, scene, planner;
             unsigned int seed = 1;
+            bool returnToReady = false;
             double beltSpeed = 0.0;
             double modelledAttemptTime = 0.0;
             std::vector<Bin> bins;

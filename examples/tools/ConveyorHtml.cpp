@@ -37,7 +37,8 @@ namespace ompl_grasp
                 return ShapeSpec(ShapeType::Box, o.shape.dimensions);
             }
 
-            /** The robot (arm, hand) at run-clock time \a t. */
+            /** The robot (arm, hand) at run-clock time \a t: in a cycle's motion, else at rest where the last cycle
+                before \a t ended (the ready pose before the first, or over a bin with the direct cycle). */
             void robotAt(const ConveyorReport &r, double t, ArmVector &q, Eigen::VectorXd &hand)
             {
                 q = r.ready;
@@ -47,16 +48,17 @@ namespace ompl_grasp
                     const CycleMotion &m = o.motion;
                     if (!m.kept)
                         continue;
+                    if (t < m.pickStart)
+                        return;
                     const double restStart = m.pickStart + m.pick.duration + m.carryWait;
-                    if (t < m.pickStart || t > restStart + m.rest.duration)
-                        continue;
                     if (t <= m.pickStart + m.pick.duration)
                         q = m.pick.sample(t - m.pickStart), hand = m.pick.sampleHand(t - m.pickStart);
                     else if (t < restStart)
                         q = m.pick.sample(m.pick.duration), hand = m.pick.sampleHand(m.pick.duration);
                     else
-                        q = m.rest.sample(t - restStart), hand = m.rest.sampleHand(t - restStart);
-                    return;
+                        q = m.rest.sample(t - restStart), hand = m.rest.sampleHand(t - restStart);  // clamps at its end
+                    if (t <= restStart + m.rest.duration)
+                        return;
                 }
             }
         }  // namespace
