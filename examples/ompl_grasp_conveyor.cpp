@@ -2,7 +2,7 @@
 //
 //   ompl_grasp_conveyor --robot URDF --scene YAML --belt-speed V --objects N --seed S [--json FILE] [--html FILE]
 //                       [--time SEC]
-//                       [--planner NAME] [--carry-scale VEL[,ACC]] [--return-to-ready]
+//                       [--planner NAME] [--carry-scale VEL[,ACC]] [--max-carry-speed V] [--return-to-ready]
 //                       [--modelled-attempt-time SEC] [--spacing MIN,MAX] [--meshes] [--validate-physics]
 //
 // Each object enters at the belt's upstream end (the scene's ompl_grasp.conveyor), is identified from its geometry
@@ -73,6 +73,8 @@ int main(int argc, char **argv)
     app.add_option("--carry-scale", carryScale,
                    "VEL[,ACC]: the carry (object in the hand) at these fractions (0, 1] of the velocity and acceleration "
                    "limits (default 1,1; ACC defaults to VEL)");
+    app.add_option("--max-carry-speed", opt.maxCarrySpeed,
+                   "m/s: the held object no faster than this in the carry (default 0: no limit)");
     app.add_flag("--return-to-ready", opt.returnToReady,
                  "the arm returns to its ready pose after every release (default: from the bin to the next object)");
     app.add_flag("--meshes", opt.stream.meshes,

@@ -176,6 +176,9 @@ namespace ompl_grasp
                            options.beltSpeed);
             if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit))
                 throwError("--time: expected a finite number of seconds > 0, got ", options.timeLimit);
+            if (!(options.maxCarrySpeed >= 0.0) || !std::isfinite(options.maxCarrySpeed))
+                throwError("--max-carry-speed: expected a finite speed >= 0 (m/s; 0: no limit), got ",
+                           options.maxCarrySpeed);
             for (double scale : {options.carryVelocityScale, options.carryAccelerationScale})
                 if (!(scale > 0.0) || !(scale <= 1.0))
                     throwError("--carry-scale: expected fractions in (0, 1] of the velocity and acceleration limits, got ",
@@ -494,6 +497,30 @@ namespace ompl_grasp
                 TrajectoryLimits carryLimits = limits;
                 carryLimits.maxVelocity *= options.carryVelocityScale;
                 carryLimits.maxAcceleration *= options.carryAccelerationScale;
+                if (!carry.empty() && options.maxCarrySpeed > 0.0)
+                {
+                    // the held object's centre no faster than maxCarrySpeed: the same path slowed in time (velocity
+                    // limits by the ratio, accelerations by its square)
+                    TrajectoryBuilder probe(carryLimits);
+                    probe.addArmPath(carry, closedHand, "carry");
+                    const Trajectory fast = probe.build();
+                    double peak = 0.0;
+                    Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+                    for (std::size_t k = 0; k < fast.points.size(); ++k)
+                    {
+                        forwardKinematics(model, rd, fast.points[k].q, closedHand);
+                        const Eigen::Vector3d c = held.geometryPose(0, framePose(rd, model.graspFrame())).translation();
+                        if (k > 0)
+                            peak = std::max(peak, (c - prev).norm() / (fast.points[k].t - fast.points[k - 1].t));
+                        prev = c;
+                    }
+                    if (peak > options.maxCarrySpeed)
+                    {
+                        const double ratio = options.maxCarrySpeed / peak;
+                        carryLimits.maxVelocity *= ratio;
+                        carryLimits.maxAcceleration *= ratio * ratio;
+                    }
+                }
                 tb.addArmPath({qLift}, closedHand, "start");
                 const double speed = model.hand().closeSpeed;
                 const GraspResult &grasp = ir.grasp;

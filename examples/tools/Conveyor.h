@@ -152,6 +152,11 @@ namespace ompl_grasp
             /** \brief Fractions (0, 1] of the URDF velocity limits and of armAccelerationLimits() the carry runs at
                 (the object in the hand; the pick and the return run at the full limits). */
             double carryVelocityScale = 1.0, carryAccelerationScale = 1.0;
+            /** \brief m/s, the held object's centre at most this fast in the carry (the carry's whole path slowed in
+                time: velocity limits by the ratio, accelerations by its square; --max-carry-speed); 0 (default): no
+                limit. 1 m/s kept the spheres that flew out at 1.6 m/s but sorted no more in all (docs/BENCHMARKS.md
+                "Conveyor sorting"). */
+            double maxCarrySpeed = 0.0;
             /** \brief Replay every pick in MuJoCo (--validate-physics; replayConveyorCycle()): an object counts as
                 sorted only when it comes to rest in the bin of its true category. */
             bool validatePhysics = false;

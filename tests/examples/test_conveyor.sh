@@ -136,6 +136,8 @@ expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale 0
 expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale 1.5
 expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale 0.5,nan
 expect 2 "--carry-scale" "${base[@]}" --belt-speed 0.1 --carry-scale slow
+expect 2 "--max-carry-speed" "${base[@]}" --belt-speed 0.1 --max-carry-speed -1
+expect 2 "--max-carry-speed" "${base[@]}" --belt-speed 0.1 --max-carry-speed inf
 expect 2 "nonexistent_dir" --robot "$robot" --scene "$scene" --belt-speed 0.1 --objects 1 --seed 2 \
   --modelled-attempt-time 0.25 --html "$work/nonexistent_dir/run.html"
 # a scene without bins: the belt scene minus its bin_* objects
