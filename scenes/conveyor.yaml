@@ -143,3 +143,6 @@ ompl_grasp:
     belt: belt                 # objects ride on its top
     direction: [0, -1, 0]      # toward the robot's right
     entry: [0.85, 0.55, 0.72]  # m, where an object's bottom centre enters the cell
+  robots:
+    # robots/panda.urdf: on a 0.6 m pedestal as in motion_bench_maker/table.yaml; start: its ready configuration
+    panda: {base_pose: [0.35, 0, 0.6, 0]}

@@ -34,6 +34,36 @@ namespace ompl_grasp
             return X;
         }
 
+        std::string stepTrouble(const mjData *d)
+        {
+            if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
+                d->warning[mjWARN_BADQPOS].number > 0)
+                return "simulation became unstable";
+            if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0)
+                return "simulation ran out of contact / constraint capacity";
+            return "";
+        }
+
+        void liftOutOfPenetration(const mjModel *m, mjData *d, int body, int freeJoint,
+                                  const std::function<bool(int)> &isSupport)
+        {
+            for (int iter = 0; iter < 3; ++iter)
+            {
+                double pen = 0.0;
+                for (int c = 0; c < d->ncon; ++c)
+                {
+                    const mjContact &con = d->contact[c];
+                    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+                    if ((b1 == body && isSupport(b2)) || (b2 == body && isSupport(b1)))
+                        pen = std::max(pen, -con.dist);
+                }
+                if (pen < 1e-4)
+                    break;
+                d->qpos[m->jnt_qposadr[freeJoint] + 2] += pen;
+                mj_forward(m, d);
+            }
+        }
+
         ModelIndex indexModel(const RobotModel &model, const mjModel *m, const std::vector<SceneObject> &objects,
                               std::size_t targetIndex)
         {

@@ -4,6 +4,7 @@
 #ifndef OMPL_GRASP_VALIDITY_PHYSICS_INTERNAL_H
 #define OMPL_GRASP_VALIDITY_PHYSICS_INTERNAL_H
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -165,6 +166,15 @@ namespace ompl_grasp
             std::vector<char> handBody;         // MuJoCo body -> 1 for a hand link
             std::map<int, std::string> owner;   // geom of a scene object other than the target -> its id
         };
+        /** "" when the last step was sound, else what went wrong: "simulation became unstable" (bad accelerations,
+            velocities or positions) or "simulation ran out of contact / constraint capacity". */
+        std::string stepTrouble(const mjData *d);
+
+        /** Raise free body \a body's joint \a freeJoint out of any initial penetration of the bodies \a
+            isSupport accepts (at most three passes of mj_forward). */
+        void liftOutOfPenetration(const mjModel *m, mjData *d, int body, int freeJoint,
+                                  const std::function<bool(int)> &isSupport);
+
         ModelIndex indexModel(const RobotModel &model, const mjModel *m, const std::vector<SceneObject> &objects,
                               std::size_t targetIndex);
 

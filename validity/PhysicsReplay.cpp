@@ -115,21 +115,7 @@ namespace ompl_grasp
                 d->qvel[va + a] = script.targetVelocity[a];
             mj_forward(m.get(), d);
             // out of any initial penetration of what it stands on
-            for (int iter = 0; iter < 3; ++iter)
-            {
-                double pen = 0.0;
-                for (int c = 0; c < d->ncon; ++c)
-                {
-                    const mjContact &con = d->contact[c];
-                    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
-                    if ((b1 == objBody && sceneBody(b2)) || (b2 == objBody && sceneBody(b1)))
-                        pen = std::max(pen, -con.dist);
-                }
-                if (pen < 1e-4)
-                    break;
-                d->qpos[m->jnt_qposadr[objFree] + 2] += pen;
-                mj_forward(m.get(), d);
-            }
+            liftOutOfPenetration(m.get(), d, objBody, objFree, sceneBody);
         }
 
         PickPlaceResult result;
@@ -288,17 +274,11 @@ namespace ompl_grasp
             }
 
             mj_step2(m.get(), d);
-            if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
-                d->warning[mjWARN_BADQPOS].number > 0)
+            const std::string trouble = stepTrouble(d);
+            if (!trouble.empty())
             {
                 result.unstable = true;
-                why << "simulation became unstable at t = " << t << " s";
-                break;
-            }
-            if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0)
-            {
-                result.unstable = true;
-                why << "simulation ran out of contact / constraint capacity at t = " << t << " s";
+                why << trouble << " at t = " << t << " s";
                 break;
             }
             qPrev = qCur;

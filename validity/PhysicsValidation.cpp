@@ -350,26 +350,13 @@ namespace ompl_grasp
             }
         }
         // lift the object out of any initial penetration of its support (scenes may let objects sink in)
-        for (int iter = 0; iter < 3; ++iter)
-        {
-            double pen = 0.0;
-            for (int c = 0; c < d->ncon; ++c)
-            {
-                const mjContact &con = d->contact[c];
-                const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
-                if ((b1 == objBody && b2 == 0) || (b2 == objBody && b1 == 0))
-                    pen = std::max(pen, -con.dist);
-            }
-            if (pen < 1e-4)
-                break;
-            d->qpos[m->jnt_qposadr[objFree] + 2] += pen;
-            mj_forward(m.get(), d);
-        }
+        liftOutOfPenetration(m.get(), d, objBody, objFree, [](int b) { return b == 0; });
 
         // ---- simulate ----
         std::vector<mjtNum> acc(static_cast<std::size_t>(m->nv), 0.0), macc(static_cast<std::size_t>(m->nv), 0.0);
         bool referenceSet = false, liftedOff = false, retouched = false, robotHit = false;
-        bool unstable = false, lost = false, overflow = false;
+        bool lost = false;
+        std::string trouble;  // why the simulation stopped ("" while sound)
         Eigen::Isometry3d X_GOref = Eigen::Isometry3d::Identity();
         double zRef = 0.0, maxRise = 0.0, maxDrift = 0.0, eventTime = 0.0, eventDrift = 0.0;
         // m the object would be above its start if it had not moved in the hand: at the event, and the most so far
@@ -496,17 +483,9 @@ namespace ompl_grasp
             hand.close(m.get(), d, t, t - T1);
 
             mj_step2(m.get(), d);
-            if (d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQVEL].number > 0 ||
-                d->warning[mjWARN_BADQPOS].number > 0)
-            {
-                unstable = true;
+            trouble = stepTrouble(d);
+            if (!trouble.empty())
                 break;
-            }
-            if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0)
-            {
-                overflow = true;
-                break;
-            }
             qPrev = qCur;
             qCur = qNext;
         }
@@ -524,12 +503,8 @@ namespace ompl_grasp
             result.outcome = outcome;
             return why;
         };
-        if (unstable)
-            fail(PhysicsOutcome::Unstable) << "simulation became unstable at t = " << t << " s in the "
-                                           << result.phase;
-        else if (overflow)
-            fail(PhysicsOutcome::Unstable) << "simulation ran out of contact / constraint capacity at t = " << t
-                                           << " s in the " << result.phase;
+        if (!trouble.empty())
+            fail(PhysicsOutcome::Unstable) << trouble << " at t = " << t << " s in the " << result.phase;
         else if (robotHit)
         {
             result.obstacle = eventId;

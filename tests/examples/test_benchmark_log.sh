@@ -124,7 +124,8 @@ for planner in ("geometric_BiGraspRRT", "geometric_RRTConnect"):
             assert float(v["execution_start REAL"]) >= float(v["time REAL"]) - 1e-9 or v["modelled_plan_time REAL"], v
 PY
 # ... with an Oracle or the physics check: exit 2 naming them
-for args in "--planners Oracle" "--planners BiGraspRRT --validate-physics"; do
+for args in "--planners Oracle" "--planners BiGraspRRT --validate-physics" "--planners BiGraspRRT --target-velocity 0,nan,0" \
+            "--planners BiGraspRRT --modelled-attempt-time -1"; do
   set +e
   # shellcheck disable=SC2086
   "$bench" --robot "$robot" --scene "$src/scenes/conveyor_moving.yaml" $args --runs 1 --time 1 --seed 1 \
@@ -132,7 +133,8 @@ for args in "--planners Oracle" "--planners BiGraspRRT --validate-physics"; do
   rc=$?
   set -e
   [ "$rc" -eq 2 ] || { echo "expected exit 2 for a moving target with '$args', got $rc"; cat "$work/err.txt"; exit 1; }
-  grep -Eq "Oracle is not available for a moving target|validate-physics" "$work/err.txt" \
+  grep -Eq "Oracle is not available for a moving target|validate-physics|--target-velocity|--modelled-attempt-time" \
+    "$work/err.txt" \
     || { echo "no message for '$args'"; cat "$work/err.txt"; exit 1; }
 done
 echo "test_benchmark_log: OK"
