@@ -1,5 +1,7 @@
 // Google Benchmark: hand closing, grasp evaluation and goal sampling per primitive, time to the first grasp per
 // bundled scene (not a test).
+#include <cstdlib>
+
 #include <benchmark/benchmark.h>
 #include <ompl/util/Console.h>
 
@@ -20,7 +22,9 @@ namespace
         {
             ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
             GraspProblem::Config cfg;
-            cfg.robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/robots/wam7_bh280.urdf";
+            // OMPL_GRASP_BENCH_ROBOT: another robot's URDF (e.g. robots/panda.urdf, placed by the scene's entry)
+            const char *robot = std::getenv("OMPL_GRASP_BENCH_ROBOT");
+            cfg.robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/" + (robot ? robot : "robots/wam7_bh280.urdf");
             cfg.scene = std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/" + scene + ".yaml";
             p = std::make_unique<GraspProblem>(cfg);
         }
@@ -114,14 +118,16 @@ static void BM_FirstGrasp(benchmark::State &st)
     GraspProblem &p = problemForScene(scene);
     auto goal = p.goalRegion();
     Grasp g;
-    long attempts = 0, pinches = 0;
+    long attempts = 0, pinches = 0, misses = 0;
     GraspGoalStatistics sum;  // where the attempts end, and the time in IK and scoring
     for (auto _ : st)
     {
         goal->clear();
-        while (!goal->findGrasp(g))
+        // an exhausted region (maxFailedAttempts without a grasp) returns false at once: counted as a miss
+        while (!goal->findGrasp(g) && goal->couldSample())
         {
         }
+        misses += goal->graspCount() == 0 ? 1 : 0;
         const GraspGoalStatistics s = goal->statistics();
         attempts += s.attempts;
         sum.noCandidate += s.noCandidate;
@@ -139,6 +145,7 @@ static void BM_FirstGrasp(benchmark::State &st)
     const double n = static_cast<double>(st.iterations());
     st.counters["attempts"] = static_cast<double>(attempts) / n;
     st.counters["pinch_share"] = static_cast<double>(pinches) / n;
+    st.counters["miss_share"] = static_cast<double>(misses) / n;
     // per grasp: attempts ending at each stage, and ms spent in IK / scoring / the whole search
     st.counters["blocked"] = static_cast<double>(sum.handBlocked + sum.noCandidate) / n;
     st.counters["ik_fail"] = static_cast<double>(sum.ikFailed) / n;

@@ -428,6 +428,8 @@ namespace ompl_grasp
         checkFinite("maxRoll", maxRoll, 0.0, true);
         if (maxRoll > kPi)
             throwError("ApproachOptions.maxRoll must be <= pi, got ", maxRoll);
+        if (!(maxClosingTurn >= 0.0))
+            throwError("ApproachOptions.maxClosingTurn must be >= 0 (rad; infinity: no limit), got ", maxClosingTurn);
         checkFinite("circlePreshapeWeight", circlePreshapeWeight, 0.0, true);
         checkFinite("capPinchWeight", capPinchWeight, 0.0, true);
         checkFinite("apexWeight", apexWeight, 0.0, true);
@@ -655,10 +657,22 @@ namespace ompl_grasp
 
         // tilt: uniform over the spherical cap of half-angle maxTilt around the nominal approach axis
         const double cosTilt = 1.0 - rng.uniform01() * (1.0 - std::cos(maxTilt));
-        const double tilt = std::acos(std::min(1.0, std::max(-1.0, cosTilt)));
+        double tilt = std::acos(std::min(1.0, std::max(-1.0, cosTilt)));
         const double tiltAxisAngle = rng.uniformReal(0.0, kTwoPi);
-        const Eigen::Vector3d tiltAxis =
+        Eigen::Vector3d tiltAxis =
             std::cos(tiltAxisAngle) * frame.R_OG.col(0) + std::sin(tiltAxisAngle) * frame.R_OG.col(1);
+        // the closing turn: the tilt's part about G y and the roll turn G x; half of maxClosingTurn each
+        const bool turnLimited = !rule.anyRoll() && std::isfinite(options_.maxClosingTurn);
+        if (turnLimited)
+        {
+            const double about_x = tilt * std::cos(tiltAxisAngle);
+            const double about_y = std::clamp(tilt * std::sin(tiltAxisAngle), -0.5 * options_.maxClosingTurn,
+                                              0.5 * options_.maxClosingTurn);
+            tilt = std::hypot(about_x, about_y);
+            if (tilt > 0.0)
+                tiltAxis = (about_x * frame.R_OG.col(0) + about_y * frame.R_OG.col(1)) / tilt;
+            maxRoll = std::min(maxRoll, 0.5 * options_.maxClosingTurn);
+        }
         Eigen::Matrix3d R = Eigen::AngleAxisd(tilt, tiltAxis).toRotationMatrix() * frame.R_OG;
 
         const double roll =

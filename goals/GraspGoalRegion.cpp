@@ -135,6 +135,9 @@ namespace ompl_grasp
             }
             else
                 o.grasp.fingerOpening = std::max(0.0, o.fingerOpening);
+            // flat pads turned against the surface touch it at one edge each (ApproachOptions::maxClosingTurn)
+            if (!std::isfinite(o.approach.maxClosingTurn) && hd.family == HandFamily::ParallelJaw)
+                o.approach.maxClosingTurn = 0.0;
             o.approach = o.approach.resolved();
             return o;
         }
@@ -323,6 +326,16 @@ namespace ompl_grasp
         }
     }  // namespace
 
+    void GraspGoalRegion::setIkPostureSeed(const ArmVector &q)
+    {
+        const RobotModel &model = *scene_->robot();
+        if (!q.allFinite() || !model.withinArmLimits(q))
+            throwError("GraspGoalRegion::setIkPostureSeed: the configuration must be finite and within the arm's "
+                       "joint limits");
+        postureSeed_ = q;
+        havePostureSeed_ = true;
+    }
+
     bool GraspGoalRegion::attempt(ThreadData &td, Grasp &grasp, GraspGoalStatistics &local, bool &passedOver) const
     {
         passedOver = false;
@@ -440,6 +453,14 @@ namespace ompl_grasp
                 req.seed = &seed.q;
             }
         }
+        // no cached solution yet: the posture seed (GraspGoalOptions::ikPostureSeed)
+        const bool posture = options_.ikPostureSeed && havePostureSeed_;
+        bool postureUsed = false;
+        if (posture && !req.seed)
+        {
+            req.seed = &postureSeed_;
+            postureUsed = true;
+        }
         IkResult ik;
         auto t0 = std::chrono::steady_clock::now();
         const bool ikOk = solveIk(model, td.robot, req, td.rng, ik);
@@ -458,9 +479,10 @@ namespace ompl_grasp
             armOk = !inCollision(*scene_, td.collision, ik.q, preshape) && graspStateValid(s);
             if (armOk || retry >= options_.ikCollisionRetries)
                 break;
-            // the slide is paid for: another IK solution (another elbow / redundancy branch) may be clear; random
-            // restarts only (the seed gave the colliding one)
-            req.seed = nullptr;
+            // the slide is paid for: another IK solution (another elbow / redundancy branch) may be clear: from the
+            // posture seed if the first try did not start there, then random restarts only
+            req.seed = posture && !postureUsed ? &postureSeed_ : nullptr;
+            postureUsed = posture;
             t0 = std::chrono::steady_clock::now();
             const bool again = solveIk(model, td.robot, req, td.rng, ik);
             local.timeIk += detail::secondsSince(t0);

@@ -161,6 +161,7 @@ namespace ompl_grasp
         ArmStateSpace::copyFromArm(q, s.get());
         ss_->clearStartStates();
         ss_->addStartState(s);
+        goal_->setIkPostureSeed(q);
     }
 
     GraspResult GraspProblem::graspResultFor(const ArmVector &graspState) const

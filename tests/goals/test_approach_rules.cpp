@@ -546,6 +546,9 @@ namespace
         expectBad([](ApproachOptions &o) { o.standoff = std::numeric_limits<double>::infinity(); },
                   "ApproachOptions.standoff must be finite");
         expectBad([&](ApproachOptions &o) { o.standoff = nan; }, "ApproachOptions.standoff");
+        expectBad([](ApproachOptions &o) { o.maxClosingTurn = -0.1; },
+                  "ApproachOptions.maxClosingTurn must be >= 0");
+        expectBad([&](ApproachOptions &o) { o.maxClosingTurn = nan; }, "ApproachOptions.maxClosingTurn");
         expectBad([](ApproachOptions &o) { o.standoffClearance = -0.01; },
                   "ApproachOptions.standoffClearance must be finite and >= 0");
         expectBad([](ApproachOptions &o) { o.maxAperture = -0.01; },
@@ -898,4 +901,46 @@ TEST(ApproachRulesSizes, JitterShrinksWithTheClearance)
     // within 1 mm of the aperture the straddling fingers would graze it: the full jitter again
     EXPECT_GT(sideSamples(0.5 * hand.aperture - 1e-4, tilt, roll), 1000);
     EXPECT_GT(tilt, 0.9 * o.maxTilt);
+}
+
+TEST(ApproachRulesJitter, MaxClosingTurnKeepsTheClosingDirectionSquareToTheObject)
+{
+    // a can's side (G y along the axis) and a box's faces: with no closing turn G x stays normal to the axis / to
+    // the face pair, while the tilt about G x keeps its range; a limit bounds the turn of G x
+    auto turns = [](const PrimitivePtr &p, double limit, double &maxTurn, double &maxTilt) {
+        ApproachOptions o;
+        o.maxClosingTurn = limit;
+        const ApproachRules rules(p, o);
+        ompl::RNG rng(11);
+        maxTurn = maxTilt = 0.0;
+        int n = 0;
+        for (int i = 0; i < 3000; ++i)
+        {
+            const ApproachCandidate c = rules.sample(rng);
+            if (c.rule != 0)
+                continue;
+            ++n;
+            const Eigen::Vector3d x = c.X_OG.linear().col(0), z = c.X_OG.linear().col(2);
+            // the can's axis is O z; the box's closing directions (a face's shorter side) are O's axes
+            const double turn = p->type() == ShapeType::Cylinder ? std::asin(std::min(1.0, std::abs(x.z())))
+                                                                  : std::acos(std::min(1.0, x.cwiseAbs().maxCoeff()));
+            maxTurn = std::max(maxTurn, turn);
+            maxTilt = std::max(maxTilt, std::asin(std::min(1.0, std::abs(z.z()))));  // the can: along its axis
+        }
+        return n;
+    };
+    const ApproachOptions defaults;
+    double turn = 0.0, tilt = 0.0;
+    const auto can = std::make_shared<CylinderPrimitive>(0.12, 0.02);
+    EXPECT_GT(turns(can, std::numeric_limits<double>::infinity(), turn, tilt), 1000);
+    EXPECT_GT(turn, 0.5 * defaults.maxRoll);
+    EXPECT_GT(turns(can, 0.0, turn, tilt), 1000);
+    EXPECT_LT(turn, 1e-9);
+    EXPECT_GT(tilt, 0.8 * defaults.maxTilt);  // the approach still tilts along the axis
+    EXPECT_GT(turns(can, 0.1, turn, tilt), 1000);
+    EXPECT_GT(turn, 0.05);
+    EXPECT_LE(turn, 0.1 + 1e-9);
+    const PrimitivePtr box = makePrimitive(ShapeType::Box, {0.04, 0.06, 0.12});
+    EXPECT_GT(turns(box, 0.0, turn, tilt), 300);
+    EXPECT_LT(turn, 1e-9);
 }

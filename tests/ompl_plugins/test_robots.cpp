@@ -1,5 +1,6 @@
 /* Robots other than the WAM (issue 15): the bundled Panda + Franka Hand and UR5e (6 joints) + parallel gripper, and an
    arm with a revolute-jaw gripper that the library has never seen, built here from a URDF and a hand file alone. */
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -187,6 +188,37 @@ TEST(OtherRobots, PandaPlansInTheBox)
 TEST(OtherRobots, PandaPlansOnTheBookshelf)
 {
     pandaPlansOn("motion_bench_maker/bookshelf_small", 3);
+}
+
+TEST(OtherRobots, ParallelJawGraspsKeepTheJawsSquareAndTheIkStartsFromTheStart)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    // the parallel jaw's candidates do not turn the closing direction (flat pads touch at one edge when turned);
+    // the BarrettHand's keep the full tilt and roll
+    GraspProblem::Config cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/table");
+    GraspProblem wam(cfg);
+    EXPECT_FALSE(std::isfinite(wam.goalRegion()->options().approach.maxClosingTurn));
+    cfg.robot = ompl_grasp_test::sourcePath("robots/panda.urdf");
+    GraspProblem panda(cfg);
+    EXPECT_EQ(panda.goalRegion()->options().approach.maxClosingTurn, 0.0);
+    cfg.goal.approach.maxClosingTurn = 0.05;  // a value given is kept
+    EXPECT_EQ(GraspProblem(cfg).goalRegion()->options().approach.maxClosingTurn, 0.05);
+    // grasps are found with and without the start state as the IK posture seed
+    for (bool posture : {true, false})
+    {
+        cfg.goal.ikPostureSeed = posture;
+        GraspProblem p(cfg);
+        Grasp g;
+        int found = 0;
+        for (int k = 0; k < 40 && found < 2; ++k)
+            found += p.goalRegion()->findGrasp(g) ? 1 : 0;
+        EXPECT_EQ(found, 2) << "posture seed " << posture;
+        for (std::size_t i = 0; i < p.goalRegion()->graspCount(); ++i)
+            EXPECT_TRUE(p.robotModel()->withinArmLimits(p.goalRegion()->grasp(i).q));
+    }
+    ArmVector outside = panda.startState();
+    outside[0] = 10.0;
+    EXPECT_ERROR_MATCHES(panda.goalRegion()->setIkPostureSeed(outside), "setIkPostureSeed: .*within the arm's joint limits");
 }
 
 TEST(OtherRobots, AnArmTheLibraryHasNeverSeenPlansFromItsUrdfAndHandFileAlone)

@@ -2,6 +2,7 @@
 #ifndef OMPL_GRASP_GOALS_APPROACH_RULES_H
 #define OMPL_GRASP_GOALS_APPROACH_RULES_H
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -109,6 +110,13 @@ namespace ompl_grasp
         /** \brief Largest roll jitter (rad, in [0, pi]) about the approach axis for rules with a preferred
             roll. */
         double maxRoll = 0.2617993877991494;  // 15 deg
+
+        /** \brief Largest angle (rad, >= 0) by which the tilt and the roll together may turn the closing direction
+            G x of a rule with a preferred roll (the tilt about G x, which leaves G x in place, keeps maxTilt).
+            Infinity (default): maxTilt and maxRoll only. A parallel jaw's flat pads, turned against a face or a
+            side, touch it at one edge each, diagonally across the object, and the pair loses force closure:
+            GraspGoalRegion sets 0 for those hands when this is left infinite. */
+        double maxClosingTurn = std::numeric_limits<double>::infinity();
 
         /** \brief Optional sampling weights (>= 0, finite, not all zero over the feasible rules), one per rule
             of the primitive's rule table (see ApproachRules); empty = the defaults listed there. Weights only

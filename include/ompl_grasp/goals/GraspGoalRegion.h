@@ -77,6 +77,10 @@ namespace ompl_grasp
             neighbour's solution is usually a few damped least-squares iterations away. 0 disables (every IK starts
             from a random state). Default 8. */
         int ikSeedCache = 8;
+        /** \brief Start a grasp pose's IK from the posture seed (GraspGoalRegion::setIkPostureSeed(), e.g. the start
+            state) while the seed cache has no solution, and retry an arm in collision from it before the random
+            restarts. Default true. */
+        bool ikPostureSeed = true;
         /** \brief Solve the grasp-pose, pre-grasp and lift IK in closed form (AnalyticArmIk) when the arm has
             its structure (a spherical shoulder and wrist, as the WAM): ikRedundancySamples values of the third
             arm joint per grasp pose instead of ikAttempts damped-least-squares restarts, exact solutions, and a
@@ -248,6 +252,13 @@ namespace ompl_grasp
         {
             graspStateChecker_ = std::move(checker);
         }
+
+        /** \brief The arm configuration the grasp-pose IK starts from while the IK seed cache has no solution
+            near the pose (the robot's current state, as MoveIt seeds IK; GraspProblem sets its start state). A
+            natural posture's neighbours are usually clear of the support and of the robot itself, where a random
+            restart's solution is often folded into them. Not thread-safe: set it before planning. Throws Error for
+            a configuration that is not finite or outside the arm's joint limits. */
+        void setIkPostureSeed(const ArmVector &q);
 
         /** \brief The reachability prefilter and the closed-form IK of the robot's grasp frame the region uses
             (the latter may be invalid: then solveIk ignores it). */
@@ -458,6 +469,8 @@ namespace ompl_grasp
         PostGraspOptions postGrasp_;  ///< options_.postGrasp with liftHeight = liftCheckHeight
         ArmReach reach_;  ///< reachability prefilter of the robot's grasp frame (computeArmReach)
         AnalyticArmIk analytic_;  ///< closed-form IK of the grasp frame (used when options_.analyticIk and valid)
+        ArmVector postureSeed_ = ArmVector::Zero();  ///< setIkPostureSeed()
+        bool havePostureSeed_ = false;
 
         mutable std::mutex mutex_;  ///< protects grasps_, stats_, seedRng_
         mutable std::vector<Grasp> grasps_;
