@@ -453,8 +453,9 @@ namespace ompl_grasp
                 req.seed = &seed.q;
             }
         }
-        // no cached solution yet: the posture seed (GraspGoalOptions::ikPostureSeed)
-        const bool posture = options_.ikPostureSeed && havePostureSeed_;
+        // no cached solution yet: the posture seed (GraspGoalOptions::ikPostureSeed; the closed form draws its
+        // solutions over every branch instead)
+        const bool posture = options_.ikPostureSeed && havePostureSeed_ && !(req.analytic && req.analytic->valid);
         bool postureUsed = false;
         if (posture && !req.seed)
         {

@@ -77,3 +77,5 @@ ompl_grasp:
   robots:
     # robots/panda.urdf: 0.5 m in front of Can3, shoulder 0.1 m above it
     panda: {base_pose: [0.0, 0, 0.85, 0]}
+    # robots/ur5e_2f85.urdf: the same placement; start: its ready configuration
+    ur5e: {base_pose: [0.0, 0, 0.85, 0]}

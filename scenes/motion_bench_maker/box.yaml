@@ -78,3 +78,6 @@ ompl_grasp:
   robots:
     # robots/panda.urdf: 0.5 m behind Can1 on a 0.75 m pedestal, reaching over side_front
     panda: {base_pose: [0.3, 0, 0.75, 0]}
+    # robots/ur5e_2f85.urdf: 0.7 m behind Can1 on a 0.9 m pedestal (lower, its elbow hits the box's rim); start: its
+    # ready configuration
+    ur5e: {base_pose: [0.1, 0, 0.9, 0]}

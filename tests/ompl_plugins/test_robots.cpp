@@ -190,6 +190,22 @@ TEST(OtherRobots, PandaPlansOnTheBookshelf)
     pandaPlansOn("motion_bench_maker/bookshelf_small", 3);
 }
 
+TEST(OtherRobots, Ur5ePlansInTheBoxFromItsPlacement)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    GraspProblem::Config cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/box");
+    cfg.robot = ompl_grasp_test::sourcePath("robots/ur5e_2f85.urdf");
+    planAndCheck(cfg, 3);  // ompl_grasp.robots.ur5e places it; the start is its ready configuration
+}
+
+TEST(OtherRobots, Ur5ePlansOnTheBookshelfFromItsPlacement)
+{
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    GraspProblem::Config cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/bookshelf_small");
+    cfg.robot = ompl_grasp_test::sourcePath("robots/ur5e_2f85.urdf");
+    planAndCheck(cfg, 3);
+}
+
 TEST(OtherRobots, ParallelJawGraspsKeepTheJawsSquareAndTheIkStartsFromTheStart)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -279,7 +295,7 @@ TEST(OtherRobots, ASixJointArmPlansAndItsPathIsCertified)
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     ompl::RNG::setSeed(2);
     // a scene that does not place the UR5e: its start is the WAM's 7 values, refused with the count and what to do
-    GraspProblem::Config box = ompl_grasp_test::sceneConfig("motion_bench_maker/box");
+    GraspProblem::Config box = ompl_grasp_test::sceneConfig("shape_cylinder");
     box.robot = ompl_grasp_test::sourcePath("robots/ur5e_2f85.urdf");
     box.basePose = BasePose{0.3, 0, 0.75, 0};
     EXPECT_ERROR_MATCHES(GraspProblem p(box), "ompl_grasp.start: expected 6 values, got 7 \\(robot 'ur5e' has 6 arm "

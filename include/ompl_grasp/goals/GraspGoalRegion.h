@@ -77,9 +77,10 @@ namespace ompl_grasp
             neighbour's solution is usually a few damped least-squares iterations away. 0 disables (every IK starts
             from a random state). Default 8. */
         int ikSeedCache = 8;
-        /** \brief Start a grasp pose's IK from the posture seed (GraspGoalRegion::setIkPostureSeed(), e.g. the start
-            state) while the seed cache has no solution, and retry an arm in collision from it before the random
-            restarts. Default true. */
+        /** \brief With the numerical IK: start a grasp pose's IK from the posture seed
+            (GraspGoalRegion::setIkPostureSeed(), e.g. the start state) while the seed cache has no solution, and
+            retry an arm in collision from it before the random restarts (the closed-form IK draws its solutions
+            over all branches instead and ignores it). Default true. */
         bool ikPostureSeed = true;
         /** \brief Solve the grasp-pose, pre-grasp and lift IK in closed form (AnalyticArmIk) when the arm has
             its structure (a spherical shoulder and wrist, as the WAM): ikRedundancySamples values of the third
