@@ -146,3 +146,6 @@ ompl_grasp:
   robots:
     # robots/panda.urdf: on a 0.6 m pedestal as in motion_bench_maker/table.yaml; start: its ready configuration
     panda: {base_pose: [0.35, 0, 0.6, 0]}
+    # robots/ur5e_2f85.urdf: on a 0.7 m pedestal as in motion_bench_maker/table.yaml (0.1 m/s, 6 objects, seeds 1-3:
+    # 16 of 18 picked, 9 sorted in physics: the 2F-85 model lets objects slip in the carry; docs/BENCHMARKS.md)
+    ur5e: {base_pose: [0.25, 0, 0.7, 0]}

@@ -238,8 +238,8 @@ namespace ompl_grasp
             const bool modelled = options.modelledAttemptTime > 0.0;
             double clock = 0.0;  // run clock (s): when the arm is next free
             // where the arm waits between cycles: the ready pose (the scene's start), or with the direct cycle the
-            // place pose of the last object placed
-            std::optional<ArmVector> armAt;
+            // place pose of the last object placed (its arm joints only: 6 or 7 values)
+            std::optional<std::vector<double>> armAt;
             for (const StreamObject &object : stream)
             {
                 ObjectRecord rec;
@@ -298,7 +298,7 @@ namespace ompl_grasp
                 cfg.sceneData = cellScene;
                 cfg.target = object.id;
                 if (armAt)
-                    cfg.start = std::vector<double>(armAt->data(), armAt->data() + armAt->size());
+                    cfg.start = *armAt;
                 std::unique_ptr<GraspProblem> problemPtr;
                 try
                 {
@@ -622,7 +622,7 @@ namespace ompl_grasp
                 }
                 if (direct)
                 {
-                    armAt = qPlace;
+                    armAt = std::vector<double>(qPlace.data(), qPlace.data() + model.armDof());
                     clock = rec.cycleEnd;
                     report.objects.push_back(rec);
                     continue;

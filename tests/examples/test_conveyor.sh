@@ -158,5 +158,17 @@ sed 's/direction: \[0, -1, 0\]/direction: [0, 0, 0]/' "$scene" > "$work/bad_dir.
 expect 2 "ompl_grasp.conveyor.direction: must not be zero" --robot "$robot" --scene "$work/bad_dir.yaml" \
   --belt-speed 0.1 --objects 1 --seed 1
 
+# a 6-joint arm (the UR5e, placed by the scene's robots.ur5e entry): the direct cycle starts the next pick from the
+# last release (6 values, not the 7 of the arm state)
+expect 0 "attempted 3" --robot "$src/robots/ur5e_2f85.urdf" --scene "$scene" --belt-speed 0.1 --objects 3 --seed 1 \
+  --modelled-attempt-time 0.25 --json "$work/ur5e.json"
+"$py" - "$work/ur5e.json" <<'PY' || fail "UR5e direct cycle"
+import json, sys
+j = json.load(open(sys.argv[1]))
+reasons = [o.get("reason", "") for o in j["objects"]]
+assert not any("cannot start from where" in r for r in reasons), reasons
+assert j["picked"] >= 2, j["picked"]
+PY
+
 if [ "$fails" -ne 0 ]; then echo "$fails failure(s)"; exit 1; fi
 echo "all conveyor checks passed"
