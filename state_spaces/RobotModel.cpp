@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include <urdf_parser/urdf_parser.h>
 
@@ -384,6 +385,38 @@ namespace ompl_grasp
                 throwError(sourceName, ": joint '", model->joints_[kv.first].name,
                            "' must mimic a movable hand joint, not '", kv.second, "'");
             model->joints_[kv.first].mimicIndex = leader.index;
+        }
+        // a mimic of a mimic is folded into the first leader that is not one (applyMimic() then needs no order); a
+        // cycle has no such leader and is an error naming it
+        std::vector<std::tuple<int, int, double, double>> folded;  // joint, leader hand index, multiplier, offset
+        for (const auto &kv : mimicLeader)
+        {
+            std::vector<int> chain{kv.first};
+            double multiplier = model->joints_[kv.first].mimicMultiplier, offset = model->joints_[kv.first].mimicOffset;
+            int lead = jointByName.at(kv.second);
+            while (mimicLeader.count(lead))
+            {
+                if (std::find(chain.begin(), chain.end(), lead) != chain.end())
+                {
+                    std::string names;
+                    for (int j : chain)
+                        names += "'" + model->joints_[j].name + "' -> ";
+                    throwError(sourceName, ": mimic cycle: ", names, "'", model->joints_[lead].name, "'");
+                }
+                chain.push_back(lead);
+                // q = m q_lead + o with q_lead = m' q_next + o'
+                offset += multiplier * model->joints_[lead].mimicOffset;
+                multiplier *= model->joints_[lead].mimicMultiplier;
+                lead = jointByName.at(mimicLeader.at(lead));
+            }
+            if (chain.size() > 1)
+                folded.emplace_back(kv.first, model->joints_[lead].index, multiplier, offset);
+        }
+        for (const auto &[joint, leader, multiplier, offset] : folded)
+        {
+            model->joints_[joint].mimicIndex = leader;
+            model->joints_[joint].mimicMultiplier = multiplier;
+            model->joints_[joint].mimicOffset = offset;
         }
 
         // Hand links: descendants of the hand mount joint (or, without one, links with the prefix).

@@ -6,6 +6,7 @@
 #include "ompl_grasp/Error.h"
 #include "ompl_grasp/state_spaces/ArmStateSpace.h"
 #include "ompl_grasp/state_spaces/RobotModel.h"
+#include "../bundled_scenes.h"
 #include "../test_common.h"
 
 using namespace ompl_grasp;
@@ -157,6 +158,32 @@ TEST(RobotModel, MimicAndOpenHand)
     EXPECT_DOUBLE_EQ(q[model->handJointIndex("bh_j21")], 0.9);
     EXPECT_NEAR(q[model->handJointIndex("bh_j13")], 0.4, 1e-12);
     EXPECT_DOUBLE_EQ(q[model->handJointIndex("bh_j23")], 0.0);
+}
+
+TEST(RobotModel, MimicChainsFoldAndCyclesAreErrors)
+{
+    const std::string wam = ompl_grasp_test::readFile(robotUrdf());
+    auto replaced = [&](const std::string &from, const std::string &to) {
+        std::string u = wam;
+        const std::size_t at = u.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return at == std::string::npos ? u : u.replace(at, from.size(), to);
+    };
+    // bh_j23 mimics bh_j13, which mimics bh_j12: q23 = 2 (q12 / 3) + 0.1, whatever the joints' order
+    const std::string chain = replaced("<mimic joint=\"bh_j22\" multiplier=\"0.3333333333333333\" offset=\"0\"/>",
+                                       "<mimic joint=\"bh_j13\" multiplier=\"2\" offset=\"0.1\"/>");
+    auto model = RobotModel::fromUrdfFile(ompl_grasp_test::writeTemp("mimic_chain.urdf", chain));
+    Eigen::VectorXd q = model->openHand();
+    q[model->handJointIndex("bh_j12")] = 0.9;
+    model->applyMimic(q);
+    EXPECT_NEAR(q[model->handJointIndex("bh_j13")], 0.3, 1e-12);
+    EXPECT_NEAR(q[model->handJointIndex("bh_j23")], 0.7, 1e-12);
+    // bh_j12 mimics bh_j13, which mimics bh_j12
+    std::string cycle = replaced("<limit lower=\"-0.8\" upper=\"2.44\" velocity=\"1.5\" effort=\"5\"/>\n  </joint>",
+                                 "<limit lower=\"-0.8\" upper=\"2.44\" velocity=\"1.5\" effort=\"5\"/>\n    "
+                                 "<mimic joint=\"bh_j13\" multiplier=\"1\" offset=\"0\"/>\n  </joint>");
+    EXPECT_ERROR_MATCHES(RobotModel::fromUrdfFile(ompl_grasp_test::writeTemp("mimic_cycle.urdf", cycle)),
+                         "mimic_cycle.urdf: mimic cycle: 'bh_j1[23]' -> 'bh_j1[23]' -> 'bh_j1[23]'");
 }
 
 TEST(RobotModel, ArmStateSpaceHasUrdfBounds)
