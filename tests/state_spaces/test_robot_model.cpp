@@ -186,6 +186,23 @@ TEST(RobotModel, MimicChainsFoldAndCyclesAreErrors)
                          "mimic_cycle.urdf: mimic cycle: 'bh_j1[23]' -> 'bh_j1[23]' -> 'bh_j1[23]'");
 }
 
+TEST(RobotModel, ArmJointsOfAnUnsupportedTypeAreErrors)
+{
+    const std::string wam = ompl_grasp_test::readFile(robotUrdf());
+    const std::string j2 = "<joint name=\"wam_j2\" type=\"revolute\">";
+    for (const char *type : {"planar", "floating", "prismatic"})
+    {
+        std::string u = wam;
+        ASSERT_NE(u.find(j2), std::string::npos);
+        u.replace(u.find(j2), j2.size(), std::string("<joint name=\"wam_j2\" type=\"") + type + "\">");
+        const std::string expected = std::string(type) == "prismatic"
+                                         ? "bad_joint.urdf: arm joint 'wam_j2' is prismatic: arm joints must be revolute"
+                                         : "bad_joint.urdf: joint 'wam_j2': unsupported joint type";
+        SCOPED_TRACE(type);
+        EXPECT_ERROR_MATCHES(RobotModel::fromUrdfFile(ompl_grasp_test::writeTemp("bad_joint.urdf", u)), expected);
+    }
+}
+
 TEST(RobotModel, ArmStateSpaceHasUrdfBounds)
 {
     auto model = RobotModel::fromUrdfFile(robotUrdf());
