@@ -13,10 +13,11 @@
 
    Usage: size_sweep [--categories a,b,...] [--steps N] [--runs N] [--time SECONDS] [--seed S] [--scorer NAME]
                      [--range CATEGORY:MIN:MAX ...] [--template YAML] [--target ID] [--support ID]
-                     [--base X Y Z YAW] [--lift-check M] [--opening-margin M] [--no-physics] [--keep-scenes DIR]
+                     [--base X Y Z YAW] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR]
                      [--verbose]
    --lift-check sets GraspGoalOptions::liftCheckHeight (the planner's lift check; the physics check lifts 0.1 m and
-   shakes +-0.05 m about that); --opening-margin GraspGoalOptions::openingMargin (m). Defaults: every category, 6 steps, 10 runs, 5 s, seed 1, epsilon, the ranges of docs/ROBOT.md, the template
+   shakes +-0.05 m about that); --opening-margin GraspGoalOptions::openingMargin (m), --circle-fallback
+   GraspGoalOptions::circleFallbackAttempts. Defaults: every category, 6 steps, 10 runs, 5 s, seed 1, epsilon, the ranges of docs/ROBOT.md, the template
    scenes/motion_bench_maker/table.yaml with target Can1 on table_top, base (0.1, 0, 0.45, 0) (issue 20's table
    set-up; the template's own base with --base scene). OMPL's RNG is seeded once: the program is deterministic for
    given arguments. */
@@ -210,6 +211,7 @@ int run(int argc, char **argv)
 {
     int steps = 6, runs = 10;
     double planTime = 5.0, liftCheck = -1.0, openingMargin = -1.0;
+    int circleFallback = -1;
     unsigned long seed = 1;
     bool physics = true, verbose = false, sceneBase = false;
     std::string scorer = "epsilon", keepDir;
@@ -287,6 +289,8 @@ int run(int argc, char **argv)
             liftCheck = doubleArg(a, next());
         else if (a == "--opening-margin")
             openingMargin = doubleArg(a, next());
+        else if (a == "--circle-fallback")
+            circleFallback = static_cast<int>(intArg(a, next()));
         else if (a == "--no-physics")
             physics = false;
         else if (a == "--keep-scenes")
@@ -297,7 +301,7 @@ int run(int argc, char **argv)
         {
             std::cerr << "usage: size_sweep [--categories a,b] [--steps N] [--runs N] [--time S] [--seed S] "
                          "[--scorer NAME] [--range CATEGORY:MIN:MAX] [--template YAML] [--target ID] [--support ID] "
-                         "[--base X Y Z YAW | --base scene] [--lift-check M] [--opening-margin M] [--no-physics] [--keep-scenes DIR] [--verbose]\n";
+                         "[--base X Y Z YAW | --base scene] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR] [--verbose]\n";
             return 2;
         }
     }
@@ -399,6 +403,8 @@ int run(int argc, char **argv)
                     cfg.goal.liftCheckHeight = liftCheck;
                 if (openingMargin >= 0.0)
                     cfg.goal.openingMargin = openingMargin;
+                if (circleFallback >= 0)
+                    cfg.goal.circleFallbackAttempts = circleFallback;
                 ompl_grasp::GraspProblem problem(cfg);
                 auto planner = std::make_shared<ompl_grasp::BiGraspRRT>(problem.spaceInformation());
                 planner->setScorer(scorer);

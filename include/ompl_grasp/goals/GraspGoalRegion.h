@@ -157,8 +157,9 @@ namespace ompl_grasp
             clear()) the approach rules with Miller's weights for the circle-preshape rules
             (ApproachOptions::circlePreshapeWeight = 1; fallbackApproachRules()): the circle preshape is
             de-weighted by default because it rarely holds the object in physics, but some targets can only be
-            grasped with it (a can in an open box: only top grasps). Default 100. */
-        int circleFallbackAttempts = 100;
+            grasped with it. Default 300 (docs/BENCHMARKS.md "Object sizes": at 100 a wide capsule's search often
+            fell back to its end caps, whose circle grasps slipped). */
+        int circleFallbackAttempts = 300;
         /** \brief Probability that sampleGoal() returns a cached grasp instead of searching a new one once
             grasps exist (it always searches while none exist, and reuses one when a search fails). */
         double reuseProbability = 0.0;
