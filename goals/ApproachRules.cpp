@@ -665,12 +665,12 @@ namespace ompl_grasp
         const bool turnLimited = !rule.anyRoll() && std::isfinite(options_.maxClosingTurn);
         if (turnLimited)
         {
-            const double about_x = tilt * std::cos(tiltAxisAngle);
-            const double about_y = std::clamp(tilt * std::sin(tiltAxisAngle), -0.5 * options_.maxClosingTurn,
+            const double aboutX = tilt * std::cos(tiltAxisAngle);
+            const double aboutY = std::clamp(tilt * std::sin(tiltAxisAngle), -0.5 * options_.maxClosingTurn,
                                               0.5 * options_.maxClosingTurn);
-            tilt = std::hypot(about_x, about_y);
+            tilt = std::hypot(aboutX, aboutY);
             if (tilt > 0.0)
-                tiltAxis = (about_x * frame.R_OG.col(0) + about_y * frame.R_OG.col(1)) / tilt;
+                tiltAxis = (aboutX * frame.R_OG.col(0) + aboutY * frame.R_OG.col(1)) / tilt;
             maxRoll = std::min(maxRoll, 0.5 * options_.maxClosingTurn);
         }
         Eigen::Matrix3d R = Eigen::AngleAxisd(tilt, tiltAxis).toRotationMatrix() * frame.R_OG;
