@@ -448,13 +448,17 @@ namespace ompl_grasp
                     eventLink = bodyLink[static_cast<std::size_t>(robotBody)];
                     eventId = robotOn;
                 }
-                else if (liftedOff && touching)
+                const double heldRise = (X_WG * X_GOref).translation().z() - zRef;
+                maxHeldRise = std::max(maxHeldRise, heldRise);
+                // settling: while the hand has risen no more than the allowed drift (and not come back down), a
+                // drift within the limit may put the object back on its support; the drift test judges it
+                const bool settling = maxDrift <= options.maxDrift && maxHeldRise <= options.maxDrift + kLiftOffRise &&
+                                      maxHeldRise - heldRise <= kCameDown;
+                if (robotBody < 0 && liftedOff && touching && !(settling && supports.count(ownerOf(staticGeom))))
                 {
                     retouched = true;
                     eventId = ownerOf(staticGeom);
                 }
-                const double heldRise = (X_WG * X_GOref).translation().z() - zRef;
-                maxHeldRise = std::max(maxHeldRise, heldRise);
                 if (robotHit || retouched)
                 {
                     eventTime = t;
