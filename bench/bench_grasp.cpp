@@ -1,10 +1,12 @@
 // Google Benchmark: hand closing, grasp evaluation and goal sampling per primitive, time to the first grasp per
 // bundled scene (not a test).
 #include <cstdlib>
+#include <iostream>
 
 #include <benchmark/benchmark.h>
 #include <ompl/util/Console.h>
 
+#include "ompl_grasp/Error.h"
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 
 using namespace ompl_grasp;
@@ -26,7 +28,16 @@ namespace
             const char *robot = std::getenv("OMPL_GRASP_BENCH_ROBOT");
             cfg.robot = std::string(OMPL_GRASP_SOURCE_DIR) + "/" + (robot ? robot : "robots/wam7_bh280.urdf");
             cfg.scene = std::string(OMPL_GRASP_SOURCE_DIR) + "/scenes/" + scene + ".yaml";
-            p = std::make_unique<GraspProblem>(cfg);
+            try
+            {
+                p = std::make_unique<GraspProblem>(cfg);
+            }
+            catch (const Error &e)
+            {
+                std::cerr << "bench_grasp: " << e.what() << " (robot from OMPL_GRASP_BENCH_ROBOT, relative to "
+                          << OMPL_GRASP_SOURCE_DIR << ")\n";
+                std::exit(2);
+            }
         }
         return *p;
     }

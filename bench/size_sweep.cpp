@@ -288,9 +288,20 @@ int run(int argc, char **argv)
         else if (a == "--lift-check")
             liftCheck = doubleArg(a, next());
         else if (a == "--opening-margin")
-            openingMargin = doubleArg(a, next());
+        {
+            const std::string v = next();
+            openingMargin = doubleArg(a, v);
+            if (!(openingMargin >= 0.0) || !std::isfinite(openingMargin))
+                badArgument(a, v, "a finite margin >= 0 (m)");
+        }
         else if (a == "--circle-fallback")
-            circleFallback = static_cast<int>(intArg(a, next()));
+        {
+            const std::string v = next();
+            const long n = intArg(a, v);
+            if (n < 0 || n > 1000000)
+                badArgument(a, v, "an attempt count in [0, 1000000]");
+            circleFallback = static_cast<int>(n);
+        }
         else if (a == "--no-physics")
             physics = false;
         else if (a == "--keep-scenes")

@@ -71,6 +71,12 @@ if(TARGET physics_rate)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_physics_rate_args.sh $<TARGET_FILE:physics_rate>)
 endif()
 
+# bench/size_sweep (a measurement program: not in CI's build) refuses bad options the same way
+if(TARGET size_sweep)
+  add_test(NAME size_sweep_bad_arguments
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_size_sweep_args.sh $<TARGET_FILE:size_sweep>)
+endif()
+
 # the bundled URDF passes urdfdom's own checker
 find_program(CHECK_URDF check_urdf)
 if(CHECK_URDF)

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <set>
 #include <string>
@@ -845,6 +846,27 @@ TEST(ApproachRulesSizes, EveryDocumentedSizeHasRulesWhoseFingersPassTheObject)
         }
 }
 
+namespace
+{
+    /** Calls \a f on each of 3000 candidates drawn from \a rules (RNG seed \a seed) that rule 0 produced; returns
+        how many there were. */
+    template <typename F>
+    int forEachRule0Sample(const ApproachRules &rules, std::uint_fast32_t seed, F f)
+    {
+        ompl::RNG rng(seed);
+        int n = 0;
+        for (int i = 0; i < 3000; ++i)
+        {
+            const ApproachCandidate c = rules.sample(rng);
+            if (c.rule != 0)
+                continue;
+            ++n;
+            f(c);
+        }
+        return n;
+    }
+}  // namespace
+
 TEST(ApproachRulesSizes, JitterShrinksWithTheClearance)
 {
     const HandGeometry hand;
@@ -852,22 +874,13 @@ TEST(ApproachRulesSizes, JitterShrinksWithTheClearance)
     // a thin can keeps the full jitter, one as wide as the aperture less the clearance is approached exactly
     auto sideSamples = [](double r, double &maxTilt, double &maxRoll) {
         const auto can = std::make_shared<CylinderPrimitive>(0.12, r);
-        const ApproachRules rules(can);
-        ompl::RNG rng(5);
         maxTilt = maxRoll = 0.0;
-        int side = 0;
-        for (int i = 0; i < 3000; ++i)
-        {
-            const ApproachCandidate c = rules.sample(rng);
-            if (c.rule != 0)
-                continue;
-            ++side;
+        return forEachRule0Sample(ApproachRules(can), 5, [&](const ApproachCandidate &c) {
             const Eigen::Vector3d z = c.X_OG.linear().col(2);
             const Eigen::Vector3d target = c.X_OG.translation() + c.standoff * z;
             maxTilt = std::max(maxTilt, angleBetween(z, -can->outwardNormal(target)));
             maxRoll = std::max(maxRoll, std::acos(std::min(1.0, std::abs(c.X_OG.linear().col(1).z()))));
-        }
-        return side;
+        });
     };
     const ApproachOptions o;
     double tilt = 0.0, roll = 0.0;
@@ -910,24 +923,15 @@ TEST(ApproachRulesJitter, MaxClosingTurnKeepsTheClosingDirectionSquareToTheObjec
     auto turns = [](const PrimitivePtr &p, double limit, double &maxTurn, double &maxTilt) {
         ApproachOptions o;
         o.maxClosingTurn = limit;
-        const ApproachRules rules(p, o);
-        ompl::RNG rng(11);
         maxTurn = maxTilt = 0.0;
-        int n = 0;
-        for (int i = 0; i < 3000; ++i)
-        {
-            const ApproachCandidate c = rules.sample(rng);
-            if (c.rule != 0)
-                continue;
-            ++n;
+        return forEachRule0Sample(ApproachRules(p, o), 11, [&](const ApproachCandidate &c) {
             const Eigen::Vector3d x = c.X_OG.linear().col(0), z = c.X_OG.linear().col(2);
             // the can's axis is O z; the box's closing directions (a face's shorter side) are O's axes
             const double turn = p->type() == ShapeType::Cylinder ? std::asin(std::min(1.0, std::abs(x.z())))
                                                                   : std::acos(std::min(1.0, x.cwiseAbs().maxCoeff()));
             maxTurn = std::max(maxTurn, turn);
             maxTilt = std::max(maxTilt, std::asin(std::min(1.0, std::abs(z.z()))));  // the can: along its axis
-        }
-        return n;
+        });
     };
     const ApproachOptions defaults;
     double turn = 0.0, tilt = 0.0;

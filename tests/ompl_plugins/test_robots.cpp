@@ -206,7 +206,7 @@ TEST(OtherRobots, Ur5ePlansOnTheBookshelfFromItsPlacement)
     planAndCheck(cfg, 3);
 }
 
-TEST(OtherRobots, ParallelJawGraspsKeepTheJawsSquareAndTheIkStartsFromTheStart)
+TEST(OtherRobots, ParallelJawGraspsKeepTheJawsSquareAndThePostureSeedIsOptional)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     // the parallel jaw's candidates do not turn the closing direction (flat pads touch at one edge when turned);

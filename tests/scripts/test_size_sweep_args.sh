@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# bench/size_sweep: bad options are refused with exit 2 and a message naming the option.
+set -u
+exe="$1"
+expect_refusal() {
+  local pattern="$1"
+  shift
+  local out rc
+  out="$("$exe" "$@" 2>&1)"
+  rc=$?
+  if [ "$rc" -ne 2 ] || ! grep -qF -- "$pattern" <<<"$out"; then
+    echo "FAIL: size_sweep $* -> exit $rc: $out" >&2
+    exit 1
+  fi
+}
+expect_refusal "--opening-margin: expected a finite margin >= 0 (m), got '-1'" --opening-margin -1
+expect_refusal "--opening-margin: expected a finite number, got 'nan'" --opening-margin nan
+expect_refusal "--circle-fallback: expected an attempt count in [0, 1000000], got '-3'" --circle-fallback -3
+expect_refusal "--circle-fallback: expected an integer, got '2.5'" --circle-fallback 2.5
+expect_refusal "--lift-check needs a value" --lift-check
+expect_refusal "usage: size_sweep" --bogus
+echo "all size_sweep argument checks passed"
