@@ -4,7 +4,8 @@
    the category's smallest to its largest size (docs/ROBOT.md, "Object sizes"), it puts the object on the table of
    a template scene (its bottom on the support's top surface, at the template target's x-y position), plans --runs
    grasps with BiGraspRRT and validates each returned grasp with validateGraspPhysics() (MuJoCo: approach, close,
-   lift 0.1 m, shake +-0.05 m at 1 Hz for 2 s), then prints a Markdown table: planned / held per size.
+   the planned post-grasp motion (GraspProblem::postGraspMotion: lift, retreat, raise), shake +-0.05 m at 1 Hz for
+   2 s), then prints a Markdown table: planned / held per size.
 
    The size s of a category is the object's width across the closing fingers (m); the other dimensions follow it:
    sphere radius s/2; ellipsoid semi-axes (0.7 s, s/2, s/2), lying; box s x 1.5 s x 0.12 (standing); cylinder
@@ -14,9 +15,10 @@
    Usage: size_sweep [--categories a,b,...] [--steps N] [--runs N] [--time SECONDS] [--seed S] [--scorer NAME]
                      [--range CATEGORY:MIN:MAX ...] [--template YAML] [--target ID] [--support ID]
                      [--base X Y Z YAW] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR]
-                     [--verbose]
-   --lift-check sets GraspGoalOptions::liftCheckHeight (the planner's lift check; the physics check lifts 0.1 m and
-   shakes +-0.05 m about that); --opening-margin GraspGoalOptions::openingMargin (m), --circle-fallback
+                     [--vertical-lift] [--verbose]
+   --lift-check sets GraspGoalOptions::liftCheckHeight (the planner's lift check; the physics check shakes +-0.05 m
+   about the pose after the post-grasp motion); --vertical-lift validates with a plain 0.1 m vertical lift instead of
+   the planned post-grasp motion (what the sweep did until 2026-12-21); --opening-margin GraspGoalOptions::openingMargin (m), --circle-fallback
    GraspGoalOptions::circleFallbackAttempts. Defaults: every category, 6 steps, 10 runs, 5 s, seed 1, epsilon, the ranges of docs/ROBOT.md, the template
    scenes/motion_bench_maker/table.yaml with target Can1 on table_top, base (0.1, 0, 0.45, 0) (issue 20's table
    set-up; the template's own base with --base scene). OMPL's RNG is seeded once: the program is deterministic for
@@ -213,7 +215,7 @@ int run(int argc, char **argv)
     double planTime = 5.0, liftCheck = -1.0, openingMargin = -1.0;
     int circleFallback = -1;
     unsigned long seed = 1;
-    bool physics = true, verbose = false, sceneBase = false;
+    bool physics = true, verbose = false, sceneBase = false, verticalLift = false;
     std::string scorer = "epsilon", keepDir;
     const std::string root = OMPL_GRASP_SOURCE_DIR;
     std::string templatePath = root + "/scenes/motion_bench_maker/table.yaml", target = "Can1", support = "table_top";
@@ -304,6 +306,8 @@ int run(int argc, char **argv)
         }
         else if (a == "--no-physics")
             physics = false;
+        else if (a == "--vertical-lift")
+            verticalLift = true;
         else if (a == "--keep-scenes")
             keepDir = next();
         else if (a == "--verbose")
@@ -312,7 +316,7 @@ int run(int argc, char **argv)
         {
             std::cerr << "usage: size_sweep [--categories a,b] [--steps N] [--runs N] [--time S] [--seed S] "
                          "[--scorer NAME] [--range CATEGORY:MIN:MAX] [--template YAML] [--target ID] [--support ID] "
-                         "[--base X Y Z YAW | --base scene] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR] [--verbose]\n";
+                         "[--base X Y Z YAW | --base scene] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR] [--vertical-lift] [--verbose]\n";
             return 2;
         }
     }
@@ -446,9 +450,13 @@ int run(int argc, char **argv)
                 std::string why;
                 if (physics)
                 {
+                    ompl_grasp::PhysicsMotion motion;
+                    const ompl_grasp::PostGraspMotion post = problem.postGraspMotion(g);
+                    if (post.ok && !verticalLift)
+                        motion.postGrasp = {{"lift", post.lift}, {"retreat", post.retreat}, {"raise", post.raise}};
                     const ompl_grasp::PhysicsResult pr = ompl_grasp::validateGraspPhysics(
                         *problem.robotModel(), problem.scene().objects, problem.config().target, g.preGraspState,
-                        g.graspState, g.preshape, g.handJoints);
+                        g.graspState, g.preshape, g.handJoints, motion);
                     pass = pr.pass;
                     why = pr.reason;
                 }
