@@ -126,12 +126,9 @@ namespace ompl_grasp
         /** \brief Factor (>= 0, finite) on the default weights of the circle-preshape rules (sphere_directions,
             caps, cone apex, capsule ends) while a two-opposing-one rule of the same primitive is feasible; they
             keep their listed weight when no other rule is feasible, and ruleWeights, when given, is used as is.
-            Default 0: the BH8-280's three knuckles are not equidistant from the palm axis (F3 0.05 m, F1/F2 0.072
-            m at spread 60 deg) and the hand cannot be centred on their circle while the planner's spread-0
-            hand must stay clear of the object, so F3 meets the object first and pushes it out of the hand or
-            over; measured in MuJoCo (bench/physics_rate, 420 grasps) 4 of 154 circle-preshape grasps and 8 of
-            125 with centring held the object, against about 90 % of the two-opposing-one grasps. 1 restores
-            Miller's weights. */
+            Default 0: the BH8-280's knuckles are not equidistant from the palm axis, so F3 meets the object first
+            and pushes it out or over; few circle-preshape grasps hold in MuJoCo (docs/BENCHMARKS.md "Figures
+            behind option defaults"). 1 restores Miller's weights. */
         double circlePreshapeWeight = 0.0;
 
         /** \brief Default weight (>= 0, finite) of the cylinder's cap-pinch rules (cylinder_bottom_cap_pinch,

@@ -48,11 +48,10 @@ namespace ompl_grasp
         AbstractionOptions abstraction;    ///< how a mesh target is abstracted into approach parts (seeded)
         GraspValidityOptions grasp;        ///< acceptance (contacts, closure, min score, hand closing)
         std::string scorer = "epsilon";    ///< "epsilon" | "lp" | "harada"
-        /** \brief How far (rad) the preshapes open the fingers beyond the travel hand (barrett hands whose
-            HandDescription::maxOpening > 0). < 0 (default): from the target, 0 when its narrowest two-opposing-one
-            width fits the travel hand's aperture, else the smallest opening
-            whose aperture (BarrettHand::openGeometry()) leaves fingerClearance + openingMargin beside it on each
-            side; >= 0: that opening. Used only when approach.hand is measured (unset). */
+        /** \brief How far (rad) the preshapes open the fingers beyond the travel hand (barrett hands with
+            HandDescription::maxOpening > 0). < 0 (default): from the target (0 when it fits the travel hand's
+            aperture, else the smallest opening leaving fingerClearance + openingMargin per side); >= 0: that
+            opening. Used only when approach.hand is unset (measured from the model). */
         double fingerOpening = -1.0;
         /** \brief Gap (m, >= 0) per side, beyond ApproachOptions::fingerClearance, that an automatic finger opening
             leaves between the object and the opened fingers (room for the approach jitter). */
@@ -60,105 +59,66 @@ namespace ompl_grasp
         int attemptsPerSample = 40;        ///< approach candidates tried per sampleGoal() call
         int maxFailedAttempts = 4000;      ///< with no grasp found yet, give up after this many attempts
         double slideStep = 0.004;          ///< m, step of the open-hand slide toward the object
-        /** \brief During the slide, skip the (hand geometry, object) pairs that cheap bounds prove apart at a step
-            (bounding sphere against the object's box, and the target primitive's exact distance: a pure
-            translation by d keeps a pair at distance d apart). The result is the same as checking every pair at
-            every step (false, for verification), at about half the cost. Default true. */
+        /** \brief During the slide, skip the (hand geometry, object) pairs that cheap distance bounds prove apart
+            at a step. Same result as checking every pair (false, for verification), at about half the cost. */
         bool slideSkipsClearPairs = true;
         double contactGap = 1e-3;          ///< m, the grasp pose stops this far before first contact
         int ikAttempts = 4;                ///< IK restarts per candidate pose
-        /** \brief When the IK solution of a slid grasp pose puts the arm in collision, solve IK again (from random
-            restarts) up to this many times (>= 0) for another solution before giving the candidate up: the slide
-            is the expensive part of an attempt, and the WAM's redundancy often leaves a clear elbow. Default 2. */
+        /** \brief IK re-solves (>= 0, random restarts) when a slid grasp pose's arm is in collision, before the
+            candidate is given up: the slide is the expensive part, and a redundant arm often has a clear elbow. */
         int ikCollisionRetries = 2;
-        /** \brief IK of a slid grasp pose starts from the arm state of the nearest (in pose) of the last
-            ikSeedCache collision-free grasp-pose IK solutions of this search (per thread, forgotten by clear()),
-            then restarts randomly: the candidate poses of one search all lie around the same small object, so a
-            neighbour's solution is usually a few damped least-squares iterations away. 0 disables (every IK starts
-            from a random state). Default 8. */
+        /** \brief Collision-free grasp-pose IK solutions kept per thread (until clear()); a new grasp pose's IK
+            starts from the one nearest in pose, then restarts randomly. The candidates of one search lie around
+            one object, so a neighbour's solution is a few iterations away. 0: random starts only. */
         int ikSeedCache = 8;
         /** \brief With the numerical IK: start a grasp pose's IK from the posture seed
-            (GraspGoalRegion::setIkPostureSeed(), e.g. the start state) while the seed cache has no solution, and
-            retry an arm in collision from it before the random restarts (the closed-form IK draws its solutions
-            over all branches instead and ignores it). Default true. */
+            (GraspGoalRegion::setIkPostureSeed(), e.g. the start state) while the seed cache is empty, and retry an
+            arm in collision from it before the random restarts. The closed-form IK ignores it. */
         bool ikPostureSeed = true;
-        /** \brief Solve the grasp-pose, pre-grasp and lift IK in closed form (AnalyticArmIk) when the arm has
-            its structure (a spherical shoulder and wrist, as the WAM): ikRedundancySamples values of the third
-            arm joint per grasp pose instead of ikAttempts damped-least-squares restarts, exact solutions, and a
-            pose the limits forbid fails in microseconds. Seeded calls (IK seed cache, pre-grasp, lift) keep the
-            solution nearest the seed. False, or an arm without the structure: the numeric solver. Default
-            true. */
+        /** \brief Solve the grasp-pose, pre-grasp and lift IK in closed form (AnalyticArmIk) when the arm has a
+            spherical shoulder and wrist (the WAM): ikRedundancySamples values of the third joint per grasp pose,
+            exact solutions; seeded calls keep the solution nearest the seed. Otherwise the numeric solver. */
         bool analyticIk = true;
         int ikRedundancySamples = 16;  ///< q3 values per closed-form grasp-pose IK (>= 1)
-        /** \brief With the closed-form IK: before the slide of a two-opposing-one candidate (no centring
-            offset), check that the arm reaches the pose at the surface point or the stand-off pose (8 q3 values
-            each), and drop the candidate (IK failed) when it reaches neither: the slide costs tens of microseconds,
-            the check a few. The slide can end elsewhere, so this also drops a few candidates the full search would
-            have kept. Interleaved A/B on the first grasp: box 1.52x, table 1.20x, the shape scenes 1.0-1.14x.
-            Default true. */
+        /** \brief With the closed-form IK: drop a two-opposing-one candidate before its slide when the arm reaches
+            neither the surface pose nor the stand-off pose (a few microseconds against the slide's tens). The slide
+            could end elsewhere, so a few candidates the full search would keep are lost (docs/BENCHMARKS.md). */
         bool ikBeforeSlide = true;
-        /** \brief Centre circle-preshape grasps on the fingers (default true). The three knuckles of the
-            BH8-280 are not equidistant from the palm axis (F3's is 0.05 m away, F1's and F2's, whose spread pivots
-            sit Aw = 25 mm off the axis, about 0.072 m at spread 60 deg), so an object centred on the palm axis is touched by F3 long before F1/F2
-            arrive and is pushed out of (or tipped over in) the hand. With this option every rule with a free roll
-            and spread > 0 (sphere, caps, apex, capsule ends) shifts the sampled hand pose in its G x-y plane so
-            that the approach line through the object passes through the centre of the circle through the three
-            knuckles (computed from the robot model at the rule's preshape: ~18.6 mm from the palm axis toward
-            F1/F2 at 60 deg) instead of through the palm centre. See approachOffset(). The grasp state must also
-            be valid for the planner, whose ArmValidityChecker carries the hand in another configuration (open
-            at spread 0, F1/F2 opposite F3): when that hand would then intersect the target at the slid grasp
-            pose, the offset is reduced to 2/3, 1/3 and finally 0 of its value (one more slide each); a centred
-            grasp's straight approach must also pass the planner's own motion check (SpaceInformation::checkMotion).
-            Only circle-preshape rules are affected, which ApproachOptions::circlePreshapeWeight de-weights by
-            default (see fallbackAttempts). */
+        /** \brief Centre circle-preshape grasps (spread > 0, free roll) on the circle through the three knuckles
+            instead of the palm axis (the BH8-280's knuckles are 0.05 m and ~0.072 m off the axis, so F3 would
+            touch first and push the object out). The shift is computed from the model at the rule's preshape
+            (approachOffset()); where the planner's travel hand would then intersect the target it is reduced to
+            2/3, 1/3, 0 (one more slide each), and the straight approach must pass SpaceInformation::checkMotion. */
         bool centreCirclePreshape = true;
-        /** \brief Where the open-hand slide may end at an obstacle (m; < 0 disables): when the sliding hand meets
-            an obstacle (typically the table under a small object) before it touches the target, the slide still
-            yields a grasp pose (contactGap before the obstacle) if the open fingers already reach around the
-            object: the grasp frame origin is then at most this far outside the target's surface (signed distance;
-            inside counts as 0), or the open fingertips (ApproachOptions::hand) are past the target's centre along
-            the approach. Default 0.02 m: with the BH8-280's fingertips 0.075 m past G this lets the hand
-            envelop objects lower than the fingers (a 0.04 m sphere on a table) instead of only pinching their
-            top with the fingertips. Closing still rejects fingers that stop at the obstacle
-            (GraspValidityOptions::rejectObstacleContact). */
+        /** \brief A slide stopped by an obstacle (the table under a small object) still yields a grasp pose,
+            contactGap before it, when G is at most this far (m; < 0 disables) outside the target's surface or the
+            open fingertips are past the target's centre: the hand envelops objects lower than its fingers instead
+            of pinching their tops. Fingers that stop at the obstacle are still rejected by the closing. */
         double obstacleStopDistance = 0.02;
-        /** \brief The grasp must be liftable (m, >= 0; 0 disables): the post-grasp motion of planPostGrasp()
-            (goals/PostGraspMotion.h) with postGrasp's settings and this lift height: a vertical lift by the free
-            height above (at least postGrasp.minLiftHeight), then, when an obstacle limits it, a retreat along -z of
-            the grasp frame and a raise to this height above the grasp, with the target attached to the hand and
-            checked against the scene and the arm. Default 0.1 m, the height ompl_grasp_plan's execution ends at. */
+        /** \brief Height (m, >= 0; 0 disables) the grasp must be liftable to: planPostGrasp() (lift by the free
+            height above, at least postGrasp.minLiftHeight; where that is short, a retreat along -z of G and a raise)
+            with the target attached and checked against the scene and the arm. 0.1 m: where ompl_grasp_plan's
+            execution ends. */
         double liftCheckHeight = 0.1;
         /** \brief Settings of the post-grasp check (lift clearance, retreat; postGrasp.liftHeight is replaced by
             liftCheckHeight). */
         PostGraspOptions postGrasp;
-        /** \brief Grasps with fewer contacts than this are passed over until the fallback (fallbackAttempts) is
-            active; <= grasp.minContacts disables the preference. Default 4: the physics check (bench/physics_rate,
-            MuJoCo lift and shake) holds about 96 % of the grasps with >= 4 hand-link contacts (palm and/or
-            proximal links enclosing the object) but only about 60 % of three-fingertip pinches, which tip cones
-            over, let balls roll out and slip on slanted sides. Objects that only admit pinches (a lying ellipsoid,
-            a ball on a table) still get them after fallbackAttempts failed attempts in a row. */
+        /** \brief Grasps with fewer contacts than this are passed over until a fallback (fallbackAttempts,
+            fallbackPinches) is active; <= grasp.minContacts disables it. Enclosing grasps hold in physics far
+            more often than fingertip pinches (docs/BENCHMARKS.md "Figures behind option defaults"). */
         int preferredMinContacts = 4;
-        /** \brief Consecutive attempts without a grasp (>= 0) after which the region falls back (until clear())
-            to accepting grasps with fewer than preferredMinContacts contacts. Default 50 (200 planned the table and box
-            scenes 2-3x slower for the same physics pass rate, measured with bench/physics_rate). */
+        /** \brief Consecutive attempts without a grasp (>= 0) after which the region accepts (until clear())
+            grasps with fewer than preferredMinContacts contacts. */
         int fallbackAttempts = 50;
-        /** \brief Passed-over grasps (>= 0; 0 disables) after which the pinch fallback activates as well: a grasp
-            with fewer than preferredMinContacts contacts that passes closing and scoring is kept in reserve,
-            fallbackPinches of them activate the fallback, and the moment it activates the reserves are checked
-            to the end (pre-grasp, approach, lift) best score first and the first that passes is returned (the
-            others stay in reserve). Checking only then saves the approach checks of the pinches not returned
-            (about half of a passed-over pinch's cost). Objects that only admit pinches (a ball on a table: about 1
-            enclosing grasp in 10) then get their first grasp after about fallbackPinches pinches instead of
-            fallbackAttempts failed attempts plus one more pinch (sphere scene: about 35 instead of 90 attempts);
-            where enclosing grasps are common the preference stays (with equal rates, a pinch is chosen with
-            probability 1/2^fallbackPinches). Default 3. */
+        /** \brief Passed-over pinches (>= 0; 0 disables) that activate the fallback as well. Pinches that pass
+            closing and scoring are kept in reserve; on activation the reserves are checked to the end (pre-grasp,
+            approach, lift) best score first and the first that passes is returned. Objects that admit mostly
+            pinches get a grasp sooner; where enclosing grasps are common a pinch wins with probability
+            1/2^fallbackPinches. */
         int fallbackPinches = 3;
-        /** \brief Consecutive attempts without a grasp (>= 0) after which the region also samples (until
-            clear()) the approach rules with Miller's weights for the circle-preshape rules
-            (ApproachOptions::circlePreshapeWeight = 1; fallbackApproachRules()): the circle preshape is
-            de-weighted by default because it rarely holds the object in physics, but some targets can only be
-            grasped with it. Default 300 (docs/BENCHMARKS.md "Object sizes": at 100 a wide capsule's search often
-            fell back to its end caps, whose circle grasps slipped). */
+        /** \brief Consecutive attempts without a grasp (>= 0) after which the region also samples (until clear())
+            the circle-preshape rules at Miller's weights (fallbackApproachRules()): they rarely hold in physics,
+            but some targets have no other grasp. */
         int circleFallbackAttempts = 300;
         /** \brief Probability that sampleGoal() returns a cached grasp instead of searching a new one once
             grasps exist (it always searches while none exist, and reuses one when a search fails). */

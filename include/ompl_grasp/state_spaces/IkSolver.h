@@ -113,10 +113,8 @@ namespace ompl_grasp
         double maxStep = 0.4;                ///< rad, cap on |dq|_inf per iteration
         /** \brief An attempt whose position error is still above abandonError after abandonAfter iterations is
             given up for the next restart (0: never; the attempt runs to maxIterations or until it stalls). Most
-            converging attempts are within a few centimetres after 20 iterations. GraspGoalRegion uses 20 and
-            0.05 m for its grasp poses, where half of the IK iterations went into calls that failed: on random
-            reachable poses with 4 restarts that costs 1.2 points of success (88.4 -> 87.2 %) for 13 % fewer
-            iterations (15 and 0.02 m: 83.2 %, 22 % fewer). */
+            converging attempts are within a few centimetres after 20 iterations; GraspGoalRegion uses 20 and
+            0.05 m for its grasp poses (docs/BENCHMARKS.md has the trade-off). */
         int abandonAfter = 0;
         double abandonError = 0.05;  ///< m
         /** \brief Optional reachability prefilter for the same model and frame (computeArmReach): a pose it

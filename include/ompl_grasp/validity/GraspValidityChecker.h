@@ -33,24 +33,16 @@ namespace ompl_grasp
             underactuated hand. */
         bool requireInternalForceControl = false;
         /** \brief Friction safety factor k (>= 1; 1 disables): with requireForceClosure, frictional form closure
-            must also hold with every contact's mu divided by k. A grasp whose contact set closes only with mu
-            close to the planner's value (fingertips squeezing a slanted or curved surface, e.g. a cone's side or
-            an ellipsoid above its equator) loses the object once its weight, the shake and the unequal finger
-            forces of the real hand take part of the friction budget. Default 1.25 (mu 0.5 -> 0.4; 1.5 would
-            reject every grasp of the bundled cone, whose 18.4 deg half-angle needs mu >= tan 18.4 deg = 0.33 on
-            its side). */
+            must also hold with every contact's mu divided by k, so that grasps closing only with nearly all the
+            friction (fingertips on a slanted side) are rejected. 1.25: mu 0.5 -> 0.4; 1.5 would reject every grasp
+            of the bundled cone (its 18.4 deg side needs mu >= 0.33). */
         double frictionSafetyFactor = 1.25;
-        /** \brief Grasps with fewer contacts than this (pinches) must also pass squeezeBalance() (0 disables; applied
-            by squeezeHolds(), or by evaluate() when asked to: GraspGoalRegion does for the grasps it samples): the
-            fingers' squeeze (each finger contact pressing with [fingerForce, forceRatio fingerForce], the palm
-            passive, mu / frictionSafetyFactor) must hold the object's weight under +-squeeze.acceleration, with the
-            centre of mass from the checker and gravity along -z of the world. Force closure alone lets any contact
-            carry an arbitrarily small force, but a BarrettHand pinch squeezes with every finger: when the contacts
-            lie above the widest section (a ball pinched above its equator) the squeeze pushes the object down and out
-            of the hand. Measured with bench/physics_rate (MuJoCo lift and shake, 360 grasps of the sphere, cone and
-            truncated cone): three-fingertip sphere pinches that pass this test held 66/67 (98.5 %) against 84/120
-            (70 %) without it; enclosing grasps (>= 4 contacts, palm and proximal links) are not affected. Default 4
-            (the goal region's preferredMinContacts). */
+        /** \brief Grasps with fewer contacts than this (pinches) must also pass squeezeBalance() (0 disables;
+            squeezeHolds(), or evaluate() when asked: GraspGoalRegion asks): each finger contact pressing with
+            [fingerForce, forceRatio fingerForce], the palm passive, mu / frictionSafetyFactor, must hold the weight
+            under +-squeeze.acceleration (gravity along world -z). Force closure lets a contact carry any small
+            force, but every BarrettHand finger squeezes: a ball pinched above its equator is pushed out. 4: the
+            goal region's preferredMinContacts (docs/BENCHMARKS.md "Figures behind option defaults"). */
         int squeezeCheckBelowContacts = 4;
         /** \brief Load and squeeze of the squeezeBalance() test (center and frictionSafetyFactor are filled in per
             grasp from the checker's centre and frictionSafetyFactor). Defaults: 0.3 kg (the physics check's object),
