@@ -159,15 +159,19 @@ expect 2 "ompl_grasp.conveyor.direction: must not be zero" --robot "$robot" --sc
   --belt-speed 0.1 --objects 1 --seed 1
 
 # a 6-joint arm (the UR5e, placed by the scene's robots.ur5e entry): the direct cycle starts the next pick from the
-# last release (6 values, not the 7 of the arm state)
+# last release (6 values, not the 7 of the arm state). Which objects are picked may differ between builds (the
+# interceptions stop at the 5 s wall-time cap, and -O1 and -O3 round differently), so the check is that a pick was
+# attempted after the first release and that no pick failed to start from it.
 expect 0 "attempted 3" --robot "$src/robots/ur5e_2f85.urdf" --scene "$scene" --belt-speed 0.1 --objects 3 --seed 1 \
   --modelled-attempt-time 0.25 --json "$work/ur5e.json"
 "$py" - "$work/ur5e.json" <<'PY' || fail "UR5e direct cycle"
 import json, sys
-j = json.load(open(sys.argv[1]))
-reasons = [o.get("reason", "") for o in j["objects"]]
+objs = json.load(open(sys.argv[1]))["objects"]
+reasons = [o.get("reason", "") for o in objs]
 assert not any("cannot start from where" in r for r in reasons), reasons
-assert j["picked"] >= 2, j["picked"]
+picked = [i for i, o in enumerate(objs) if o["picked"]]
+assert picked, reasons
+assert any(o["interception_attempts"] > 0 for o in objs[picked[0] + 1:]), reasons
 PY
 
 if [ "$fails" -ne 0 ]; then echo "$fails failure(s)"; exit 1; fi
