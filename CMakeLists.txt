@@ -83,6 +83,7 @@ set(OMPL_GRASP_SOURCES
   validity/Mesh.cpp
   validity/PointCloud.cpp
   validity/Scene.cpp
+  validity/SceneWriter.cpp
   validity/CollisionScene.cpp
   validity/ArmValidityChecker.cpp
   validity/CertifiedMotionValidator.cpp

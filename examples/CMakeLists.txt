@@ -11,7 +11,7 @@ set(OMPL_GRASP_TOOLS_SOURCES tools/PlanRunner.cpp tools/Execution.cpp tools/Summ
 set(OMPL_GRASP_TOOLS_DEFINITIONS "")
 # The HTML report is written by another part of the project; use it when both files are there.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.h AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/HtmlReport.cpp)
-  list(APPEND OMPL_GRASP_TOOLS_SOURCES tools/HtmlReport.cpp)
+  list(APPEND OMPL_GRASP_TOOLS_SOURCES tools/HtmlReport.cpp tools/HtmlReportPage.cpp)
   list(APPEND OMPL_GRASP_TOOLS_DEFINITIONS OMPL_GRASP_HAVE_HTML_REPORT)
 endif()
 add_library(ompl_grasp_tools STATIC ${OMPL_GRASP_TOOLS_SOURCES})
