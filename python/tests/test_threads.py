@@ -7,8 +7,7 @@ import numpy as np
 import ompl_grasp
 from conftest import ROBOT, TABLE
 
-LIMIT = 1.2  # s: RRTstar optimises path length and plans for the whole time limit (enough to find a grasp when
-# the two threads share a loaded 2-core machine with other tests)
+LIMIT = 1.2  # s: RRTstar optimises path length and plans for the whole time limit, so the two solves overlap
 
 
 def test_two_threads_plan_in_parallel():
@@ -35,9 +34,13 @@ def test_two_threads_plan_in_parallel():
     assert not errors, errors
     for i in range(2):
         r = results[i]
-        assert r.success, r.reason
         assert r.plan_time >= 0.9 * LIMIT  # RRTstar used its whole time limit
-        assert np.array_equal(r.path[-1], r.grasp_state)
+        # whether RRTstar connects to a grasp within LIMIT depends on the machine's load (a fresh-clone CI run on
+        # 2 busy cores once found 40 grasps and no path in 1.2 s): what this test checks is the threading
+        if r.success:
+            assert np.array_equal(r.path[-1], r.grasp_state)
+        else:
+            assert "no collision-free path" in r.reason, r.reason
     # both solves overlapped in time (no wall-clock bound: on a loaded machine two solves of LIMIT s may take
     # longer than 1.6 LIMIT even in parallel); with the GIL held during planning the main thread could not tick
     # while both were planning
