@@ -2,17 +2,7 @@
 # bench/physics_rate: bad options are refused with exit 2 and a message naming the option or field.
 set -u
 exe="$1"
-expect_refusal() {
-  local pattern="$1"
-  shift
-  local out rc
-  out="$("$exe" "$@" 2>&1)"
-  rc=$?
-  if [ "$rc" -ne 2 ] || ! grep -qF -- "$pattern" <<<"$out"; then
-    echo "FAIL: physics_rate $* -> exit $rc: $out" >&2
-    exit 1
-  fi
-}
+source "$(dirname "$0")/expect_refusal.sh"
 expect_refusal "--runs: expected an integer, got 'abc'" --runs abc
 expect_refusal "--runs: expected a count >= 1, got '0'" --runs 0
 expect_refusal "--time: expected a finite number, got 'nan'" --time nan

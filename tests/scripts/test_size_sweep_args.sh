@@ -3,17 +3,7 @@
 # planned post-grasp motion replayed and with --vertical-lift.
 set -u
 exe="$1"
-expect_refusal() {
-  local pattern="$1"
-  shift
-  local out rc
-  out="$("$exe" "$@" 2>&1)"
-  rc=$?
-  if [ "$rc" -ne 2 ] || ! grep -qF -- "$pattern" <<<"$out"; then
-    echo "FAIL: size_sweep $* -> exit $rc: $out" >&2
-    exit 1
-  fi
-}
+source "$(dirname "$0")/expect_refusal.sh"
 expect_refusal "--opening-margin: expected a finite margin >= 0 (m), got '-1'" --opening-margin -1
 expect_refusal "--opening-margin: expected a finite number, got 'nan'" --opening-margin nan
 expect_refusal "--circle-fallback: expected an attempt count in [0, 1000000], got '-3'" --circle-fallback -3
