@@ -13,7 +13,8 @@ namespace ompl_grasp
     {
         namespace
         {
-            constexpr double kStallSpeed = 0.2;  // rad/s: a saturated proximal slower than this has stalled
+            constexpr double kStallSpeed = 0.2;     // rad/s: a saturated proximal slower than this has stalled
+            constexpr double kRatchetSlack = 0.005;  // rad a worm-driven finger joint may give back (0.6 mm at 0.12 m)
         }
 
         int requireId(const mjModel *m, int type, const std::string &name)
@@ -121,6 +122,7 @@ namespace ompl_grasp
                 savedForceRange_[2 * k] = m->actuator_forcerange[2 * handAct_[k]];
                 savedForceRange_[2 * k + 1] = m->actuator_forcerange[2 * handAct_[k] + 1];
             }
+            ratchet_ = options.nonBackdrivableFingers && model.hand().family == HandFamily::Barrett;
             preshape_ = closedHand_ = Eigen::VectorXd::Zero(nh_);
             closeDir_.assign(nh_, 1.0);
             closeLimit_.assign(nh_, 0.0);
@@ -211,6 +213,22 @@ namespace ompl_grasp
 
         void HandDriver::close(mjModel *m, mjData *d, double t, double tc)
         {
+            if (tc >= 0.0 && ratchet_)
+                for (int h = 0; h < nh_; ++h)
+                {
+                    // worm drive: the object cannot push the joint back open past where it has closed to (the limit on
+                    // the opening side follows it; restoreRanges() undoes this too)
+                    const int jid = handJnt_[h];
+                    if (layout_.role[h] == HandRole::Held || !m->jnt_limited[jid] ||
+                        m->jnt_type[jid] != mjJNT_HINGE)
+                        continue;
+                    const double q = d->qpos[handQ_[h]];
+                    mjtNum *range = m->jnt_range + 2 * jid;
+                    if (closeDir_[h] > 0.0)
+                        range[0] = std::max<mjtNum>(range[0], std::min<mjtNum>(q - kRatchetSlack, range[1]));
+                    else
+                        range[1] = std::min<mjtNum>(range[1], std::max<mjtNum>(q + kRatchetSlack, range[0]));
+                }
             for (int h = 0; h < nh_; ++h)
             {
                 if (layout_.role[h] == HandRole::Held || tc < 0.0)

@@ -229,6 +229,7 @@ namespace ompl_grasp
             std::vector<char> brokenAway_;
             std::vector<double> distalStart_, distalStartTime_, distalRef_, lockRef_;
             std::vector<double> savedRange_, savedForceRange_;
+            bool ratchet_ = false;  // PhysicsOptions::nonBackdrivableFingers on a Barrett-family hand
         };
 
         // ---- kinematic script (PhysicsMotion.cpp) ----

@@ -200,6 +200,22 @@ TEST(PhysicsValidation, LockedProximalVariantRuns)
     EXPECT_EQ(r.pass, r.reason.empty());
 }
 
+TEST(PhysicsValidation, NonBackdrivableFingersVariantHoldsTheCan)
+{
+    // the worm-drive finger model: the planned cylinder grasp holds with it too, with the fingers on the can, and
+    // the run is deterministic
+    const PlannedGrasp &p = plannedGrasp();
+    ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
+    PhysicsOptions o;
+    o.nonBackdrivableFingers = true;
+    const PhysicsResult a = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
+    const PhysicsResult b = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
+    EXPECT_TRUE(a.pass) << a.reason;
+    EXPECT_GE(a.handContacts, 2);
+    EXPECT_EQ(a.drift, b.drift);
+    EXPECT_EQ(a.closedHand, b.closedHand);
+}
+
 TEST(PhysicsValidation, HandClosedInTheAirFails)
 {
     // the planned hand pose moved 0.2 m up (IK seeded by the grasp state): the hand closes in the air above the
