@@ -235,6 +235,17 @@ namespace ompl_grasp
             throwError("GraspGoalRegion: slideStep must be > 0 and contactGap >= 0");
         makeChecker();
         travelHand_ = checker_->hand().travelHand();
+        {
+            // for the "does not fit the hand" reason: the target's narrowest pinch and the widest the hand opens
+            const std::vector<double> widths = pinchWidths(*graspTarget_, options_.approach);
+            if (!widths.empty())
+                narrowestPinch_ = widths.front();
+            const HandDescription &hd = scene_->robot()->hand();
+            opensWide_ = hd.family == HandFamily::Barrett && hd.maxOpening > 0.0;
+            widestAperture_ = opensWide_ ?
+                                  createHandModel(scene_, targetIndex_, hd.maxOpening)->openGeometry().aperture :
+                                  options_.approach.hand->aperture;
+        }
         // the approach parts (one for a primitive target), their rules numbered one after the other
         double cumulative = 0.0;
         int firstRule = 0;

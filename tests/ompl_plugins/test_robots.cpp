@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -235,6 +236,28 @@ TEST(OtherRobots, ParallelJawGraspsKeepTheJawsSquareAndThePostureSeedIsOptional)
     ArmVector outside = panda.startState();
     outside[0] = 10.0;
     EXPECT_ERROR_MATCHES(panda.goalRegion()->setIkPostureSeed(outside), "setIkPostureSeed: .*within the arm's joint limits");
+}
+
+TEST(OtherRobots, ABallWiderThanTheJawsIsRefusedSayingHowWide)
+{
+    // a 0.1 m ball for the Panda's 0.08 m jaws: no candidate at all, and the reason gives both widths
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    std::string yaml = ompl_grasp_test::readFile(ompl_grasp_test::sourcePath("scenes/motion_bench_maker/table.yaml"));
+    const std::string can = "type: cylinder\n          dimensions: [0.12, 0.03]";
+    ASSERT_NE(yaml.find(can), std::string::npos);
+    yaml.replace(yaml.find(can), can.size(), "type: sphere\n          dimensions: [0.05]");
+    GraspProblem::Config cfg;
+    cfg.robot = ompl_grasp_test::sourcePath("robots/panda.urdf");
+    cfg.scene = ompl_grasp_test::writeTemp("wide_ball.yaml", yaml);
+    GraspProblem p(cfg);
+    Grasp g;
+    for (int k = 0; k < 20; ++k)
+        EXPECT_FALSE(p.goalRegion()->findGrasp(g));
+    EXPECT_TRUE(std::regex_search(p.goalRegion()->failureReason(),
+                                  std::regex("does not fit the hand for any approach rule: the narrowest width the "
+                                             "fingers would close across is 0.1 m, wider than the open hand's "
+                                             "aperture 0.0[78][0-9]* m")))
+        << p.goalRegion()->failureReason();
 }
 
 TEST(OtherRobots, AnArmTheLibraryHasNeverSeenPlansFromItsUrdfAndHandFileAlone)

@@ -411,6 +411,9 @@ namespace ompl_grasp
         Eigen::Isometry3d X_WO_ = Eigen::Isometry3d::Identity();
         GraspGoalOptions options_;
         Eigen::VectorXd travelHand_;  ///< the hand the arm travels with (HandModel::travelHand())
+        double narrowestPinch_ = -1.0;  ///< m, narrowest width a two-opposing-one rule closes across (< 0: none)
+        double widestAperture_ = -1.0;  ///< m, the open hand's aperture at its largest opening (for failureReason)
+        bool opensWide_ = false;        ///< the hand opens its fingers for wide targets (openingMargin applies)
         ApproachRules rules_;
         ApproachRules fallbackRules_;
         /** One approach part's rules (the first is rules_ / fallbackRules_), its pose and where its rules start in
