@@ -11,6 +11,20 @@
 
 namespace ompl_grasp
 {
+    namespace
+    {
+        /* " name=value not in [lower, upper]" for each arm joint of \a q outside the model's limits ("" if none). */
+        std::string outsideLimits(const RobotModel &model, const ArmVector &q)
+        {
+            std::ostringstream os;
+            for (int i = 0; i < model.armDof(); ++i)
+                if (q[i] < model.armLower()[i] || q[i] > model.armUpper()[i])
+                    os << " " << model.armJointNames()[i] << "=" << q[i] << " not in [" << model.armLower()[i] << ", "
+                       << model.armUpper()[i] << "]";
+            return os.str();
+        }
+    }  // namespace
+
     GraspProblem::GraspProblem(const Config &config) : config_(config)
     {
         if (config_.robot.empty())
@@ -119,6 +133,12 @@ namespace ompl_grasp
             ArmVector q = ArmVector::Zero();
             for (int i = 0; i < model_->armDof(); ++i)
                 q[i] = (*start)[static_cast<std::size_t>(i)];
+            // the scene's top-level start was written for another robot, most often
+            if (!config_.start && !startSource.empty() && q.allFinite() && !model_->withinArmLimits(q))
+                throwError(startSource, ": outside the joint limits of robot '", model_->name(), "':",
+                           outsideLimits(*model_, q), " (give a start for it, or place it under ompl_grasp.robots.",
+                           model_->name(), " in the scene: its start is then the hand description's ready "
+                           "configuration)");
             setStartState(q);
         }
     }
@@ -147,12 +167,7 @@ namespace ompl_grasp
             throwError("GraspProblem: start state must be finite");
         if (!model_->withinArmLimits(q))
         {
-            std::ostringstream os;
-            for (int i = 0; i < model_->armDof(); ++i)
-                if (q[i] < model_->armLower()[i] || q[i] > model_->armUpper()[i])
-                    os << " " << model_->armJointNames()[i] << "=" << q[i] << " not in [" << model_->armLower()[i] << ", "
-                       << model_->armUpper()[i] << "]";
-            throwError("GraspProblem: start state outside the joint limits:", os.str());
+            throwError("GraspProblem: start state outside the joint limits:", outsideLimits(*model_, q));
         }
         CollisionReport report;
         if (!checker_->isValid(q, &report))

@@ -238,6 +238,18 @@ TEST(OtherRobots, ParallelJawGraspsKeepTheJawsSquareAndThePostureSeedIsOptional)
     EXPECT_ERROR_MATCHES(panda.goalRegion()->setIkPostureSeed(outside), "setIkPostureSeed: .*within the arm's joint limits");
 }
 
+TEST(OtherRobots, AStartWrittenForAnotherRobotIsRefusedSayingWhatToDo)
+{
+    // shape_cylinder.yaml does not place the Panda: its top-level start is the WAM's folded pose, outside the
+    // Panda's limits; the error names the scene field, the joints and the fix
+    GraspProblem::Config cfg = ompl_grasp_test::sceneConfig("shape_cylinder");
+    cfg.robot = ompl_grasp_test::sourcePath("robots/panda.urdf");
+    EXPECT_ERROR_MATCHES(GraspProblem p(cfg), "shape_cylinder.yaml: ompl_grasp.start: outside the joint limits of robot "
+                                              "'panda': panda_joint2=-1.9 not in .*place it under ompl_grasp.robots.panda");
+    cfg.start = std::vector<double>{0, -0.3, 0, -2.2, 0, 2.0, 0.8};  // a start given for it is used
+    EXPECT_NO_THROW(GraspProblem p(cfg));
+}
+
 TEST(OtherRobots, ABallWiderThanTheJawsIsRefusedSayingHowWide)
 {
     // a 0.1 m ball for the Panda's 0.08 m jaws: no candidate at all, and the reason gives both widths
