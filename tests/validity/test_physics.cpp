@@ -580,11 +580,12 @@ TEST(PhysicsValidation, RobotIntoABoardIsReported)
 
 TEST(PhysicsValidation, WeakGraspSlips)
 {
-    // low friction: the hand lifts the can off the table, then it slides in the hand
+    // low friction (mu 0.1 for a 1 kg can: the fingers would need ~100 N): the hand lifts the can off the table,
+    // then it slides in the hand
     const PlannedGrasp &p = plannedGrasp();
     ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
     PhysicsOptions o;
-    o.friction = 0.2;
+    o.friction = 0.1;
     o.objectMass = 1.0;
     const PhysicsResult r = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
     EXPECT_FALSE(r.pass);
@@ -663,6 +664,44 @@ TEST(PhysicsValidation, NarrowShelfGraspReplayedOutOfTheShelf)
     // the can ends in front of the shelf (front edge x = 0.4), held above its board (top z = 1.02)
     EXPECT_LT(r.X_WO.translation().x() + 0.03, 0.4) << r.shakeNote;
     EXPECT_GT(r.X_WO.translation().z() - 0.07, 1.02) << r.shakeNote;
+}
+
+TEST(PhysicsValidation, ParallelJawHoldsAScannedCanWithItsFullSqueeze)
+{
+    // the UR5e's 2F-85 squeezes with ~125 N: with soft contacts (time constant 0.01 s) the can sank 9 mm into the
+    // pads and crept out of the grip (0 of 4 mesh targets held); with the default stiff contacts it holds
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(1);
+    GraspProblem::Config cfg;
+    cfg.robot = ompl_grasp_test::sourcePath("robots/ur5e_2f85.urdf");
+    cfg.scene = ompl_grasp_test::sourcePath("scenes/mesh_targets/scanned_can.yaml");
+    cfg.basePose = BasePose{0.25, 0.0, 0.7, 0.0};
+    cfg.start = std::vector<double>{0, -M_PI / 2, M_PI / 2, -M_PI / 2, -M_PI / 2, 0};
+    int planned = 0, held = 0;
+    std::string reasons;
+    for (int k = 0; k < 3; ++k)
+    {
+        GraspProblem problem(cfg);
+        problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+        if (problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(20000)) !=
+            ompl::base::PlannerStatus::EXACT_SOLUTION)
+            continue;
+        const GraspResult g = problem.graspResult();
+        if (!g.valid)
+            continue;
+        ++planned;
+        PhysicsMotion motion;
+        const PostGraspMotion post = problem.postGraspMotion(g);
+        if (post.ok)
+            motion.postGrasp = {{"lift", post.lift}, {"retreat", post.retreat}, {"raise", post.raise}};
+        const PhysicsResult r = validateGraspPhysics(*problem.robotModel(), problem.scene().objects,
+                                                     problem.config().target, g.preGraspState, g.graspState,
+                                                     g.preshape, g.handJoints, motion);
+        held += r.pass ? 1 : 0;
+        reasons += r.pass ? "" : r.reason + "; ";
+    }
+    EXPECT_EQ(planned, 3);
+    EXPECT_GE(held, 2) << reasons;  // 3 of 3 in the Release build; one may differ where rounding changes the plan
 }
 
 TEST(PhysicsValidation, OpenedFingersHoldAWideCanAndAreNotPushedOpen)

@@ -96,8 +96,10 @@ namespace ompl_grasp
         /** \brief MuJoCo impratio: stiffness of the frictional relative to the normal contact constraints of the
             elliptic cones (>= 1). It reduces the creep of MuJoCo's soft friction without changing mu. */
         double impratio = 10.0;
-        /** \brief Time constant (s) of the contact constraints (MuJoCo solref[0]; >= 2 timestep). */
-        double contactTimeConstant = 0.01;
+        /** \brief Time constant (s) of the contact constraints (MuJoCo solref[0]; >= 2 timestep). The default is
+            2 timestep, the stiffest stable value: softer contacts let a jaw's 100 N squeeze sink a light object
+            several mm into the pads, where it creeps out of the grip (docs/BENCHMARKS.md "Stiffer contacts"). */
+        double contactTimeConstant = 0.004;
     };
 
     /** \brief What ended a validateGraspPhysics() run. */
