@@ -57,9 +57,29 @@ namespace ompl_grasp
         }
     }  // namespace
 
+    /* One replay with \a options (replayPickAndPlace retries an unstable one). */
+    static PickPlaceResult replayOnce(const RobotModel &model, const std::vector<SceneObject> &objects,
+                                      const std::string &target, const PickPlaceScript &script,
+                                      const PhysicsOptions &options);
+
     PickPlaceResult replayPickAndPlace(const RobotModel &model, const std::vector<SceneObject> &objects,
                                        const std::string &target, const PickPlaceScript &script,
                                        const PhysicsOptions &options)
+    {
+        PickPlaceResult r = replayOnce(model, objects, target, script, options);
+        // as validateGraspPhysics: a run the stiff contacts made unstable is repeated once at half the time step
+        if (r.unstable)
+        {
+            PhysicsOptions finer = options;
+            finer.timestep = 0.5 * options.timestep;
+            r = replayOnce(model, objects, target, script, finer);
+        }
+        return r;
+    }
+
+    static PickPlaceResult replayOnce(const RobotModel &model, const std::vector<SceneObject> &objects,
+                                      const std::string &target, const PickPlaceScript &script,
+                                      const PhysicsOptions &options)
     {
         checkScript(model, script);
         ModelExtras extras;

@@ -174,7 +174,29 @@ namespace ompl_grasp
                                     options);
     }
 
+    /* One simulation of the grasp with \a options (validateGraspPhysics retries an unstable one). */
+    static PhysicsResult simulateGrasp(const RobotModel &model, const std::vector<SceneObject> &objects,
+                                       const std::string &target, const ArmVector &preGrasp, const ArmVector &grasp,
+                                       const Eigen::VectorXd &preshape, const Eigen::VectorXd &closedHand,
+                                       const PhysicsMotion &motion, const PhysicsOptions &options);
+
     PhysicsResult validateGraspPhysics(const RobotModel &model, const std::vector<SceneObject> &objects,
+                                       const std::string &target, const ArmVector &preGrasp, const ArmVector &grasp,
+                                       const Eigen::VectorXd &preshape, const Eigen::VectorXd &closedHand,
+                                       const PhysicsMotion &motion, const PhysicsOptions &options)
+    {
+        PhysicsResult r = simulateGrasp(model, objects, target, preGrasp, grasp, preshape, closedHand, motion, options);
+        // stiff contacts can blow up where a close squeezes an object out at an edge: once more at half the step
+        if (r.outcome == PhysicsOutcome::Unstable)
+        {
+            PhysicsOptions finer = options;
+            finer.timestep = 0.5 * options.timestep;
+            r = simulateGrasp(model, objects, target, preGrasp, grasp, preshape, closedHand, motion, finer);
+        }
+        return r;
+    }
+
+    static PhysicsResult simulateGrasp(const RobotModel &model, const std::vector<SceneObject> &objects,
                                        const std::string &target, const ArmVector &preGrasp, const ArmVector &grasp,
                                        const Eigen::VectorXd &preshape, const Eigen::VectorXd &closedHand,
                                        const PhysicsMotion &motion, const PhysicsOptions &options)
@@ -188,6 +210,7 @@ namespace ompl_grasp
         const SceneObject &obj = findTarget(objects, target, targetIndex);
 
         PhysicsResult result;
+        result.timestep = options.timestep;
         const double dt = options.timestep;
         const int nh = model.handDof();
 

@@ -154,6 +154,7 @@ TEST(PhysicsValidation, PlannedCylinderGraspPasses)
     EXPECT_EQ(r.closedHand.size(), p.problem->robotModel()->handDof());
     // the whole script ran: settle + approach + close + hold + lift + shake
     EXPECT_GT(r.simulatedTime, PhysicsOptions().liftDuration + PhysicsOptions().shakeDuration);
+    EXPECT_EQ(r.timestep, PhysicsOptions().timestep);  // stable: not repeated at a finer step
 }
 
 TEST(PhysicsValidation, DeterministicAndShakeAlongX)

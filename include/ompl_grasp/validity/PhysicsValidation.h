@@ -146,6 +146,9 @@ namespace ompl_grasp
         int postGraspRuns = 0;           ///< straight runs replayed after the close (1 for the vertical lift)
         double postGraspDuration = 0.0;  ///< s of simulated time they take
         double simulatedTime = 0.0;  ///< s of simulated time (shorter when the run stopped at a failure)
+        /** \brief s per step of the run reported: PhysicsOptions::timestep, or half of it when the first run became
+            unstable (stiff contacts in a violent close) and was repeated. */
+        double timestep = 0.0;
         int handContacts = 0;        ///< hand bodies touching the object at the end of the close
         /** \brief Hand vector at the end of the close and hold (model order), for comparison with the planned closed
             hand; empty when the run ended before (IK failure of the lift or shake, instability). */
@@ -183,6 +186,8 @@ namespace ompl_grasp
         from their volume, the hand links share options.handMass; robot self-contacts are off. Scene objects are
         static geoms, except \a target, a free body of options.objectMass; every contact has friction
         options.friction (elliptic cone) and torsional friction options.torsionalFriction (condim 4); gravity is on.
+        A run that becomes unstable (stiff contacts where a close squeezes the object out at an edge) is repeated once
+        at half options.timestep (PhysicsResult::timestep).
 
         Script: the arm is kinematically driven (its joint positions and velocities are set every step from the
         trajectory, with computed-torque feed-forward so the contact solver sees the planned motion): settle at
