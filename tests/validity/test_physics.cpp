@@ -201,14 +201,14 @@ TEST(PhysicsValidation, LockedProximalVariantRuns)
     EXPECT_EQ(r.pass, r.reason.empty());
 }
 
-TEST(PhysicsValidation, NonBackdrivableFingersVariantHoldsTheCan)
+TEST(PhysicsValidation, BackdrivableFingersVariantHoldsTheCan)
 {
-    // the worm-drive finger model: the planned cylinder grasp holds with it too, with the fingers on the can, and
-    // the run is deterministic
+    // fingers that yield to the object (not the default worm-drive model): the planned cylinder grasp holds with
+    // them too, with the fingers on the can, and the run is deterministic
     const PlannedGrasp &p = plannedGrasp();
     ASSERT_TRUE(p.grasp.valid) << p.grasp.reason;
     PhysicsOptions o;
-    o.nonBackdrivableFingers = true;
+    o.nonBackdrivableFingers = false;
     const PhysicsResult a = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
     const PhysicsResult b = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
     EXPECT_TRUE(a.pass) << a.reason;
@@ -588,6 +588,7 @@ TEST(PhysicsValidation, WeakGraspSlips)
     PhysicsOptions o;
     o.friction = 0.1;
     o.objectMass = 1.0;
+    o.nonBackdrivableFingers = false;  // worm-driven fingers cage this can: it then holds, or (heavier) never lifts
     const PhysicsResult r = validate(p, p.grasp.preGraspState, p.grasp.graspState, o);
     EXPECT_FALSE(r.pass);
     EXPECT_EQ(r.outcome, PhysicsOutcome::Slipped) << r.reason;

@@ -75,12 +75,12 @@ namespace ompl_grasp
             drive), keeping its stall preload and resisting up to spreadTorque; this loses grip when the object
             shifts after the stall (measured: lower pass rates, see bench/physics_rate --lock). */
         bool lockProximalOnBreakaway = false;
-        /** \brief Worm-drive variant for Barrett-family hands: from the start of the close, no finger joint can be
-            pushed back open by more than 0.005 rad past the furthest it has closed, while its servo still drives it
-            closed (a slipping object is followed). false (default): only the preshape bounds the opening, and a
-            joint held by its torque-limited servo yields to the object. Measured both ways: docs/BENCHMARKS.md
-            "Non-backdrivable fingers". */
-        bool nonBackdrivableFingers = false;
+        /** \brief Barrett-family fingers are worm-driven, so an object cannot push them open. From the start of the
+            close, no finger joint can be pushed back open by more than 0.005 rad past the furthest it has closed,
+            while its servo still drives it closed (a slipping object is followed). false: only the preshape bounds
+            the opening, and a joint held by its torque-limited servo yields to the object (measured both ways:
+            docs/BENCHMARKS.md "Non-backdrivable fingers"). */
+        bool nonBackdrivableFingers = true;
         /** \brief Total mass of the hand links (kg), distributed over them by collision volume (> 0). */
         double handMass = 1.2;
         /** \brief Speed of the pre-grasp -> grasp approach (m/s of the grasp frame; > 0); at least 0.3 s. */
