@@ -185,13 +185,8 @@ namespace ompl_grasp
         if (s.attempts == 0)
             return "no grasp searched yet";
         if (s.noCandidate == s.attempts)
-        {
-            os << "target " << target_ << " (" << graspTarget_->describe() << ") does not fit the hand for any approach rule";
-            const double side = options_.approach.fingerClearance + (opensWide_ ? options_.openingMargin : 0.0);
-            if (narrowestPinch_ > widestAperture_ - 2.0 * side)
-                os << ": the narrowest width the fingers would close across is " << narrowestPinch_ << " m, wider than"
-                   << " the open hand's aperture " << widestAperture_ << " m less " << side << " m on each side";
-        }
+            os << "target " << target_ << " (" << graspTarget_->describe() << ") does not fit the hand for any approach rule"
+               << tooWideReason();
         else if (s.ikFailed > 0 && s.ikFailed + s.handBlocked + s.noCandidate == s.attempts && s.ikFailed >= s.handBlocked)
             os << "target " << target_ << " out of reach: closest IK error " << s.closestIkError << " m";
         else if (s.handBlocked == s.attempts)

@@ -184,6 +184,26 @@ namespace ompl_grasp
         return ok;
     }
 
+    std::string GraspGoalRegion::tooWideReason() const
+    {
+        // the target's narrowest pinch against the widest the hand opens (failureReason only: not on a hot path)
+        const std::vector<double> widths = pinchWidths(*graspTarget_, options_.approach);
+        if (widths.empty())
+            return "";
+        const HandDescription &hd = scene_->robot()->hand();
+        const bool opensWide = hd.family == HandFamily::Barrett && hd.maxOpening > 0.0;
+        const double aperture = opensWide ? createHandModel(scene_, targetIndex_, hd.maxOpening)->openGeometry().aperture
+                                          : options_.approach.hand->aperture;
+        const double side = options_.approach.fingerClearance + (opensWide ? options_.openingMargin : 0.0);
+        if (widths.front() <= aperture - 2.0 * side)
+            return "";
+        std::ostringstream os;
+        os.precision(3);
+        os << ": the narrowest width the fingers would close across is " << widths.front() << " m, wider than the open "
+           << "hand's aperture " << aperture << " m less " << side << " m on each side";
+        return os.str();
+    }
+
     GraspGoalRegion::GraspGoalRegion(const ompl::base::SpaceInformationPtr &si, CollisionScenePtr scene,
                                      const std::string &target, GraspGoalOptions options)
       : ompl::base::GoalSampleableRegion(si)
@@ -235,17 +255,6 @@ namespace ompl_grasp
             throwError("GraspGoalRegion: slideStep must be > 0 and contactGap >= 0");
         makeChecker();
         travelHand_ = checker_->hand().travelHand();
-        {
-            // for the "does not fit the hand" reason: the target's narrowest pinch and the widest the hand opens
-            const std::vector<double> widths = pinchWidths(*graspTarget_, options_.approach);
-            if (!widths.empty())
-                narrowestPinch_ = widths.front();
-            const HandDescription &hd = scene_->robot()->hand();
-            opensWide_ = hd.family == HandFamily::Barrett && hd.maxOpening > 0.0;
-            widestAperture_ = opensWide_ ?
-                                  createHandModel(scene_, targetIndex_, hd.maxOpening)->openGeometry().aperture :
-                                  options_.approach.hand->aperture;
-        }
         // the approach parts (one for a primitive target), their rules numbered one after the other
         double cumulative = 0.0;
         int firstRule = 0;

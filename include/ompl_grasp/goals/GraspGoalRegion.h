@@ -410,10 +410,10 @@ namespace ompl_grasp
         PrimitivePtr primitive_;
         Eigen::Isometry3d X_WO_ = Eigen::Isometry3d::Identity();
         GraspGoalOptions options_;
+        /** ": the narrowest width ... wider than the open hand's aperture ..." when the target's narrowest pinch
+            exceeds the widest the hand opens (less the clearances), else "". */
+        std::string tooWideReason() const;
         Eigen::VectorXd travelHand_;  ///< the hand the arm travels with (HandModel::travelHand())
-        double narrowestPinch_ = -1.0;  ///< m, narrowest width a two-opposing-one rule closes across (< 0: none)
-        double widestAperture_ = -1.0;  ///< m, the open hand's aperture at its largest opening (for failureReason)
-        bool opensWide_ = false;        ///< the hand opens its fingers for wide targets (openingMargin applies)
         ApproachRules rules_;
         ApproachRules fallbackRules_;
         /** One approach part's rules (the first is rules_ / fallbackRules_), its pose and where its rules start in
