@@ -8,7 +8,7 @@
 
    Usage: physics_rate [--runs N] [--time SECONDS] [--seed S] [--scenes a,b,...] [--scorers a,b,...]
                        [--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N]
-                       [--lock] [--backdrivable-fingers] [--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre]
+                       [--lock] [--backdrivable-fingers] [--unsynchronised-close] [--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre]
                        [--circle-weight W] [--fallbacks PINCH,CIRCLE] [--fallback-pinches N]
                        [--vertical-lift] [--fixed-shake] [--verbose]
    A scene name is a file under scenes/ without .yaml (shape_box, confined_cupboard) or under
@@ -17,7 +17,8 @@
    --fixed-shake shakes along world z by 0.05 m unchecked (PhysicsOptions::adaptShake = false): the validation of
    before issue 20, for comparison.
    --min-contacts N sets BiGraspRRT's min_contacts (default: the planner's 3); --lock sets
-   PhysicsOptions::lockProximalOnBreakaway = true, --backdrivable-fingers PhysicsOptions::nonBackdrivableFingers = false;
+   PhysicsOptions::lockProximalOnBreakaway = true, --backdrivable-fingers PhysicsOptions::nonBackdrivableFingers = false,
+   --unsynchronised-close PhysicsOptions::synchronisedClose = false;
    --mu-safety, --obstacle-stop, --prefer-contacts and --no-centre
    set GraspValidityOptions::frictionSafetyFactor, GraspGoalOptions::obstacleStopDistance (< 0 disables),
    GraspGoalOptions::preferredMinContacts and GraspGoalOptions::centreCirclePreshape = false, --circle-weight
@@ -214,6 +215,8 @@ int run(int argc, char **argv)
             options.lockProximalOnBreakaway = true;
         else if (a == "--backdrivable-fingers")
             options.nonBackdrivableFingers = false;
+        else if (a == "--unsynchronised-close")
+            options.synchronisedClose = false;
         else if (a == "--vertical-lift")
             verticalLift = true;
         else if (a == "--fixed-shake")
@@ -225,7 +228,7 @@ int run(int argc, char **argv)
         else
         {
             std::cerr << "usage: physics_rate [--runs N] [--time S] [--seed S] [--scenes a,b] [--scorers a,b] "
-                         "[--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N] [--lock] [--backdrivable-fingers] "
+                         "[--mass KG] [--friction MU] [--torque NM] [--close-speed RAD_S] [--min-contacts N] [--lock] [--backdrivable-fingers] [--unsynchronised-close] "
                          "[--mu-safety K] [--obstacle-stop M] [--prefer-contacts N] [--no-centre] [--circle-weight W] [--fallbacks A,B] "
                          "[--fallback-pinches N] [--vertical-lift] [--fixed-shake] [--verbose]\n";
             return 2;
@@ -257,7 +260,8 @@ int run(int argc, char **argv)
               << (minContacts ? std::to_string(*minContacts) : std::string("default")) << "; object "
               << options.objectMass << " kg, mu " << options.friction << ", finger torque " << options.fingerTorque
               << " N m" << (options.lockProximalOnBreakaway ? ", locked proximal" : "")
-              << (options.nonBackdrivableFingers ? "" : ", backdrivable fingers") << "\n";
+              << (options.nonBackdrivableFingers ? "" : ", backdrivable fingers")
+              << (options.synchronisedClose ? "" : ", unsynchronised close") << "\n";
     for (const auto &scene : scenes)
         for (const auto &scorer : scorers)
         {

@@ -15,8 +15,9 @@
    Usage: size_sweep [--categories a,b,...] [--steps N] [--runs N] [--time SECONDS] [--seed S] [--scorer NAME]
                      [--range CATEGORY:MIN:MAX ...] [--template YAML] [--target ID] [--support ID]
                      [--base X Y Z YAW] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR]
-                     [--vertical-lift] [--backdrivable-fingers] [--verbose]
-   --backdrivable-fingers validates with PhysicsOptions::nonBackdrivableFingers = false (fingers that yield);
+                     [--vertical-lift] [--backdrivable-fingers] [--unsynchronised-close] [--verbose]
+   --backdrivable-fingers validates with PhysicsOptions::nonBackdrivableFingers = false (fingers that yield),
+   --unsynchronised-close with PhysicsOptions::synchronisedClose = false (every finger at closeSpeed from the start);
    --lift-check sets GraspGoalOptions::liftCheckHeight (the planner's lift check; the physics check shakes +-0.05 m
    about the pose after the post-grasp motion); --vertical-lift validates with a plain 0.1 m vertical lift instead of
    the planned post-grasp motion (what the sweep did until 2026-12-21); --opening-margin GraspGoalOptions::openingMargin (m), --circle-fallback
@@ -216,7 +217,8 @@ int run(int argc, char **argv)
     double planTime = 5.0, liftCheck = -1.0, openingMargin = -1.0;
     int circleFallback = -1;
     unsigned long seed = 1;
-    bool physics = true, verbose = false, sceneBase = false, verticalLift = false, backdrivable = false;
+    bool physics = true, verbose = false, sceneBase = false, verticalLift = false, backdrivable = false,
+         unsynchronised = false;
     std::string scorer = "epsilon", keepDir;
     const std::string root = OMPL_GRASP_SOURCE_DIR;
     std::string templatePath = root + "/scenes/motion_bench_maker/table.yaml", target = "Can1", support = "table_top";
@@ -311,6 +313,8 @@ int run(int argc, char **argv)
             verticalLift = true;
         else if (a == "--backdrivable-fingers")
             backdrivable = true;
+        else if (a == "--unsynchronised-close")
+            unsynchronised = true;
         else if (a == "--keep-scenes")
             keepDir = next();
         else if (a == "--verbose")
@@ -319,7 +323,7 @@ int run(int argc, char **argv)
         {
             std::cerr << "usage: size_sweep [--categories a,b] [--steps N] [--runs N] [--time S] [--seed S] "
                          "[--scorer NAME] [--range CATEGORY:MIN:MAX] [--template YAML] [--target ID] [--support ID] "
-                         "[--base X Y Z YAW | --base scene] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR] [--vertical-lift] [--backdrivable-fingers] [--verbose]\n";
+                         "[--base X Y Z YAW | --base scene] [--lift-check M] [--opening-margin M] [--circle-fallback N] [--no-physics] [--keep-scenes DIR] [--vertical-lift] [--backdrivable-fingers] [--unsynchronised-close] [--verbose]\n";
             return 2;
         }
     }
@@ -380,6 +384,8 @@ int run(int argc, char **argv)
         std::cout << ", lift check " << liftCheck << " m";
     if (backdrivable)
         std::cout << ", backdrivable fingers";
+    if (unsynchronised)
+        std::cout << ", unsynchronised close";
     std::cout << "\n";
     std::map<std::string, std::vector<std::pair<double, Cell>>> table;
     std::map<std::string, std::pair<int, int>> byRule;  // rule -> (planned, held)
@@ -458,6 +464,7 @@ int run(int argc, char **argv)
                     ompl_grasp::PhysicsMotion motion;
                     ompl_grasp::PhysicsOptions physicsOptions;
                     physicsOptions.nonBackdrivableFingers = !backdrivable;
+                    physicsOptions.synchronisedClose = !unsynchronised;
                     const ompl_grasp::PostGraspMotion post = problem.postGraspMotion(g);
                     if (post.ok && !verticalLift)
                         motion.postGrasp = {{"lift", post.lift}, {"retreat", post.retreat}, {"raise", post.raise}};

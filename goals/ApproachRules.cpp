@@ -458,6 +458,8 @@ namespace ompl_grasp
         // widest object the open two-opposing-one fingers pass on both sides, and the circle preshape surrounds
         const double aperture = o.maxAperture > 0.0 ? o.maxAperture : o.hand->aperture;
         const double circleAperture = o.maxAperture > 0.0 ? o.maxAperture : o.hand->circleAperture;
+        // the circle preshape closes on widths its fingers' closing planes all cut, up to its aperture
+        auto circleFits = [&](double width) { return width >= o.hand->circleMinWidth && width <= circleAperture; };
         const std::vector<double> &d = primitive_->spec().dimensions;
         const std::vector<Eigen::Vector3d> dirs = directionSet(o.directionCount);
         using namespace detail;
@@ -466,7 +468,7 @@ namespace ompl_grasp
         {
             case ShapeType::Sphere:
                 rules_.push_back(std::make_shared<SphereDirectionsRule>("sphere_directions", 1.0, d[0], 0.0,
-                                                                        2.0 * d[0] <= circleAperture, dirs));
+                                                                        circleFits(2.0 * d[0]), dirs));
                 rules_.push_back(std::make_shared<SphereDirectionsRule>("sphere_two_opposing_one", 1.0, d[0], 0.0,
                                                                         2.0 * d[0] <= aperture, dirs,
                                                                         spread::twoOpposingOne));
@@ -496,7 +498,7 @@ namespace ompl_grasp
                                                                     2.0 * r <= aperture ? 1.0 : -1.0, o.sideAzimuths,
                                                                     o.sideLevels, o.hand->pairHalfWidth));
                 rules_.push_back(std::make_shared<SphereDirectionsRule>("capsule_ends", 1.0, r, 0.5 * l,
-                                                                        2.0 * r <= circleAperture, dirs));
+                                                                        circleFits(2.0 * r), dirs));
                 break;
             }
             case ShapeType::Cylinder:
@@ -531,10 +533,10 @@ namespace ompl_grasp
                 { return std::min(o.maxSurfaceOffset, std::max(0.0, radius - o.edgeMargin)); };
                 rules_.push_back(std::make_shared<CapRule>(prefix + (type == ShapeType::Cone ? "_base" : "_bottom_cap"),
                                                            0.5, -0.5 * h, -1.0, capOffset(rb),
-                                                           2.0 * rb <= circleAperture));
+                                                           circleFits(2.0 * rb)));
                 if (rt > 0.0)
                     rules_.push_back(std::make_shared<CapRule>(prefix + "_top_cap", 0.5, 0.5 * h, 1.0, capOffset(rt),
-                                                               2.0 * rt <= circleAperture));
+                                                               circleFits(2.0 * rt)));
                 else
                     rules_.push_back(std::make_shared<CapRule>(prefix + "_apex", 0.5, 0.5 * h, 1.0, 0.0, true));
                 if (type == ShapeType::Cylinder)

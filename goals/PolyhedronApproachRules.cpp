@@ -429,7 +429,7 @@ namespace ompl_grasp
                             rOut = std::max(rOut, (a - f.centroid).norm());
                             rIn = std::min(rIn, f.normal.cross(b - a).normalized().dot(f.centroid - a));
                         }
-                        if (rIn < 0.85 * rOut || 2.0 * rOut > circleAperture)
+                        if (rIn < 0.85 * rOut || 2.0 * rOut > circleAperture || 2.0 * rIn < o.hand->circleMinWidth)
                             continue;
                         faces_.push_back(fi);
                         offsets_.push_back(std::min(o.maxSurfaceOffset, std::max(0.0, rIn - o.edgeMargin)));

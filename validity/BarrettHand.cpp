@@ -126,6 +126,22 @@ namespace ompl_grasp
                 rho = std::min(rho, (p.head<2>() - centre).dot(u));
         }
         out.circleAperture = 2.0 * std::max(rho, 0.0);
+        // each finger closes in the plane through its knuckle normal to its flexion axis
+        {
+            RobotData rd(model);
+            forwardKinematics(model, rd, ArmVector::Zero(), circle);
+            const Eigen::Isometry3d X_GW = rd.X_WL[model.graspFrame()].inverse();
+            double offset = 0.0;
+            for (int k = 0; k < 3; ++k)
+            {
+                const Finger &f = fingers_[static_cast<std::size_t>(k)];
+                const RobotJoint &j = model.joints()[f.proximalJoint];
+                const Eigen::Vector3d axis = (X_GW.linear() * rd.X_WL[f.proximalLink].linear() * j.axis).normalized();
+                const Eigen::Vector3d c(centre.x(), centre.y(), kc[k].z());
+                offset = std::max(offset, std::abs(axis.dot(c - kc[k])));
+            }
+            out.circleMinWidth = 2.0 * offset;
+        }
         return out;
     }
 

@@ -317,6 +317,8 @@ namespace ompl_grasp
                 throwError("HandGeometry.", f.first, " must be finite and > 0 (m), got ", f.second);
         if (!std::isfinite(circleAperture) || circleAperture < 0.0)
             throwError("HandGeometry.circleAperture must be finite and >= 0 (m), got ", circleAperture);
+        if (!std::isfinite(circleMinWidth) || circleMinWidth < 0.0)
+            throwError("HandGeometry.circleMinWidth must be finite and >= 0 (m), got ", circleMinWidth);
         if (fingerLength < fingertipReach)
             throwError("HandGeometry.fingerLength must be >= fingertipReach (the palm is not past G), got ",
                        fingerLength, " < ", fingertipReach);

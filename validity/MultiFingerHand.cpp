@@ -97,6 +97,7 @@ namespace ompl_grasp
         out.fingerLength = std::max(tip - palm, tip);
         out.pairHalfWidth = halfY;
         out.circleAperture = 0.0;
+        out.circleMinWidth = 0.0;
         return out;
     }
 

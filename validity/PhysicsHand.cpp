@@ -146,6 +146,15 @@ namespace ompl_grasp
             distalRef_.assign(nh_, 0.0);
             for (int h = 0; h < nh_; ++h)
                 distalRef_[h] = preshape[h];
+            syncTime_ = 0.0;
+            if (options_.synchronisedClose)
+                for (int k = 0; k < nh_; ++k)
+                    if (layout_.role[k] == HandRole::Proximal)
+                    {
+                        const RobotJoint &j = model_.joints()[model_.handJoints()[k]];
+                        syncTime_ = std::max(syncTime_, std::abs(closedHand[k] - preshape[k]) /
+                                                            fingerSpeed(model_, j, options_.closeSpeed));
+                    }
         }
 
         double HandDriver::travelTime() const
@@ -161,7 +170,7 @@ namespace ompl_grasp
                         t += std::abs(closeLimit_[dk] - preshape_[dk]);
                     travel = std::max(travel, t / fingerSpeed(model_, j, options_.closeSpeed));  // s
                 }
-            return travel;
+            return travel + syncTime_;
         }
 
         void HandDriver::limitOpening(mjModel *m)
@@ -273,6 +282,19 @@ namespace ompl_grasp
                 {
                     double ref = preshape_[h] + closeDir_[h] * speed * tc;
                     double vref = closeDir_[h] * speed;
+                    if (syncTime_ > 0.0)
+                    {
+                        // every finger reaches its planned contact at syncTime_ (as the trajectory's close phase
+                        // interpolates the hand), then squeezes on at closeSpeed
+                        const double planned = closedHand_[h] - preshape_[h];
+                        if (tc < syncTime_)
+                        {
+                            ref = preshape_[h] + planned * tc / syncTime_;
+                            vref = planned / syncTime_;
+                        }
+                        else
+                            ref = closedHand_[h] + closeDir_[h] * speed * (tc - syncTime_);
+                    }
                     if ((ref - lim) * closeDir_[h] >= 0.0)
                     {
                         ref = lim;

@@ -226,6 +226,7 @@ namespace ompl_grasp
             std::vector<int> handQ_, handV_, handAct_, handJnt_;
             Eigen::VectorXd preshape_, closedHand_;
             std::vector<double> closeDir_, closeLimit_;
+            double syncTime_ = 0.0;
             std::vector<char> brokenAway_;
             std::vector<double> distalStart_, distalStartTime_, distalRef_, lockRef_;
             std::vector<double> savedRange_, savedForceRange_;

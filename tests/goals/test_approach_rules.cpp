@@ -559,6 +559,8 @@ namespace
                   "ApproachOptions.hand: HandGeometry.aperture must be finite and > 0");
         expectBad([](ApproachOptions &o) { o.hand = HandGeometry(); o.hand->circleAperture = -1.0; },
                   "ApproachOptions.hand: HandGeometry.circleAperture must be finite and >= 0");
+        expectBad([](ApproachOptions &o) { o.hand = HandGeometry(); o.hand->circleMinWidth = -1.0; },
+                  "ApproachOptions.hand: HandGeometry.circleMinWidth must be finite and >= 0");
         expectBad([](ApproachOptions &o) { o.hand = HandGeometry(); o.hand->fingerLength = 0.05; },
                   "ApproachOptions.hand: HandGeometry.fingerLength must be >= fingertipReach");
         expectBad([](ApproachOptions &o) { o.directionCount = 8; },
@@ -596,26 +598,29 @@ namespace
 TEST(ApproachRulesShapes, CirclePreshapeWeightScalesTheCircleRules)
 {
     const auto can = Primitive::create({ShapeType::Cylinder, {0.12, 0.03}});
-    const ApproachRules byDefault(can);
+    const ApproachRules byDefault(can);  // Miller's weights
     ASSERT_EQ(byDefault.rules().size(), 5u);
     EXPECT_EQ(byDefault.rules()[0].weight, 2.0);  // side
-    EXPECT_EQ(byDefault.rules()[1].weight, 0.0);  // caps: circle preshape, a spread-0 rule is feasible
-    EXPECT_EQ(byDefault.rules()[2].weight, 0.0);
+    EXPECT_EQ(byDefault.rules()[1].weight, 0.5);  // caps: circle preshape
+    EXPECT_EQ(byDefault.rules()[2].weight, 0.5);
     EXPECT_EQ(byDefault.rules()[3].weight, 0.2);  // cap pinches: spread 0, not scaled
     EXPECT_EQ(byDefault.rules()[4].weight, 0.2);
-    EXPECT_EQ(byDefault.rules()[1].candidateCount, 4u);  // candidates() still lists them
+    ApproachOptions lowered;
+    lowered.circlePreshapeWeight = 0.0;
+    const ApproachRules spreadZeroOnly(can, lowered);
+    EXPECT_EQ(spreadZeroOnly.rules()[0].weight, 2.0);
+    EXPECT_EQ(spreadZeroOnly.rules()[1].weight, 0.0);  // a spread-0 rule is feasible
+    EXPECT_EQ(spreadZeroOnly.rules()[2].weight, 0.0);
+    EXPECT_EQ(spreadZeroOnly.rules()[3].weight, 0.2);
+    EXPECT_EQ(spreadZeroOnly.rules()[1].candidateCount, 4u);  // candidates() still lists them
     ompl::RNG rng(3);
     for (int i = 0; i < 200; ++i)
-        EXPECT_EQ(byDefault.sample(rng).spread, spread::twoOpposingOne);
-    ApproachOptions miller;
-    miller.circlePreshapeWeight = 1.0;
-    const ApproachRules restored(can, miller);
-    EXPECT_EQ(restored.rules()[1].weight, 0.5);
-    EXPECT_EQ(restored.rules()[2].weight, 0.5);
+        EXPECT_EQ(spreadZeroOnly.sample(rng).spread, spread::twoOpposingOne);
     // no feasible spread-0 rule (side too wide for the hand, caps fit): the circle rules keep their weight
     const auto cone = Primitive::create({ShapeType::Cone, {0.1, 0.04}});
     ApproachOptions tiny;
     tiny.maxAperture = 0.001;  // only the apex rule is feasible
+    tiny.circlePreshapeWeight = 0.0;
     const ApproachRules apexOnly(cone, tiny);
     EXPECT_FALSE(apexOnly.rules()[0].feasible);
     EXPECT_TRUE(apexOnly.rules()[2].feasible);
@@ -624,6 +629,7 @@ TEST(ApproachRulesShapes, CirclePreshapeWeightScalesTheCircleRules)
     // explicit weights are used as given
     ApproachOptions explicitWeights;
     explicitWeights.ruleWeights = {1.0, 1.0, 1.0, 1.0, 1.0};
+    explicitWeights.circlePreshapeWeight = 0.0;
     EXPECT_EQ(ApproachRules(can, explicitWeights).rules()[2].weight, 1.0);
     ApproachOptions bad;
     bad.circlePreshapeWeight = -1.0;
@@ -753,6 +759,10 @@ TEST(ApproachRulesSizes, HandGeometryDefaultsAreTheBundledHand)
     // the circle preshape surrounds more than the spread-0 fingers straddle, less than its knuckle circle
     EXPECT_GT(measured.circleAperture, measured.aperture);
     EXPECT_LT(measured.circleAperture, 2.0 * 0.0686);
+    // F1's closing plane (flexion axis (sin 60, cos 60) through its knuckle (-0.025, 0.0683)) passes 28.6 mm from
+    // the knuckle circle's centre (-0.0186, 0); F3's passes through it
+    EXPECT_NEAR(measured.circleMinWidth, 0.0572, 2e-4);
+    EXPECT_NEAR(measured.circleMinWidth, d.circleMinWidth, 2e-4);
     EXPECT_NO_THROW(measured.validate());
 }
 
@@ -775,6 +785,10 @@ TEST(ApproachRulesSizes, StandoffAndApertureFollowTheHand)
     EXPECT_FALSE(tooWide.rules()[4].feasible);
     EXPECT_TRUE(tooWide.rules()[2].feasible);  // top cap, circle preshape
     EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Cylinder, {0.12, 0.5 * bh.circleAperture + 1e-4})).rules()[2].feasible);
+    // and down to the narrowest width all its fingers' closing planes cut
+    EXPECT_TRUE(ApproachRules(makePrimitive(ShapeType::Cylinder, {0.12, 0.5 * bh.circleMinWidth + 1e-4})).rules()[2].feasible);
+    EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Cylinder, {0.12, 0.5 * bh.circleMinWidth - 1e-4})).rules()[2].feasible);
+    EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Sphere, {0.5 * bh.circleMinWidth - 1e-4})).rules()[0].feasible);
     EXPECT_TRUE(ApproachRules(makePrimitive(ShapeType::Sphere, {rMax - 1e-6})).rules()[1].feasible);
     EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Sphere, {rMax + 1e-4})).rules()[1].feasible);
     EXPECT_FALSE(ApproachRules(makePrimitive(ShapeType::Box, {bh.aperture + 1e-4, 0.2, 0.2})).rules()[0].feasible);

@@ -242,6 +242,7 @@ TEST(GraspGoalRegion, CirclePreshapeFallbackWhenNothingElseWorks)
         // cap pinches (capPinchWeight 0) only circle-preshape ones
         auto boxCfg = ompl_grasp_test::sceneConfig("motion_bench_maker/box");
         boxCfg.goal.approach.capPinchWeight = 0.0;
+        boxCfg.goal.approach.circlePreshapeWeight = 0.0;  // the circle rules only in the fallback
         GraspProblem problem(boxCfg);
         const auto &region = problem.goalRegion();
         EXPECT_FALSE(region->usingFallbackRules());
@@ -356,10 +357,13 @@ TEST(GraspGoalRegion, SlideSkippingGivesTheSameGrasps)
 
 TEST(GraspGoalRegion, CapPinchGivesACanInABoxTopGraspsWithoutAFallback)
 {
-    // a can in an open box admits only top grasps: the spread-0 cap pinch finds them before any fallback
+    // a can in an open box admits only top grasps: with the circle rules kept for the fallback, the spread-0 cap
+    // pinch finds them before any fallback
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     ompl::RNG::setSeed(3);
-    GraspProblem problem(ompl_grasp_test::sceneConfig("motion_bench_maker/box"));
+    auto cfg = ompl_grasp_test::sceneConfig("motion_bench_maker/box");
+    cfg.goal.approach.circlePreshapeWeight = 0.0;
+    GraspProblem problem(cfg);
     const auto &region = problem.goalRegion();
     Grasp g;
     bool found = false;
@@ -495,6 +499,7 @@ TEST(GraspGoalRegion, PassedOverPinchesAreKeptForTheFallback)
         ompl::RNG::setSeed(8);
         auto cfg = ompl_grasp_test::sceneConfig("shape_sphere");
         cfg.goal.fallbackPinches = pinches;
+        cfg.goal.approach.circlePreshapeWeight = 0.0;  // spread-0 rules only, as this case was measured
         GraspProblem problem(cfg);
         const auto &region = problem.goalRegion();
         Grasp g;

@@ -133,8 +133,12 @@ TEST(PolyhedronRules, AHexagonalPrismIsGrippedAcrossItsFlatsAndItsCapsAreRound)
     EXPECT_EQ(opposite, 3u * 8u * 2u);  // 3 pairs of flats, 8 azimuths about their normal, both signs
     EXPECT_EQ(round, 2u * 4u);
     EXPECT_GT(rules.rules()[4].weight, 0.0);
-    // by default the circle preshape is not sampled while a spread-0 rule is feasible
-    EXPECT_EQ(ApproachRules(hex).rules()[4].weight, 0.0);
+    // Miller's weights by default; circlePreshapeWeight 0 keeps the circle preshape out while a spread-0 rule is
+    // feasible
+    EXPECT_EQ(ApproachRules(hex).rules()[4].weight, rules.rules()[4].weight);
+    ApproachOptions lowered;
+    lowered.circlePreshapeWeight = 0.0;
+    EXPECT_EQ(ApproachRules(hex, lowered).rules()[4].weight, 0.0);
 }
 
 TEST(PolyhedronRules, TooWideForTheHandHasNoRule)

@@ -378,6 +378,7 @@ TEST(ParallelJawHand, MeasuresTheOpenJaw)
     EXPECT_NEAR(g.fingertipReach, 0.0584 + 0.054 - 0.1034, 1e-9);
     EXPECT_NEAR(g.pairHalfWidth, 0.01, 1e-9);       // pads 0.02 m wide along G y
     EXPECT_EQ(g.circleAperture, 0.0);
+    EXPECT_EQ(g.circleMinWidth, 0.0);
     EXPECT_NO_THROW(g.validate());
 }
 

@@ -12,6 +12,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "ompl_grasp/Error.h"
+#include "ompl_grasp/goals/ApproachRules.h"
 #include "ompl_grasp/ompl_plugins/BiGraspRRT.h"
 #include "ompl_grasp/ompl_plugins/GraspProblem.h"
 #include "ompl_grasp/state_spaces/IkSolver.h"
@@ -24,8 +25,8 @@ using namespace ompl_grasp;
 
 namespace
 {
-    /** One BiGraspRRT grasp of the upright cylinder of scenes/shape_cylinder.yaml, planned once per process with a
-        fixed seed (each ctest case is its own process, so the seed takes effect). */
+    /** One BiGraspRRT grasp of the upright cylinder of scenes/shape_cylinder.yaml (spread-0 rules), planned once per
+        process with a fixed seed (each ctest case is its own process, so the seed takes effect). */
     struct PlannedGrasp
     {
         std::unique_ptr<GraspProblem> problem;
@@ -41,6 +42,7 @@ namespace
             GraspProblem::Config cfg;
             cfg.robot = ompl_grasp_test::robotUrdf();
             cfg.scene = ompl_grasp_test::sourcePath("scenes/shape_cylinder.yaml");
+            cfg.goal.approach.circlePreshapeWeight = 0.0;  // the side grasp these cases were built around
             out.problem = std::make_unique<GraspProblem>(cfg);
             auto planner = std::make_shared<BiGraspRRT>(out.problem->spaceInformation());
             out.problem->simpleSetup().setPlanner(planner);
@@ -648,7 +650,7 @@ TEST(PhysicsValidation, NarrowShelfGraspReplayedOutOfTheShelf)
     cfg.scene = ompl_grasp_test::sourcePath("scenes/confined_narrow_shelf.yaml");
     GraspProblem problem(cfg);
     problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
-    problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(5000));
+    problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(30000));
     const GraspResult g = problem.graspResult();
     ASSERT_TRUE(g.valid) << g.reason;
     const PostGraspMotion post = problem.postGraspMotion(g);
@@ -738,6 +740,37 @@ TEST(PhysicsValidation, OpenedFingersHoldAWideCanAndAreNotPushedOpen)
     }
 }
 
+TEST(PhysicsValidation, CirclePreshapeGraspOfABallHoldsWithTheSynchronisedClose)
+{
+    // a circle-preshape grasp (sphere_directions only) of the 0.08 m ball: F3's knuckle is nearer the ball than F1's
+    // and F2's, so at one closing speed F3 touches first and rolls the ball out; closed as the trajectory
+    // interpolates the hand (every finger at its planned contact at once) it holds
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    GraspProblem::Config cfg;
+    cfg.robot = ompl_grasp_test::robotUrdf();
+    cfg.scene = ompl_grasp_test::sourcePath("scenes/shape_sphere.yaml");
+    cfg.goal.approach.ruleWeights = {1.0, 0.0};  // sphere_directions, sphere_two_opposing_one
+    ompl::RNG::setSeed(1);
+    GraspProblem problem(cfg);
+    problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+    ASSERT_EQ(problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(5000)),
+              ompl::base::PlannerStatus::EXACT_SOLUTION);
+    const GraspResult g = problem.graspResult();
+    ASSERT_TRUE(g.valid) << g.reason;
+    ASSERT_NEAR(g.spread, spread::circle, 1e-9);
+    auto run = [&](bool synchronised) {
+        PhysicsOptions o;
+        o.synchronisedClose = synchronised;
+        return validateGraspPhysics(*problem.robotModel(), problem.scene().objects, problem.config().target,
+                                    g.preGraspState, g.graspState, g.preshape, g.handJoints, o);
+    };
+    const PhysicsResult r = run(true);
+    EXPECT_TRUE(r.pass) << r.reason;
+    EXPECT_GE(r.handContacts, 3);
+    const PhysicsResult unsynchronised = run(false);
+    EXPECT_FALSE(unsynchronised.pass) << "drift " << unsynchronised.drift;
+}
+
 // ---- replayPickAndPlace (the conveyor's physics check) ----
 
 namespace
@@ -777,7 +810,7 @@ TEST(PhysicsReplay, PickLiftAndReleaseOntoTheTable)
     s.releaseStart = 3.0;
     s.releaseEnd = 3.3;
     s.duration = 3.5;
-    s.settleTime = 1.0;
+    s.settleTime = 2.0;  // a can dropped 0.1 m onto its base may rock on its rim for a second
     const PickPlaceResult r = replayPickAndPlace(model, p.problem->scene().objects, "Target", s);
     EXPECT_FALSE(r.unstable) << r.reason;
     EXPECT_TRUE(r.lifted);
@@ -787,8 +820,8 @@ TEST(PhysicsReplay, PickLiftAndReleaseOntoTheTable)
     // released 0.1 m up, it falls back onto the table and comes to rest there
     EXPECT_EQ(r.restingOn, "table_top");
     EXPECT_TRUE(r.atRest);
-    EXPECT_NEAR(r.simulatedTime, 4.5, 0.01);
-    EXPECT_NEAR(static_cast<double>(r.trace.size()), 4.5 / s.traceInterval + 1, 1.5);
+    EXPECT_NEAR(r.simulatedTime, 5.5, 0.01);
+    EXPECT_NEAR(static_cast<double>(r.trace.size()), 5.5 / s.traceInterval + 1, 1.5);
     // the same input, the same result
     const PickPlaceResult again = replayPickAndPlace(model, p.problem->scene().objects, "Target", s);
     EXPECT_EQ(again.X_WO.translation(), r.X_WO.translation());

@@ -126,10 +126,10 @@ namespace ompl_grasp
         /** \brief Factor (>= 0, finite) on the default weights of the circle-preshape rules (sphere_directions,
             caps, cone apex, capsule ends) while a two-opposing-one rule of the same primitive is feasible; they
             keep their listed weight when no other rule is feasible, and ruleWeights, when given, is used as is.
-            Default 0: the BH8-280's knuckles are not equidistant from the palm axis, so F3 meets the object first
-            and pushes it out or over; few circle-preshape grasps hold in MuJoCo (docs/BENCHMARKS.md "Figures
-            behind option defaults"). 1 restores Miller's weights. */
-        double circlePreshapeWeight = 0.0;
+            Default 1: Miller's weights (with the MuJoCo check's synchronised close the circle-preshape grasps hold
+            as often as the others; docs/BENCHMARKS.md "Synchronised close"); 0 samples them only where nothing else
+            fits. */
+        double circlePreshapeWeight = 1.0;
 
         /** \brief Default weight (>= 0, finite) of the cylinder's cap-pinch rules (cylinder_bottom_cap_pinch,
             cylinder_top_cap_pinch): the caps approached with the two-opposing-one preshape, F1/F2 and F3 closing
@@ -206,8 +206,9 @@ namespace ompl_grasp
         plane, so a two-opposing-one grasp (spread 0) squeezes the object along G x; "width" below is the
         object's extent that the hand must close around, and rules whose width exceeds the aperture
         (ApproachOptions::maxAperture; by default the hand's HandGeometry::aperture for spread-0 rules and
-        HandGeometry::circleAperture for circle-preshape rules) are not feasible. Default weights are given in brackets (circle-preshape
-        rules: times ApproachOptions::circlePreshapeWeight, 0 by default, while a spread-0 rule is feasible).
+        HandGeometry::circleAperture for circle-preshape rules) are not feasible, nor are circle-preshape rules
+        narrower than HandGeometry::circleMinWidth. Default weights are given in brackets (circle-preshape
+        rules: times ApproachOptions::circlePreshapeWeight, 1 by default, while a spread-0 rule is feasible).
 
         Rule tables (the index is the rule index of ApproachCandidate::rule):
         - sphere: 0 "sphere_directions" [1]: through the centre along each direction of the direction set

@@ -117,8 +117,8 @@ namespace ompl_grasp
             1/2^fallbackPinches. */
         int fallbackPinches = 3;
         /** \brief Consecutive attempts without a grasp (>= 0) after which the region also samples (until clear())
-            the circle-preshape rules at Miller's weights (fallbackApproachRules()): they rarely hold in physics,
-            but some targets have no other grasp. */
+            the circle-preshape rules at Miller's weights (fallbackApproachRules(); the same rules as
+            approachRules() unless ApproachOptions::circlePreshapeWeight was lowered from its default 1). */
         int circleFallbackAttempts = 300;
         /** \brief Probability that sampleGoal() returns a cached grasp instead of searching a new one once
             grasps exist (it always searches while none exist, and reuses one when a search fails). */

@@ -50,7 +50,7 @@ namespace ompl_grasp
 
         /** \brief The open hand's dimensions (HandGeometry): the corners of the finger and palm links' bounding boxes
             in G with the fingers open (by opening()) at spread 0, and at \a circleSpread (rad) for
-            HandGeometry::circleAperture. The aperture is the gap between the distal links of F3 and of F1/F2 (with
+            HandGeometry::circleAperture and circleMinWidth (from the fingers' flexion axes). The aperture is the gap between the distal links of F3 and of F1/F2 (with
             straight fingers the gap of the whole fingers; opened fingers diverge, so it is the gap at the distal
             joints, where an object wider than the knuckles' gap meets them). Throws Error when the fingers do not
             straddle the palm axis at spread 0. */

@@ -16,6 +16,10 @@ namespace ompl_grasp
         /** \brief Diameter of the largest cylinder, coaxial with G z and centred on the circle through the three
             knuckles, that the open circle preshape's fingers surround (spread::circle; >= 0, 0: none). */
         double circleAperture = 0.1112;
+        /** \brief Narrowest object (m, >= 0) the circle preshape closes on head-on: twice the largest distance from
+            the knuckle circle's centre to a finger's closing plane (the BH8-280's F1 and F2 close in planes 28.6 mm
+            off it; a thinner object meets them only with the edges of their links). */
+        double circleMinWidth = 0.0572;
         /** \brief Distance along G z from G to the tips of the open fingers (> 0 past G). */
         double fingertipReach = 0.075;
         /** \brief Distance along G z from the palm surface to the tips of the open fingers (> 0). */
@@ -25,7 +29,7 @@ namespace ompl_grasp
         double pairHalfWidth = 0.0355;
 
         /** \brief Throws ompl_grasp::Error naming the field ("HandGeometry.aperture ...") when a value is not finite
-            and > 0 (circleAperture: >= 0), or fingerLength < fingertipReach. */
+            and > 0 (circleAperture, circleMinWidth: >= 0), or fingerLength < fingertipReach. */
         void validate() const;
     };
 }  // namespace ompl_grasp

@@ -81,6 +81,12 @@ namespace ompl_grasp
             the opening, and a joint held by its torque-limited servo yields to the object (measured both ways:
             docs/BENCHMARKS.md "Non-backdrivable fingers"). */
         bool nonBackdrivableFingers = true;
+        /** \brief Each finger closes at the speed that brings it to its planned contact (\a closedHand) when the
+            slowest does, as the trajectory's close phase interpolates the hand, then squeezes on at closeSpeed.
+            false: every finger at closeSpeed from the start, so the one with the least travel touches first and
+            pushes the object alone (circle-preshape grasps then lost the ball: docs/BENCHMARKS.md "Synchronised
+            close"). */
+        bool synchronisedClose = true;
         /** \brief Total mass of the hand links (kg), distributed over them by collision volume (> 0). */
         double handMass = 1.2;
         /** \brief Speed of the pre-grasp -> grasp approach (m/s of the grasp frame; > 0); at least 0.3 s. */
