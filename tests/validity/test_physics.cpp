@@ -53,6 +53,13 @@ namespace
         return p;
     }
 
+    /** BiGraspRRT on \a problem within \a evaluations state evaluations; true for an exact solution. */
+    bool solvedByBiGraspRRT(GraspProblem &problem, long evaluations = 5000)
+    {
+        problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
+        return problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(evaluations)) ==
+               ompl::base::PlannerStatus::EXACT_SOLUTION;
+    }
     PhysicsResult validate(const PlannedGrasp &p, const ArmVector &pre, const ArmVector &grasp,
                            const PhysicsOptions &options = {})
     {
@@ -722,9 +729,7 @@ TEST(PhysicsValidation, OpenedFingersHoldAWideCanAndAreNotPushedOpen)
     cfg.scene = path;
     ompl::RNG::setSeed(1);
     GraspProblem problem(cfg);
-    problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
-    ASSERT_EQ(problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(5000)),
-              ompl::base::PlannerStatus::EXACT_SOLUTION);
+    ASSERT_TRUE(solvedByBiGraspRRT(problem));
     const GraspResult g = problem.graspResult();
     ASSERT_TRUE(g.valid) << g.reason;
     EXPECT_GT(g.fingerOpening, 0.0);
@@ -752,9 +757,7 @@ TEST(PhysicsValidation, CirclePreshapeGraspOfABallHoldsWithTheSynchronisedClose)
     cfg.goal.approach.ruleWeights = {1.0, 0.0};  // sphere_directions, sphere_two_opposing_one
     ompl::RNG::setSeed(1);
     GraspProblem problem(cfg);
-    problem.simpleSetup().setPlanner(std::make_shared<BiGraspRRT>(problem.spaceInformation()));
-    ASSERT_EQ(problem.simpleSetup().solve(ompl_grasp_test::iterationBudget(5000)),
-              ompl::base::PlannerStatus::EXACT_SOLUTION);
+    ASSERT_TRUE(solvedByBiGraspRRT(problem));
     const GraspResult g = problem.graspResult();
     ASSERT_TRUE(g.valid) << g.reason;
     ASSERT_NEAR(g.spread, spread::circle, 1e-9);
